@@ -1,0 +1,59 @@
+// Keyframe reduction of one curve by Lowe's recursive split (Ramer-Douglas-Peucker).
+//
+// Lim & Thalmann, "Key-posture extraction out of human motion data by curve
+// simplification", EMBS 2001; Lowe, "Three-dimensional object recognition from
+// single two-dimensional images", AI 31 (1987).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "animopt/curve.h"
+
+namespace animopt {
+
+enum class Criterion : uint8_t {
+  // Split at the key of largest deviation at its own time (vertical distance) in
+  // the candidate space; stop when the rebuilt channel is within tolerance.
+  kAbsolute,
+  // The paper's: perpendicular deviation divided by the segment's length, in a space
+  // where time is divided by the clip length and each value component by its range
+  // over the clip (a component of range 0 is left unscaled). A segment stops
+  // splitting when that ratio is <= lowe_threshold AND the rebuilt channel is within
+  // tolerance, so the tolerance still holds.
+  kLowe,
+};
+
+struct SimplifyOptions {
+  // Largest error allowed at every original key time, in the path's error units:
+  // radians (rotation), model units (translation), factor (scale), weight (weights).
+  // >= 0. Defaults to 0: only keys that are exactly redundant go.
+  double tolerance = 0.0;
+  Criterion criterion = Criterion::kAbsolute;
+  double lowe_threshold = 0.005;  // kLowe only; dimensionless ratio, > 0
+};
+
+struct SimplifyResult {
+  std::vector<uint32_t> kept;       // ascending indices of kept keys; first and last always
+  Interpolation interpolation = Interpolation::kLinear;  // of the output (CUBICSPLINE may become LINEAR)
+  double max_error = 0.0;           // largest error measured, path's error units
+  double max_error_time = 0.0;      // seconds, where max_error was measured
+  // The order in which the recursive split added keys: first, last, then each split
+  // key; a prefix of length m is the m most significant keys. Empty for STEP and
+  // for CUBICSPLINE kept as it is.
+  std::vector<uint32_t> split_order;
+};
+
+// Reduces `curve` (keyCount() >= 1, valid as Curve documents) under `options`.
+// Kept keys are original keys. Candidates for splitting come from the axis-angle
+// curve for rotations and from the values otherwise; acceptance rebuilds the channel
+// with the output interpolation (slerp for rotations) and checks every original key
+// time (CUBICSPLINE originals: also 3 points between consecutive keys). A kept rotation
+// segment never spans 180 degrees or more of the original path.
+// LINEAR: recursive split. STEP: only exact repeats go. CUBICSPLINE: becomes LINEAR
+// when that holds the tolerance with fewer bytes, else is kept whole.
+// Never recursive (no stack depth limit); worst case O(n^2) time for n keys,
+// O(n) extra memory. Lossy within tolerance.
+SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options);
+
+}  // namespace animopt
