@@ -1,1 +1,226 @@
-int main() { return 0; }
+// animopt: the command-line tool. Parses options into one struct per command,
+// calls the library, prints the report and maps statuses to exit codes
+// (0 done, 1 usage, 2 unreadable or invalid input, 3 unsupported input, 4 output failure).
+#include <sys/stat.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "animopt/gltf/gltf_io.h"
+#include "animopt/optimize.h"
+
+namespace {
+
+using animopt::Status;
+using animopt::StatusCode;
+
+constexpr const char* kVersion = "0.1.0";
+
+struct OptimizeCli {
+  std::string input;
+  std::string output;
+  bool in_place = false;
+  std::string criterion = "absolute";
+  double lowe_threshold = 0.005;
+  double rotation_deg = 0.05;
+  std::string translation = "0.01%";
+  std::string scale = "0.01%";
+  double weights = 0.001;
+  std::string report_path;
+  bool verbose = false;
+  bool quiet = false;
+};
+
+struct CopyCli {
+  std::string input;
+  std::string output;
+};
+
+struct InspectCli {
+  std::string input;
+  bool json = false;
+};
+
+int fail(const Status& status) {
+  std::fprintf(stderr, "error: %s\n", status.message().c_str());
+  return int(status.code());
+}
+
+// "0.002" (model units) or "0.1%" (of the reference size); whole string, finite, >= 0.
+Status parseTolerance(const std::string& text, const char* option, animopt::Tolerance* out) {
+  std::string number = text;
+  out->percent = !number.empty() && number.back() == '%';
+  if (out->percent) number.pop_back();
+  char* end = nullptr;
+  errno = 0;
+  const double value = number.empty() ? NAN : std::strtod(number.c_str(), &end);
+  if (number.empty() || errno != 0 || *end != '\0' || !std::isfinite(value) || value < 0)
+    return animopt::usageError(std::string(option) + ": '" + text +
+                               "' is not a length >= 0 (model units, or N% of the reference size)");
+  out->value = value;
+  return Status();
+}
+
+bool sameFile(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  if (stat(a.c_str(), &sa) != 0 || stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+animopt::Result<animopt::gltf::Document> load(const std::string& path) {
+  animopt::Result<animopt::gltf::Document> doc = animopt::gltf::loadFile(path);
+  if (!doc.ok()) return Status(doc.status().code(), path + ": " + doc.status().message());
+  return doc;
+}
+
+Status writeText(const std::string& path, const std::string& text) {
+  const std::string temp = path + ".animopt-tmp";
+  {
+    std::ofstream file(temp, std::ios::binary);
+    if (!file || !file.write(text.data(), std::streamsize(text.size())))
+      return animopt::outputFailure(path + ": cannot write");
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    return animopt::outputFailure(path + ": cannot write");
+  }
+  return Status();
+}
+
+int runOptimize(const OptimizeCli& cli) {
+  animopt::OptimizeOptions options;
+  options.rotation_tolerance_deg = cli.rotation_deg;
+  options.weights_tolerance = cli.weights;
+  options.lowe_threshold = cli.lowe_threshold;
+  options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
+  Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
+  if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
+  if (status.ok()) status = animopt::validateOptions(options);
+  if (!status.ok()) return fail(status);
+  std::string output = cli.output;
+  if (output.empty() && !cli.in_place) return fail(animopt::usageError("optimize: -o OUT or --in-place is required"));
+  if (output.empty()) output = cli.input;
+  if (!animopt::gltf::formatFromPath(output).ok())
+    return fail(animopt::usageError(output + ": the output must end in .gltf or .glb"));
+  if (!cli.in_place && sameFile(cli.input, output))
+    return fail(animopt::usageError(output + ": -o names the input; refusing to write over it (use --in-place)"));
+
+  auto doc = load(cli.input);
+  if (!doc.ok()) return fail(doc.status());
+  animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
+  animopt::gltf::SaveStats stats;
+  status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats);
+  if (!status.ok()) return fail(status);
+  animopt::OptimizeReport& report = result.report;
+  report.output = output;
+  report.file_bytes_after = stats.file_bytes;
+  report.animation_bytes_after = stats.animation_bytes;
+  if (!cli.quiet) {
+    for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", cli.input.c_str(), warning.c_str());
+    std::printf("%s\n", animopt::reportSummary(report).c_str());
+    if (cli.verbose) std::printf("%s", animopt::reportTable(report).c_str());
+  }
+  if (!cli.report_path.empty()) {
+    status = writeText(cli.report_path, animopt::reportJson(report));
+    if (!status.ok()) return fail(status);
+  }
+  return 0;
+}
+
+int runCopy(const CopyCli& cli) {
+  if (!animopt::gltf::formatFromPath(cli.output).ok())
+    return fail(animopt::usageError(cli.output + ": the output must end in .gltf or .glb"));
+  if (sameFile(cli.input, cli.output))
+    return fail(animopt::usageError(cli.output + ": names the input; refusing to write over it"));
+  auto doc = load(cli.input);
+  if (!doc.ok()) return fail(doc.status());
+  animopt::gltf::SaveStats stats;
+  Status status = animopt::gltf::saveFile(doc.value(), {}, cli.output, false, &stats);
+  if (!status.ok()) return fail(status);
+  std::printf("%s -> %s: %llu -> %llu bytes\n", cli.input.c_str(), cli.output.c_str(),
+              static_cast<unsigned long long>(doc->fileBytes()), static_cast<unsigned long long>(stats.file_bytes));
+  return 0;
+}
+
+int runInspect(const InspectCli& cli) {
+  auto doc = load(cli.input);
+  if (!doc.ok()) return fail(doc.status());
+  std::fputs((cli.json ? animopt::inspectJson(doc.value()) : animopt::inspectText(doc.value())).c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"animopt: makes glTF 2.0 animations small without making them look different"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", kVersion);
+
+  OptimizeCli optimize;
+  CLI::App* optimize_cmd = app.add_subcommand("optimize", "Simplify every animation channel and write a smaller glTF");
+  optimize_cmd->add_option("input", optimize.input, "Input .gltf or .glb")->required();
+  optimize_cmd->add_option("-o,--output", optimize.output, "Output .gltf (with a .bin beside it) or .glb");
+  optimize_cmd->add_flag("--in-place", optimize.in_place, "Allow writing over the input (without -o: write to it)");
+  optimize_cmd->add_option("--criterion", optimize.criterion,
+                           "absolute: deviation at each key's own time (default); lowe: the paper's "
+                           "perpendicular deviation / segment length, with the tolerances still holding")
+      ->check(CLI::IsMember({"absolute", "lowe"}))
+      ->capture_default_str();
+  optimize_cmd->add_option("--lowe-threshold", optimize.lowe_threshold,
+                           "lowe criterion: deviation / segment length in normalized space, > 0")
+      ->capture_default_str();
+  optimize_cmd->add_option("--rotation-tolerance", optimize.rotation_deg,
+                           "Largest rotation error, degrees, 0 <= DEG < 180")
+      ->capture_default_str();
+  optimize_cmd->add_option("--translation-tolerance", optimize.translation,
+                           "Largest translation error: model units, or N% of the reference size")
+      ->capture_default_str();
+  optimize_cmd->add_option("--scale-tolerance", optimize.scale,
+                           "Largest scale error as a displacement at the reference size: model units, or N%")
+      ->capture_default_str();
+  optimize_cmd->add_option("--weights-tolerance", optimize.weights, "Largest morph-weight error, >= 0")
+      ->capture_default_str();
+  optimize_cmd->add_option("--report", optimize.report_path, "Write a JSON report (schema animopt-report v1)");
+  optimize_cmd->add_flag("-v,--verbose", optimize.verbose, "Print a table per animation and path");
+  optimize_cmd->add_flag("-q,--quiet", optimize.quiet, "Print nothing but errors");
+
+  CopyCli copy;
+  CLI::App* copy_cmd = app.add_subcommand("copy", "Write the document without any change (also .gltf <-> .glb)");
+  copy_cmd->add_option("input", copy.input, "Input .gltf or .glb")->required();
+  copy_cmd->add_option("output", copy.output, "Output .gltf or .glb")->required();
+
+  InspectCli inspect;
+  CLI::App* inspect_cmd = app.add_subcommand("inspect", "List animations, channels, samplers, keys, durations, bytes");
+  inspect_cmd->add_option("input", inspect.input, "Input .gltf or .glb")->required();
+  inspect_cmd->add_flag("--json", inspect.json, "Print JSON (schema animopt-inspect v1)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    for (char& c : message)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "error: %s (see animopt --help)\n", message.c_str());
+    return int(StatusCode::kUsage);
+  }
+  try {
+    if (*optimize_cmd) return runOptimize(optimize);
+    if (*copy_cmd) return runCopy(copy);
+    if (*inspect_cmd) return runInspect(inspect);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return int(StatusCode::kInvalidInput);
+  }
+  return int(StatusCode::kUsage);
+}

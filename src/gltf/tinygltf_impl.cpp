@@ -1,0 +1,124 @@
+// tinygltf's implementation, compiled once with -fvisibility=hidden (see CMakeLists.txt).
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+
+#include <sys/stat.h>
+
+#include <climits>
+#include <cstdlib>
+#include <fstream>
+
+#include "gltf/tinygltf_bridge.h"
+
+namespace animopt::gltf {
+namespace {
+
+struct FsContext {
+  std::string base_dir;  // canonical, without trailing slash; empty: no file access
+  uint64_t max_file_bytes = 0;
+};
+
+// The canonical path of `path` when it names a regular file inside the base folder.
+bool confinedPath(const std::string& path, const FsContext& context, std::string* out) {
+  if (context.base_dir.empty()) return false;
+  char resolved[PATH_MAX];
+  if (!realpath(path.c_str(), resolved)) return false;
+  std::string canonical(resolved);
+  const std::string& base = context.base_dir;
+  const bool inside = canonical.size() > base.size() && canonical.compare(0, base.size(), base) == 0 &&
+                      (base == "/" || canonical[base.size()] == '/');
+  if (!inside) return false;
+  struct stat info;
+  if (stat(canonical.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return false;
+  *out = canonical;
+  return true;
+}
+
+bool fileExists(const std::string& path, void* user) {
+  std::string canonical;
+  return confinedPath(path, *static_cast<FsContext*>(user), &canonical);
+}
+
+std::string expandFilePath(const std::string& path, void*) { return path; }
+
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const FsContext& context = *static_cast<FsContext*>(user);
+  std::string canonical;
+  if (!confinedPath(path, context, &canonical)) {
+    if (err) *err = "not a file inside the input's folder";
+    return false;
+  }
+  struct stat info;
+  if (stat(canonical.c_str(), &info) != 0) return false;
+  if (uint64_t(info.st_size) > context.max_file_bytes) {
+    if (err) *err = "file larger than the limit";
+    return false;
+  }
+  std::ifstream file(canonical, std::ios::binary);
+  if (!file) return false;
+  out->resize(size_t(info.st_size));
+  if (!out->empty()) file.read(reinterpret_cast<char*>(out->data()), std::streamsize(out->size()));
+  return bool(file) || file.eof();
+}
+
+bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err = "writing is disabled";
+  return false;
+}
+
+// Images are passed through as bytes; never decoded.
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+bool refuseImageWrite(const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) {
+  return false;
+}
+
+}  // namespace
+
+TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std::string& base_dir,
+                        uint64_t max_file_bytes) {
+  TinyLoadResult result;
+  if (size > UINT_MAX) {
+    result.error = "file larger than 4 GiB";
+    return result;
+  }
+  FsContext context;
+  context.max_file_bytes = max_file_bytes;
+  if (!base_dir.empty()) {
+    char resolved[PATH_MAX];
+    if (realpath(base_dir.c_str(), resolved)) context.base_dir = resolved;
+  }
+  try {
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(&skipImage, nullptr);
+    loader.SetImageWriter(&refuseImageWrite, nullptr);
+    tinygltf::FsCallbacks callbacks{&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &context};
+    loader.SetFsCallbacks(callbacks);
+    tinygltf::Model model;
+    const std::string dir = context.base_dir.empty() ? std::string("/nonexistent-animopt-dir") : context.base_dir;
+    bool ok = is_glb ? loader.LoadBinaryFromMemory(&model, &result.error, &result.warning, data,
+                                                   static_cast<unsigned int>(size), dir)
+                     : loader.LoadASCIIFromString(&model, &result.error, &result.warning,
+                                                  reinterpret_cast<const char*>(data),
+                                                  static_cast<unsigned int>(size), dir);
+    result.ok = ok && result.error.empty();
+    if (result.ok) {
+      result.buffers.reserve(model.buffers.size());
+      for (tinygltf::Buffer& buffer : model.buffers) result.buffers.push_back(std::move(buffer.data));
+    }
+  } catch (const std::exception& e) {
+    result.ok = false;
+    result.error = std::string("tinygltf failed: ") + e.what();
+  } catch (...) {
+    result.ok = false;
+    result.error = "tinygltf failed with an unknown exception";
+  }
+  return result;
+}
+
+}  // namespace animopt::gltf

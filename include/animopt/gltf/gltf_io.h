@@ -1,0 +1,158 @@
+// Loading and saving glTF 2.0 files (.gltf with external files or data URIs, .glb).
+//
+// Loading validates everything animopt reads (tinygltf 2.7.0 checks little; see
+// shared FIELD-NOTES): indices, byte ranges, strides, component types per path,
+// counts, finite and strictly increasing times, finite values, node hierarchy.
+// Saving patches the input's JSON: only animation samplers and the accessors and
+// bufferViews they use change; all other JSON and every other byte range is kept
+// verbatim. No tinygltf or JSON type appears here.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "animopt/curve.h"
+#include "animopt/status.h"
+
+namespace animopt::gltf {
+
+enum class FileFormat : uint8_t { kGltf, kGlb };
+
+// Output format from a file name: ".glb" -> kGlb, ".gltf" -> kGltf (case-insensitive).
+Result<FileFormat> formatFromPath(const std::string& path);
+
+struct Node {
+  std::string name;                    // may be empty
+  int parent = -1;                     // -1: a root
+  std::vector<int> children;
+  int mesh = -1;
+  int skin = -1;
+  uint32_t morph_target_count = 0;     // of its mesh, 0 without mesh
+  // Rest local transform; when the node has a matrix it is decomposed into TRS as well.
+  bool has_matrix = false;
+  float matrix[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // column-major
+  float translation[3] = {0, 0, 0};
+  float rotation[4] = {0, 0, 0, 1};    // x, y, z, w
+  float scale[3] = {1, 1, 1};
+};
+
+struct Skin {
+  std::string name;
+  std::vector<int> joints;  // node indices
+};
+
+// How a sampler's output is stored in the file.
+enum class ComponentType : uint8_t { kFloat, kByte, kUnsignedByte, kShort, kUnsignedShort };
+
+struct Sampler {
+  uint32_t input_accessor = 0;
+  uint32_t output_accessor = 0;
+  ComponentType output_component = ComponentType::kFloat;  // normalized when not kFloat
+  // Decoded data: times in seconds, values dequantized to float per the spec.
+  // path/dimension are those of the first channel that uses the sampler.
+  Curve curve;
+  bool used = false;         // referenced by at least one channel
+  bool simplifiable = false; // used only by channels with a node target and a core path
+  bool repaired = false;     // rotations normalized on load: must be rewritten on save
+};
+
+struct Channel {
+  uint32_t sampler = 0;  // index into Animation::samplers
+  int node = -1;         // -1: no node target (e.g. KHR_animation_pointer): passed through
+  Path path = Path::kTranslation;
+  bool core_path = false;  // translation, rotation, scale or weights with a node
+};
+
+struct Animation {
+  std::string name;  // may be empty
+  std::vector<Channel> channels;
+  std::vector<Sampler> samplers;
+};
+
+// A loaded file: the typed, validated view plus (privately) the JSON and the bytes.
+class Document {
+ public:
+  Document();
+  ~Document();
+  Document(Document&&) noexcept;
+  Document& operator=(Document&&) noexcept;
+
+  const std::string& path() const;      // as given to loadFile, or the name given to loadMemory
+  FileFormat format() const;
+  uint64_t fileBytes() const;           // the main file plus external buffers it loaded
+  uint64_t animationBytes() const;      // bytes of the accessors that animation samplers use
+  uint64_t jsonBytes() const;           // bytes of the JSON text
+
+  const std::vector<Node>& nodes() const;
+  const std::vector<Skin>& skins() const;
+  const std::vector<Animation>& animations() const;
+
+  // Rest-pose world matrix of a node (column-major 16 floats, double precision).
+  const std::vector<double>& restWorldMatrices() const;  // 16 per node
+  // Diagonal of the rest-pose box used to turn "N%" tolerances into model units,
+  // and how it was found ("skin joints", "animated nodes + descendants", "all nodes",
+  // "mesh bounds", or "unit (no extent)" = 1.0).
+  double referenceSize() const;
+  const std::string& referenceBasis() const;
+
+  std::vector<std::string> warnings() const;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+struct LoadOptions {
+  // Refuse files (main file or any external buffer) larger than this, bytes.
+  uint64_t max_file_bytes = uint64_t(4) << 30;  // 4 GiB
+  // Refuse an animation accessor whose decoded floats would exceed this, bytes.
+  uint64_t max_decoded_bytes = uint64_t(1) << 30;  // 1 GiB
+};
+
+// Loads and validates a file. Never throws. Failures: kInvalidInput (unreadable,
+// malformed or invalid, message names the place), kUnsupported (valid but not
+// handled, e.g. required extensions animopt does not know).
+Result<Document> loadFile(const std::string& path, const LoadOptions& options = {});
+
+// The same from memory; external files are looked up in base_dir (empty: none allowed).
+Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir,
+                            const std::string& name, const LoadOptions& options = {});
+
+// The reduced form of one sampler: which original keys to keep and how to play them.
+struct SamplerEdit {
+  uint32_t animation = 0;
+  uint32_t sampler = 0;
+  std::vector<uint32_t> kept;  // ascending key indices into the original sampler
+  Interpolation interpolation = Interpolation::kLinear;
+};
+
+struct SaveStats {
+  uint64_t file_bytes = 0;       // all files written
+  uint64_t animation_bytes = 0;  // bytes of the accessors the animations use
+  uint64_t json_bytes = 0;
+};
+
+// One output file's contents. files[0] is the .gltf or .glb; others are written
+// beside it under their relative names (the .bin of a .gltf).
+struct OutputFile {
+  std::string name;
+  std::vector<uint8_t> bytes;
+};
+
+// Writes doc with edits applied (no edits: a faithful copy) to memory. `name` is
+// the output's file name; its stem names the .bin of a .gltf.
+Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vector<SamplerEdit>& edits,
+                                           FileFormat format, const std::string& name,
+                                           SaveStats* out_stats = nullptr);
+
+// Writes to path atomically (temporary file + rename, for each file). Refuses to
+// write over the input (also through a link) unless allow_overwrite_input.
+Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
+                bool allow_overwrite_input = false, SaveStats* out_stats = nullptr);
+
+}  // namespace animopt::gltf

@@ -1,0 +1,249 @@
+// Bounds-checked accessor reading. Every offset, length and count comes from the
+// file, so each product and sum is checked against the bytes that really exist
+// before any read (tinygltf 2.7.0 checks none of them).
+#include "gltf/accessor.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "gltf/json_util.h"
+
+namespace animopt::gltf {
+namespace {
+
+constexpr int kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123, kUnsignedInt = 5125,
+              kFloat = 5126;
+
+const char* ruleTypeName(AccessorRule rule) {
+  switch (rule) {
+    case AccessorRule::kTimes:
+    case AccessorRule::kWeights: return "SCALAR";
+    case AccessorRule::kVec3Float: return "VEC3";
+    case AccessorRule::kRotation: return "VEC4";
+  }
+  return "";
+}
+
+// Dequantization per glTF 2.0 section 3.11 (animation samplers, normalized outputs).
+float decodeComponent(const uint8_t* p, int component_type) {
+  switch (component_type) {
+    case kFloat: { float v; std::memcpy(&v, p, 4); return v; }
+    case kByte: { int8_t v; std::memcpy(&v, p, 1); return std::max(float(v) / 127.0f, -1.0f); }
+    case kUnsignedByte: return float(*p) / 255.0f;
+    case kShort: { int16_t v; std::memcpy(&v, p, 2); return std::max(float(v) / 32767.0f, -1.0f); }
+    case kUnsignedShort: { uint16_t v; std::memcpy(&v, p, 2); return float(v) / 65535.0f; }
+  }
+  return 0.0f;
+}
+
+ComponentType toComponentType(int component_type) {
+  switch (component_type) {
+    case kByte: return ComponentType::kByte;
+    case kUnsignedByte: return ComponentType::kUnsignedByte;
+    case kShort: return ComponentType::kShort;
+    case kUnsignedShort: return ComponentType::kUnsignedShort;
+    default: return ComponentType::kFloat;
+  }
+}
+
+struct ViewRange {
+  const uint8_t* data = nullptr;
+  uint64_t length = 0;
+  uint64_t stride = 0;  // 0: tightly packed
+};
+
+Status readBufferView(const Document::Impl& doc, const Json& object, const char* key, const std::string& place,
+                      ViewRange* out) {
+  const Json& views = rootArray(doc.json, "bufferViews");
+  int view_index = -1;
+  ANIMOPT_RETURN_IF_ERROR(readIndex(object, key, true, views.size(), &view_index, place, "bufferView"));
+  const Json& view = views[size_t(view_index)];
+  const std::string view_place = "bufferView " + std::to_string(view_index);
+  if (!view.is_object()) return invalidInput(view_place + ": not an object");
+  int buffer_index = -1;
+  ANIMOPT_RETURN_IF_ERROR(readIndex(view, "buffer", true, doc.buffers.size(), &buffer_index, view_place, "buffer"));
+  uint64_t offset = 0, length = 0, stride = 0;
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(view, "byteOffset", false, &offset, view_place));
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(view, "byteLength", true, &length, view_place));
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(view, "byteStride", false, &stride, view_place));
+  const std::vector<uint8_t>& buffer = doc.buffers[size_t(buffer_index)];
+  if (length == 0) return invalidInput(view_place + ": byteLength is 0");
+  if (offset > buffer.size() || length > buffer.size() - offset)
+    return invalidInput(view_place + ": bytes " + std::to_string(offset) + ".." + std::to_string(offset + length) +
+                        " exceed buffer " + std::to_string(buffer_index) + " (" + std::to_string(buffer.size()) +
+                        " bytes)");
+  if (view.contains("byteStride") && (stride < 4 || stride > 252 || stride % 4 != 0))
+    return invalidInput(view_place + ": byteStride " + std::to_string(stride) + " is not a multiple of 4 in 4..252");
+  out->data = buffer.data() + offset;
+  out->length = length;
+  out->stride = stride;
+  return Status();
+}
+
+}  // namespace
+
+uint32_t componentSize(int component_type) {
+  switch (component_type) {
+    case kByte:
+    case kUnsignedByte: return 1;
+    case kShort:
+    case kUnsignedShort: return 2;
+    case kUnsignedInt:
+    case kFloat: return 4;
+  }
+  return 0;
+}
+
+uint32_t componentCount(const std::string& type) {
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4" || type == "MAT2") return 4;
+  if (type == "MAT3") return 9;
+  if (type == "MAT4") return 16;
+  return 0;
+}
+
+uint64_t accessorElementBytes(const Json& accessor) {
+  auto type = accessor.find("type");
+  auto component = accessor.find("componentType");
+  if (type == accessor.end() || !type->is_string() || component == accessor.end() || !component->is_number_integer())
+    return 0;
+  return uint64_t(componentCount(type->get<std::string>())) * componentSize(component->get<int>());
+}
+
+Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uint64_t max_bytes,
+                    const std::string& place, AccessorData* out) {
+  const Json& accessors = rootArray(doc.json, "accessors");
+  const std::string where = place + " (accessor " + std::to_string(index) + ")";
+  if (index < 0 || size_t(index) >= accessors.size())
+    return invalidInput(place + ": accessor index " + std::to_string(index) + " out of range (" +
+                        std::to_string(accessors.size()) + " accessors)");
+  const Json& accessor = accessors[size_t(index)];
+  if (!accessor.is_object()) return invalidInput(where + ": not an object");
+
+  // Type and component type allowed for this use.
+  auto type_it = accessor.find("type");
+  if (type_it == accessor.end() || !type_it->is_string()) return invalidInput(where + ": 'type' is missing");
+  const std::string type = type_it->get<std::string>();
+  if (type != ruleTypeName(rule))
+    return invalidInput(where + ": type " + type + " where " + ruleTypeName(rule) + " is required");
+  uint64_t component_code = 0;
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(accessor, "componentType", true, &component_code, where));
+  const int component_type = int(component_code);
+  bool normalized = false;
+  if (auto it = accessor.find("normalized"); it != accessor.end()) {
+    if (!it->is_boolean()) return invalidInput(where + ": 'normalized' is not a boolean");
+    normalized = it->get<bool>();
+  }
+  const bool quantizable = rule == AccessorRule::kRotation || rule == AccessorRule::kWeights;
+  const bool integer_ok = component_type == kByte || component_type == kUnsignedByte || component_type == kShort ||
+                          component_type == kUnsignedShort;
+  if (component_type == kFloat) {
+    if (normalized) return invalidInput(where + ": FLOAT accessor marked normalized");
+  } else if (!(quantizable && integer_ok)) {
+    return invalidInput(where + ": componentType " + std::to_string(component_type) + " is not allowed here (" +
+                        (quantizable ? "FLOAT or normalized BYTE, UNSIGNED_BYTE, SHORT, UNSIGNED_SHORT" : "FLOAT") +
+                        " required)");
+  } else if (!normalized) {
+    return invalidInput(where + ": integer componentType " + std::to_string(component_type) +
+                        " must be normalized");
+  }
+
+  const uint32_t components = componentCount(type);
+  const uint32_t component_bytes = componentSize(component_type);
+  const uint64_t element_bytes = uint64_t(components) * component_bytes;
+  uint64_t count = 0, byte_offset = 0;
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(accessor, "count", true, &count, where));
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(accessor, "byteOffset", false, &byte_offset, where));
+  if (count == 0) return invalidInput(where + ": count is 0");
+  if (count > max_bytes / (uint64_t(components) * 4))
+    return invalidInput(where + ": count " + std::to_string(count) + " needs more memory than the limit of " +
+                        std::to_string(max_bytes) + " bytes");
+  if (byte_offset % component_bytes != 0)
+    return invalidInput(where + ": byteOffset " + std::to_string(byte_offset) + " is not a multiple of " +
+                        std::to_string(component_bytes));
+
+  out->count = count;
+  out->components = components;
+  out->component = toComponentType(component_type);
+  out->values.assign(size_t(count * components), 0.0f);
+
+  if (accessor.contains("bufferView")) {
+    ViewRange view;
+    ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, accessor, "bufferView", where, &view));
+    const uint64_t stride = view.stride ? view.stride : element_bytes;
+    if (stride < element_bytes)
+      return invalidInput(where + ": byteStride " + std::to_string(stride) + " is smaller than the element (" +
+                          std::to_string(element_bytes) + " bytes)");
+    // byte_offset + (count - 1) * stride + element_bytes <= view.length, without overflow.
+    if (byte_offset > view.length || element_bytes > view.length - byte_offset ||
+        count - 1 > (view.length - byte_offset - element_bytes) / stride)
+      return invalidInput(where + ": " + std::to_string(count) + " elements of " + std::to_string(element_bytes) +
+                          " bytes at offset " + std::to_string(byte_offset) + " exceed its bufferView (" +
+                          std::to_string(view.length) + " bytes)");
+    float* dst = out->values.data();
+    for (uint64_t i = 0; i < count; ++i) {
+      const uint8_t* element = view.data + byte_offset + i * stride;
+      for (uint32_t c = 0; c < components; ++c) *dst++ = decodeComponent(element + c * component_bytes, component_type);
+    }
+  }
+
+  if (auto sparse_it = accessor.find("sparse"); sparse_it != accessor.end()) {
+    const Json& sparse = *sparse_it;
+    const std::string sparse_place = where + " sparse";
+    if (!sparse.is_object()) return invalidInput(sparse_place + ": not an object");
+    uint64_t sparse_count = 0;
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(sparse, "count", true, &sparse_count, sparse_place));
+    if (sparse_count == 0 || sparse_count > count)
+      return invalidInput(sparse_place + ": count " + std::to_string(sparse_count) + " not in 1.." +
+                          std::to_string(count));
+    auto indices_it = sparse.find("indices");
+    auto values_it = sparse.find("values");
+    if (indices_it == sparse.end() || !indices_it->is_object())
+      return invalidInput(sparse_place + ": 'indices' is missing");
+    if (values_it == sparse.end() || !values_it->is_object())
+      return invalidInput(sparse_place + ": 'values' is missing");
+    uint64_t index_type = 0, index_offset = 0, value_offset = 0;
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*indices_it, "componentType", true, &index_type, sparse_place + " indices"));
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*indices_it, "byteOffset", false, &index_offset, sparse_place + " indices"));
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*values_it, "byteOffset", false, &value_offset, sparse_place + " values"));
+    if (index_type != kUnsignedByte && index_type != kUnsignedShort && index_type != kUnsignedInt)
+      return invalidInput(sparse_place + " indices: componentType " + std::to_string(index_type) +
+                          " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    ViewRange index_view, value_view;
+    ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, *indices_it, "bufferView", sparse_place + " indices", &index_view));
+    ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, *values_it, "bufferView", sparse_place + " values", &value_view));
+    const uint64_t index_bytes = componentSize(int(index_type));
+    if (index_offset > index_view.length || sparse_count > (index_view.length - index_offset) / index_bytes)
+      return invalidInput(sparse_place + " indices: " + std::to_string(sparse_count) + " indices exceed their bufferView");
+    if (value_offset > value_view.length || sparse_count > (value_view.length - value_offset) / element_bytes)
+      return invalidInput(sparse_place + " values: " + std::to_string(sparse_count) + " values exceed their bufferView");
+    uint64_t previous = 0;
+    for (uint64_t i = 0; i < sparse_count; ++i) {
+      const uint8_t* p = index_view.data + index_offset + i * index_bytes;
+      uint64_t target = 0;
+      if (index_bytes == 1) target = *p;
+      else if (index_bytes == 2) { uint16_t v; std::memcpy(&v, p, 2); target = v; }
+      else { uint32_t v; std::memcpy(&v, p, 4); target = v; }
+      if (target >= count)
+        return invalidInput(sparse_place + ": index " + std::to_string(target) + " at " + std::to_string(i) +
+                            " out of range (count " + std::to_string(count) + ")");
+      if (i > 0 && target <= previous)
+        return invalidInput(sparse_place + ": indices not strictly increasing at " + std::to_string(i));
+      previous = target;
+      const uint8_t* element = value_view.data + value_offset + i * element_bytes;
+      for (uint32_t c = 0; c < components; ++c)
+        out->values[size_t(target * components + c)] = decodeComponent(element + c * component_bytes, component_type);
+    }
+  }
+
+  for (size_t i = 0; i < out->values.size(); ++i) {
+    if (!std::isfinite(out->values[i]))
+      return invalidInput(where + ": value " + std::to_string(out->values[i]) + " at element " +
+                          std::to_string(i / components) + " is not finite");
+  }
+  return Status();
+}
+
+}  // namespace animopt::gltf

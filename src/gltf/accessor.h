@@ -1,0 +1,38 @@
+// Bounds-checked accessor reading (glTF 2.0 section 3.6): our own checks, not tinygltf's.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "animopt/status.h"
+#include "gltf/document_impl.h"
+
+namespace animopt::gltf {
+
+// What an animation accessor may be.
+enum class AccessorRule : uint8_t {
+  kTimes,        // SCALAR FLOAT
+  kVec3Float,    // VEC3 FLOAT (translation, scale)
+  kRotation,     // VEC4 FLOAT or normalized BYTE/UNSIGNED_BYTE/SHORT/UNSIGNED_SHORT
+  kWeights,      // SCALAR, same component types as kRotation
+};
+
+struct AccessorData {
+  uint64_t count = 0;            // elements
+  uint32_t components = 0;       // per element
+  ComponentType component = ComponentType::kFloat;
+  std::vector<float> values;     // count * components, dequantized per the spec
+};
+
+// Reads accessor `index` of doc under `rule`: checks the index, type, component
+// type, normalized flag, bufferView and byte ranges, stride, alignment, sparse
+// storage, finiteness of every value, and the decoded size against max_bytes.
+// `place` prefixes messages ("animation 0 'Walk', sampler 3 output").
+Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uint64_t max_bytes,
+                    const std::string& place, AccessorData* out);
+
+// Bytes of one element of an accessor of this JSON description (no stride padding).
+uint64_t accessorElementBytes(const Json& accessor);
+
+}  // namespace animopt::gltf

@@ -1,0 +1,554 @@
+// Loading: bytes -> (our GLB checks, JSON depth check) -> tinygltf (syntax, buffers)
+// -> nlohmann ordered_json (the document we patch) -> our typed, validated view.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+
+#include "animopt/rotation.h"
+#include "gltf/accessor.h"
+#include "gltf/document_impl.h"
+#include "gltf/json_util.h"
+#include "gltf/scene.h"
+#include "gltf/tinygltf_bridge.h"
+
+namespace animopt::gltf {
+
+Document::Document() : impl_(std::make_unique<Impl>()) {}
+Document::~Document() = default;
+Document::Document(Document&&) noexcept = default;
+Document& Document::operator=(Document&&) noexcept = default;
+const std::string& Document::path() const { return impl_->path; }
+FileFormat Document::format() const { return impl_->format; }
+uint64_t Document::fileBytes() const { return impl_->file_bytes; }
+uint64_t Document::animationBytes() const { return impl_->animation_bytes; }
+uint64_t Document::jsonBytes() const { return impl_->json_bytes; }
+const std::vector<Node>& Document::nodes() const { return impl_->nodes; }
+const std::vector<Skin>& Document::skins() const { return impl_->skins; }
+const std::vector<Animation>& Document::animations() const { return impl_->animations; }
+const std::vector<double>& Document::restWorldMatrices() const { return impl_->world_matrices; }
+double Document::referenceSize() const { return impl_->reference_size; }
+const std::string& Document::referenceBasis() const { return impl_->reference_basis; }
+std::vector<std::string> Document::warnings() const { return impl_->warnings; }
+
+Result<FileFormat> formatFromPath(const std::string& path) {
+  auto dot = path.find_last_of('.');
+  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == "glb") return FileFormat::kGlb;
+  if (ext == "gltf") return FileFormat::kGltf;
+  return usageError(path + ": the output must end in .gltf or .glb");
+}
+
+namespace {
+
+constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr uint32_t kChunkJson = 0x4E4F534A;
+constexpr uint32_t kChunkBin = 0x004E4942;
+constexpr size_t kMaxJsonDepth = 512;
+
+// Extensions whose presence changes nothing animopt reads or writes, or that it
+// handles; any other required extension is refused.
+const std::set<std::string>& knownExtensions() {
+  static const std::set<std::string> known = {
+      "KHR_draco_mesh_compression", "KHR_mesh_quantization", "KHR_texture_transform", "KHR_texture_basisu",
+      "KHR_materials_clearcoat", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_iridescence",
+      "KHR_materials_sheen", "KHR_materials_specular", "KHR_materials_transmission", "KHR_materials_unlit",
+      "KHR_materials_variants", "KHR_materials_volume", "KHR_materials_anisotropy", "KHR_materials_dispersion",
+      "KHR_materials_pbrSpecularGlossiness", "KHR_lights_punctual", "KHR_xmp_json_ld", "KHR_animation_pointer",
+      "EXT_texture_webp", "EXT_texture_avif", "EXT_mesh_gpu_instancing", "EXT_lights_image_based",
+      "MSFT_texture_dds", "KHR_materials_diffuse_transmission"};
+  return known;
+}
+
+uint32_t readU32(const uint8_t* p) {
+  uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+
+// The deepest nesting of arrays and objects, stopping at limit + 1 (nlohmann and
+// tinygltf parse recursively: a 1,000,000-deep file would overflow the stack).
+size_t jsonDepth(const uint8_t* text, size_t size, size_t limit) {
+  size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < size; ++i) {
+    const uint8_t c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+Result<std::vector<uint8_t>> readWholeFile(const std::string& path, uint64_t max_bytes) {
+  struct stat info;
+  if (stat(path.c_str(), &info) != 0) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
+  if (S_ISDIR(info.st_mode)) return invalidInput("is a directory");
+  if (!S_ISREG(info.st_mode)) return invalidInput("not a regular file");
+  if (uint64_t(info.st_size) > max_bytes)
+    return invalidInput("file of " + std::to_string(info.st_size) + " bytes exceeds the limit of " +
+                        std::to_string(max_bytes) + " bytes");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
+  std::vector<uint8_t> bytes(size_t(info.st_size));
+  if (!bytes.empty() && !file.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+    return invalidInput("cannot read");
+  return bytes;
+}
+
+std::string firstLine(const std::string& text) {
+  std::string line = text.substr(0, text.find('\n'));
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+  return line;
+}
+
+Status readFloats(const Json& object, const char* key, size_t count, float* out, const std::string& place) {
+  auto it = object.find(key);
+  if (it == object.end()) return Status();
+  if (!it->is_array() || it->size() != count)
+    return invalidInput(place + ": '" + key + "' is not an array of " + std::to_string(count) + " numbers");
+  for (size_t i = 0; i < count; ++i) {
+    const Json& v = (*it)[i];
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      return invalidInput(place + ": '" + key + "' element " + std::to_string(i) + " is not a finite number");
+    out[i] = v.get<float>();
+  }
+  return Status();
+}
+
+class Loader {
+ public:
+  Loader(Document::Impl& doc, const LoadOptions& options) : doc_(doc), options_(options) {}
+
+  Status run() {
+    ANIMOPT_RETURN_IF_ERROR(checkExtensions());
+    ANIMOPT_RETURN_IF_ERROR(readMeshes());
+    ANIMOPT_RETURN_IF_ERROR(readNodes());
+    ANIMOPT_RETURN_IF_ERROR(readSkins());
+    ANIMOPT_RETURN_IF_ERROR(readAnimations());
+    computeWorldAndReference(doc_);
+    return Status();
+  }
+
+ private:
+  Status checkExtensions() {
+    const Json& root = doc_.json;
+    auto names = [&](const char* key, std::vector<std::string>* out) -> Status {
+      auto it = root.find(key);
+      if (it == root.end()) return Status();
+      if (!it->is_array()) return invalidInput(std::string("'") + key + "' is not an array");
+      for (const Json& name : *it) {
+        if (!name.is_string()) return invalidInput(std::string("'") + key + "' holds a non-string");
+        out->push_back(name.get<std::string>());
+      }
+      return Status();
+    };
+    std::vector<std::string> used, required;
+    ANIMOPT_RETURN_IF_ERROR(names("extensionsUsed", &used));
+    ANIMOPT_RETURN_IF_ERROR(names("extensionsRequired", &required));
+    for (const std::string& name : required) {
+      if (name == "EXT_meshopt_compression")
+        return unsupported("EXT_meshopt_compression is not supported yet: decompress the file first (gltfpack -noq "
+                           "without -c, or gltf-transform copy)");
+      if (!knownExtensions().count(name)) return unsupported("required extension " + name + " is not supported");
+    }
+    for (const std::string& name : used) {
+      if (name == "EXT_meshopt_compression")
+        return unsupported("EXT_meshopt_compression is not supported yet: decompress the file first");
+      if (!knownExtensions().count(name)) {
+        doc_.unknown_references = true;
+        doc_.warnings.push_back("extension " + name + " is unknown: kept as it is; no accessor or bufferView is "
+                                "renumbered or removed");
+      }
+    }
+    return Status();
+  }
+
+  Status readMeshes() {
+    const Json& meshes = rootArray(doc_.json, "meshes");
+    mesh_targets_.assign(meshes.size(), 0);
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      const Json& mesh = meshes[m];
+      if (!mesh.is_object()) return invalidInput(namedPlace("mesh", m, mesh) + ": not an object");
+      auto primitives = mesh.find("primitives");
+      if (primitives != mesh.end() && primitives->is_array() && !primitives->empty()) {
+        const Json& first = (*primitives)[0];
+        auto targets = first.is_object() ? first.find("targets") : first.end();
+        if (first.is_object() && targets != first.end() && targets->is_array())
+          mesh_targets_[m] = uint32_t(targets->size());
+      }
+      auto weights = mesh.find("weights");
+      if (mesh_targets_[m] == 0 && weights != mesh.end() && weights->is_array())
+        mesh_targets_[m] = uint32_t(weights->size());
+    }
+    return Status();
+  }
+
+  Status readNodes() {
+    const Json& nodes = rootArray(doc_.json, "nodes");
+    doc_.nodes.resize(nodes.size());
+    for (size_t n = 0; n < nodes.size(); ++n) {
+      const Json& object = nodes[n];
+      const std::string place = namedPlace("node", n, object);
+      if (!object.is_object()) return invalidInput(place + ": not an object");
+      Node& node = doc_.nodes[n];
+      if (auto it = object.find("name"); it != object.end() && it->is_string()) node.name = it->get<std::string>();
+      ANIMOPT_RETURN_IF_ERROR(readIndex(object, "mesh", false, mesh_targets_.size(), &node.mesh, place, "mesh"));
+      if (node.mesh >= 0) node.morph_target_count = mesh_targets_[size_t(node.mesh)];
+      ANIMOPT_RETURN_IF_ERROR(
+          readIndex(object, "skin", false, rootArray(doc_.json, "skins").size(), &node.skin, place, "skin"));
+      ANIMOPT_RETURN_IF_ERROR(readFloats(object, "translation", 3, node.translation, place));
+      ANIMOPT_RETURN_IF_ERROR(readFloats(object, "rotation", 4, node.rotation, place));
+      ANIMOPT_RETURN_IF_ERROR(readFloats(object, "scale", 3, node.scale, place));
+      if (object.contains("matrix")) {
+        ANIMOPT_RETURN_IF_ERROR(readFloats(object, "matrix", 16, node.matrix, place));
+        node.has_matrix = true;
+        decomposeMatrix(node);
+      }
+      auto children = object.find("children");
+      if (children != object.end()) {
+        if (!children->is_array()) return invalidInput(place + ": 'children' is not an array");
+        for (size_t c = 0; c < children->size(); ++c) {
+          const Json& child = (*children)[c];
+          if (!child.is_number_integer() || child.get<int64_t>() < 0 || uint64_t(child.get<int64_t>()) >= nodes.size())
+            return invalidInput(place + ": child " + std::to_string(c) + " is not a node index in 0.." +
+                                std::to_string(nodes.size() - 1));
+          node.children.push_back(int(child.get<int64_t>()));
+        }
+      }
+    }
+    for (size_t n = 0; n < doc_.nodes.size(); ++n) {
+      for (int child : doc_.nodes[n].children) {
+        if (size_t(child) == n) return invalidInput(namedPlace("node", n, nodes[n]) + ": is its own child");
+        Node& c = doc_.nodes[size_t(child)];
+        if (c.parent >= 0)
+          return invalidInput(namedPlace("node", size_t(child), nodes[size_t(child)]) + ": has two parents (nodes " +
+                              std::to_string(c.parent) + " and " + std::to_string(n) + ")");
+        c.parent = int(n);
+      }
+    }
+    // With one parent each, a node is in a cycle iff it cannot reach a root.
+    std::vector<uint8_t> state(doc_.nodes.size(), 0);  // 0 unknown, 1 reaches a root, 2 on the current walk
+    std::vector<size_t> walk;
+    for (size_t n = 0; n < doc_.nodes.size(); ++n) {
+      size_t at = n;
+      walk.clear();
+      while (state[at] == 0) {
+        state[at] = 2;
+        walk.push_back(at);
+        if (doc_.nodes[at].parent < 0) break;
+        at = size_t(doc_.nodes[at].parent);
+      }
+      if (state[at] == 2 && doc_.nodes[at].parent >= 0)
+        return invalidInput(namedPlace("node", at, nodes[at]) + ": is part of a cycle in the node hierarchy");
+      for (size_t w : walk) state[w] = 1;
+    }
+    return Status();
+  }
+
+  Status readSkins() {
+    const Json& skins = rootArray(doc_.json, "skins");
+    for (size_t s = 0; s < skins.size(); ++s) {
+      const Json& object = skins[s];
+      const std::string place = namedPlace("skin", s, object);
+      if (!object.is_object()) return invalidInput(place + ": not an object");
+      Skin skin;
+      if (auto it = object.find("name"); it != object.end() && it->is_string()) skin.name = it->get<std::string>();
+      auto joints = object.find("joints");
+      if (joints == object.end() || !joints->is_array()) return invalidInput(place + ": 'joints' is missing");
+      for (size_t j = 0; j < joints->size(); ++j) {
+        const Json& joint = (*joints)[j];
+        if (!joint.is_number_integer() || joint.get<int64_t>() < 0 ||
+            uint64_t(joint.get<int64_t>()) >= doc_.nodes.size())
+          return invalidInput(place + ": joint " + std::to_string(j) + " is not a node index");
+        skin.joints.push_back(int(joint.get<int64_t>()));
+      }
+      doc_.skins.push_back(std::move(skin));
+    }
+    return Status();
+  }
+
+  Status readAnimations() {
+    const Json& animations = rootArray(doc_.json, "animations");
+    std::set<int> animation_accessors;
+    for (size_t a = 0; a < animations.size(); ++a) {
+      const Json& object = animations[a];
+      const std::string place = namedPlace("animation", a, object);
+      if (!object.is_object()) return invalidInput(place + ": not an object");
+      Animation animation;
+      if (auto it = object.find("name"); it != object.end() && it->is_string()) animation.name = it->get<std::string>();
+      auto samplers = object.find("samplers");
+      auto channels = object.find("channels");
+      if (samplers == object.end() || !samplers->is_array()) return invalidInput(place + ": 'samplers' is missing");
+      if (channels == object.end() || !channels->is_array()) return invalidInput(place + ": 'channels' is missing");
+      animation.samplers.resize(samplers->size());
+      std::vector<const Json*> sampler_objects(samplers->size());
+      for (size_t s = 0; s < samplers->size(); ++s) {
+        const Json& sampler = (*samplers)[s];
+        const std::string sampler_place = place + ", sampler " + std::to_string(s);
+        if (!sampler.is_object()) return invalidInput(sampler_place + ": not an object");
+        sampler_objects[s] = &sampler;
+        int input = -1, output = -1;
+        const size_t accessor_count = rootArray(doc_.json, "accessors").size();
+        ANIMOPT_RETURN_IF_ERROR(readIndex(sampler, "input", true, accessor_count, &input, sampler_place, "accessor"));
+        ANIMOPT_RETURN_IF_ERROR(readIndex(sampler, "output", true, accessor_count, &output, sampler_place, "accessor"));
+        Sampler& target = animation.samplers[s];
+        target.input_accessor = uint32_t(input);
+        target.output_accessor = uint32_t(output);
+        target.curve.interpolation = Interpolation::kLinear;
+        if (auto it = sampler.find("interpolation"); it != sampler.end()) {
+          const std::string name = it->is_string() ? it->get<std::string>() : std::string("(not a string)");
+          if (name == "LINEAR") target.curve.interpolation = Interpolation::kLinear;
+          else if (name == "STEP") target.curve.interpolation = Interpolation::kStep;
+          else if (name == "CUBICSPLINE") target.curve.interpolation = Interpolation::kCubicSpline;
+          else return invalidInput(sampler_place + ": unknown interpolation '" + name + "'");
+        }
+        animation_accessors.insert(input);
+        animation_accessors.insert(output);
+      }
+      std::set<std::pair<int, int>> targets;
+      std::vector<int> sampler_path(samplers->size(), -1);  // the core path each sampler was decoded as
+      std::vector<uint8_t> sampler_passthrough(samplers->size(), 0);
+      for (size_t c = 0; c < channels->size(); ++c) {
+        const Json& object_channel = (*channels)[c];
+        const std::string channel_place = place + ", channel " + std::to_string(c);
+        if (!object_channel.is_object()) return invalidInput(channel_place + ": not an object");
+        Channel channel;
+        int sampler_index = -1;
+        ANIMOPT_RETURN_IF_ERROR(
+            readIndex(object_channel, "sampler", true, samplers->size(), &sampler_index, channel_place, "sampler"));
+        channel.sampler = uint32_t(sampler_index);
+        auto target = object_channel.find("target");
+        if (target == object_channel.end() || !target->is_object())
+          return invalidInput(channel_place + ": 'target' is missing");
+        auto path_it = target->find("path");
+        if (path_it == target->end() || !path_it->is_string())
+          return invalidInput(channel_place + ": target 'path' is missing");
+        const std::string path = path_it->get<std::string>();
+        ANIMOPT_RETURN_IF_ERROR(readIndex(*target, "node", false, doc_.nodes.size(), &channel.node, channel_place, "node"));
+        bool core = true;
+        if (path == "translation") channel.path = Path::kTranslation;
+        else if (path == "rotation") channel.path = Path::kRotation;
+        else if (path == "scale") channel.path = Path::kScale;
+        else if (path == "weights") channel.path = Path::kWeights;
+        else if (path == "pointer") core = false;  // KHR_animation_pointer: passed through
+        else return invalidInput(channel_place + ": unknown target path '" + path + "'");
+        Sampler& sampler = animation.samplers[channel.sampler];
+        sampler.used = true;
+        channel.core_path = core && channel.node >= 0;
+        if (!channel.core_path) {
+          sampler_passthrough[channel.sampler] = 1;
+        } else {
+          if (!targets.insert({channel.node, int(channel.path)}).second)
+            return invalidInput(channel_place + ": node " + std::to_string(channel.node) + " " + path +
+                                " is animated twice in this animation");
+          if (channel.path == Path::kWeights && doc_.nodes[size_t(channel.node)].morph_target_count == 0)
+            return invalidInput(channel_place + ": weights of node " + std::to_string(channel.node) +
+                                ", which has no morph targets");
+          int& decoded = sampler_path[channel.sampler];
+          const uint32_t targets_here =
+              channel.path == Path::kWeights ? doc_.nodes[size_t(channel.node)].morph_target_count : 0;
+          if (decoded < 0) {
+            ANIMOPT_RETURN_IF_ERROR(decodeSampler(place + ", sampler " + std::to_string(channel.sampler), channel.path,
+                                                  targets_here, &sampler));
+            decoded = int(channel.path);
+          } else if (!compatible(Path(decoded), sampler.curve.dimension, channel.path, targets_here)) {
+            return invalidInput(channel_place + ": shares sampler " + std::to_string(channel.sampler) +
+                                " with a channel of another kind");
+          }
+        }
+        animation.channels.push_back(channel);
+      }
+      for (size_t s = 0; s < animation.samplers.size(); ++s)
+        animation.samplers[s].simplifiable = sampler_path[s] >= 0 && !sampler_passthrough[s];
+      doc_.animations.push_back(std::move(animation));
+    }
+    const Json& accessors = rootArray(doc_.json, "accessors");
+    for (int index : animation_accessors) {
+      const Json& accessor = accessors[size_t(index)];
+      uint64_t count = 0;
+      if (accessor.is_object() && accessor.contains("count") && accessor["count"].is_number_unsigned())
+        count = accessor["count"].get<uint64_t>();
+      doc_.animation_bytes += count * accessorElementBytes(accessor);
+    }
+    return Status();
+  }
+
+  static bool compatible(Path decoded, uint32_t dimension, Path path, uint32_t targets) {
+    if (decoded == path) return path != Path::kWeights || dimension == targets;
+    return (decoded == Path::kTranslation || decoded == Path::kScale) &&
+           (path == Path::kTranslation || path == Path::kScale);
+  }
+
+  Status decodeSampler(const std::string& place, Path path, uint32_t morph_targets, Sampler* sampler) {
+    Curve& curve = sampler->curve;
+    curve.path = path;
+    AccessorData input, output;
+    ANIMOPT_RETURN_IF_ERROR(readAccessor(doc_, int(sampler->input_accessor), AccessorRule::kTimes,
+                                         options_.max_decoded_bytes, place + " input", &input));
+    for (uint64_t k = 0; k < input.count; ++k) {
+      const float t = input.values[size_t(k)];
+      if (t < 0.0f) return invalidInput(place + ": input time " + std::to_string(t) + " at key " + std::to_string(k) +
+                                        " is negative");
+      if (k > 0 && !(t > input.values[size_t(k - 1)]))
+        return invalidInput(place + ": input times not increasing at key " + std::to_string(k));
+    }
+    AccessorRule rule = AccessorRule::kVec3Float;
+    curve.dimension = 3;
+    if (path == Path::kRotation) {
+      rule = AccessorRule::kRotation;
+      curve.dimension = 4;
+    } else if (path == Path::kWeights) {
+      rule = AccessorRule::kWeights;
+      curve.dimension = morph_targets;
+    }
+    ANIMOPT_RETURN_IF_ERROR(readAccessor(doc_, int(sampler->output_accessor), rule, options_.max_decoded_bytes,
+                                         place + " output", &output));
+    const uint64_t per_key = uint64_t(curve.dimension / output.components) *
+                             (curve.interpolation == Interpolation::kCubicSpline ? 3 : 1);
+    if (output.count != input.count * per_key)
+      return invalidInput(place + ": output has " + std::to_string(output.count) + " elements where " +
+                          std::to_string(input.count) + " keys need " + std::to_string(input.count * per_key) +
+                          (curve.interpolation == Interpolation::kCubicSpline ? " (3 per key for CUBICSPLINE" : " (") +
+                          (path == Path::kWeights ? ", x" + std::to_string(morph_targets) + " morph targets)" : ")"));
+    sampler->output_component = output.component;
+    curve.times = std::move(input.values);
+    curve.values = std::move(output.values);
+    if (path == Path::kRotation) {
+      const size_t stride = curve.stride();
+      const size_t offset = curve.interpolation == Interpolation::kCubicSpline ? 4 : 0;
+      for (size_t k = 0; k < curve.keyCount(); ++k) {
+        float* q = curve.values.data() + k * stride + offset;
+        const double length = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3]);
+        if (length < 1e-6) return invalidInput(place + ": rotation of length 0 at key " + std::to_string(k));
+        if (std::fabs(length - 1.0) > 0.005) {
+          for (int c = 0; c < 4; ++c) q[c] = float(q[c] / length);
+          sampler->repaired = true;
+        }
+      }
+      if (sampler->repaired)
+        doc_.warnings.push_back(place + ": rotations that are not unit length were normalized");
+    }
+    return Status();
+  }
+
+  Document::Impl& doc_;
+  const LoadOptions& options_;
+  std::vector<uint32_t> mesh_targets_;
+};
+
+Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, const uint8_t** json_text,
+                      size_t* json_size) {
+  const bool is_glb = size >= 4 && readU32(data) == kGlbMagic;
+  doc.format = is_glb ? FileFormat::kGlb : FileFormat::kGltf;
+  if (!is_glb) {
+    *json_text = data;
+    *json_size = size;
+    return Status();
+  }
+  if (size < 20) return invalidInput("GLB: truncated header (" + std::to_string(size) + " bytes)");
+  const uint32_t version = readU32(data + 4), length = readU32(data + 8);
+  if (version != 2) return invalidInput("GLB: version " + std::to_string(version) + " is not 2");
+  if (length != size)
+    return invalidInput("GLB: header length " + std::to_string(length) + " differs from the file size " +
+                        std::to_string(size));
+  size_t at = 12;
+  bool has_bin = false;
+  for (int chunk = 0; at < size; ++chunk) {
+    if (size - at < 8) return invalidInput("GLB: truncated chunk header at byte " + std::to_string(at));
+    const uint32_t chunk_length = readU32(data + at), chunk_type = readU32(data + at + 4);
+    if (chunk_length > size - at - 8)
+      return invalidInput("GLB: chunk " + std::to_string(chunk) + " of " + std::to_string(chunk_length) +
+                          " bytes at byte " + std::to_string(at) + " runs past the end of the file");
+    if (chunk_length % 4 != 0)
+      return invalidInput("GLB: chunk " + std::to_string(chunk) + " length " + std::to_string(chunk_length) +
+                          " is not a multiple of 4");
+    if (chunk == 0) {
+      if (chunk_type != kChunkJson) return invalidInput("GLB: the first chunk is not JSON");
+      *json_text = data + at + 8;
+      *json_size = chunk_length;
+    } else if (chunk == 1 && chunk_type == kChunkBin) {
+      has_bin = true;
+    } else if (chunk_type == kChunkJson || chunk_type == kChunkBin) {
+      return invalidInput("GLB: unexpected chunk " + std::to_string(chunk));
+    }
+    at += 8 + size_t(chunk_length);
+  }
+  if (!*json_text) return invalidInput("GLB: no JSON chunk");
+  (void)has_bin;
+  return Status();
+}
+
+}  // namespace
+
+Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
+                            const LoadOptions& options) {
+  Document document;
+  Document::Impl& doc = document.impl();
+  doc.path = name;
+  doc.base_dir = base_dir;
+  doc.file_bytes = size;
+  const uint8_t* json_text = nullptr;
+  size_t json_size = 0;
+  ANIMOPT_RETURN_IF_ERROR(parseContainer(data, size, doc, &json_text, &json_size));
+  doc.json_bytes = json_size;
+  if (jsonDepth(json_text, json_size, kMaxJsonDepth) > kMaxJsonDepth)
+    return invalidInput("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  try {
+    doc.json = Json::parse(json_text, json_text + json_size);
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    auto colon = what.find("] ");
+    return invalidInput("invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+  }
+  if (!doc.json.is_object()) return invalidInput("the JSON document is not an object");
+  if (doc.format == FileFormat::kGlb) {
+    // tinygltf 2.7.0 throws on a GLB buffer of byteLength 0; say it plainly first.
+    const Json& buffers = rootArray(doc.json, "buffers");
+    if (!buffers.empty() && buffers[0].is_object() && !buffers[0].contains("uri")) {
+      auto length = buffers[0].find("byteLength");
+      if (length != buffers[0].end() && length->is_number() && length->get<double>() <= 0)
+        return invalidInput("buffer 0: byteLength is 0");
+    }
+  }
+  TinyLoadResult tiny = tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir, options.max_file_bytes);
+  if (!tiny.ok) {
+    std::string message = firstLine(tiny.error.empty() ? std::string("tinygltf could not load the file") : tiny.error);
+    return invalidInput(message);
+  }
+  doc.buffers = std::move(tiny.buffers);
+  if (doc.buffers.size() != rootArray(doc.json, "buffers").size()) return invalidInput("buffers could not be resolved");
+  // External buffers count in the size of the input.
+  const Json& buffers = rootArray(doc.json, "buffers");
+  for (size_t b = 0; b < buffers.size(); ++b) {
+    auto uri = buffers[b].find("uri");
+    if (uri != buffers[b].end() && uri->is_string() && uri->get<std::string>().rfind("data:", 0) != 0)
+      doc.file_bytes += doc.buffers[b].size();
+  }
+  Loader loader(doc, options);
+  ANIMOPT_RETURN_IF_ERROR(loader.run());
+  return document;
+}
+
+Result<Document> loadFile(const std::string& path, const LoadOptions& options) {
+  Result<std::vector<uint8_t>> bytes = readWholeFile(path, options.max_file_bytes);
+  if (!bytes.ok()) return Status(bytes.status().code(), bytes.status().message());
+  auto slash = path.find_last_of('/');
+  std::string base_dir = slash == std::string::npos ? std::string(".") : path.substr(0, slash + 1);
+  if (base_dir.empty()) base_dir = "/";
+  return loadMemory(bytes->data(), bytes->size(), base_dir, path, options);
+}
+
+}  // namespace animopt::gltf

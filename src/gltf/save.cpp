@@ -1,0 +1,538 @@
+// Saving by patching the input's JSON document.
+//
+// Only animation samplers and the accessors and bufferViews they use change. Data
+// that only the old samplers used is removed; every other bufferView's bytes are
+// copied verbatim (keeping their offset modulo 4, so every alignment survives);
+// new key data is appended in two bufferViews (times, values). All buffers become
+// one: the GLB BIN chunk, or <stem>.bin beside a .gltf.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "gltf/accessor.h"
+#include "gltf/document_impl.h"
+#include "gltf/json_util.h"
+
+namespace animopt::gltf {
+namespace {
+
+constexpr int kFloatCode = 5126;
+
+int componentCode(ComponentType type) {
+  switch (type) {
+    case ComponentType::kByte: return 5120;
+    case ComponentType::kUnsignedByte: return 5121;
+    case ComponentType::kShort: return 5122;
+    case ComponentType::kUnsignedShort: return 5123;
+    case ComponentType::kFloat: return kFloatCode;
+  }
+  return kFloatCode;
+}
+
+// Inverse of the spec's dequantization: exact for values that came from the same type.
+void encodeComponent(float value, ComponentType type, std::vector<uint8_t>* out) {
+  auto put = [out](const void* p, size_t n) {
+    const uint8_t* b = static_cast<const uint8_t*>(p);
+    out->insert(out->end(), b, b + n);
+  };
+  switch (type) {
+    case ComponentType::kFloat: put(&value, 4); break;
+    case ComponentType::kByte: { int8_t v = int8_t(std::lround(std::clamp(value, -1.0f, 1.0f) * 127.0f)); put(&v, 1); break; }
+    case ComponentType::kUnsignedByte: { uint8_t v = uint8_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f)); put(&v, 1); break; }
+    case ComponentType::kShort: { int16_t v = int16_t(std::lround(std::clamp(value, -1.0f, 1.0f) * 32767.0f)); put(&v, 2); break; }
+    case ComponentType::kUnsignedShort: { uint16_t v = uint16_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 65535.0f)); put(&v, 2); break; }
+  }
+}
+
+struct NewAccessor {
+  std::vector<uint8_t> bytes;
+  int component_code = kFloatCode;
+  bool normalized = false;
+  std::string type;
+  uint64_t count = 0;
+  bool is_input = false;
+  float min = 0, max = 0;
+  uint64_t byte_offset = 0;  // inside its bufferView
+};
+
+// Percent-encodes a file name for a URI (RFC 3986 unreserved characters pass).
+std::string uriEncode(const std::string& name) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : name) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') out += char(c);
+    else { out += '%'; out += kHex[c >> 4]; out += kHex[c & 15]; }
+  }
+  return out;
+}
+
+std::string baseName(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string stemOf(const std::string& name) {
+  std::string base = baseName(name);
+  auto dot = base.find_last_of('.');
+  return dot == std::string::npos ? base : base.substr(0, dot);
+}
+
+// Calls f(json value holding an accessor index) for every known non-animation reference.
+template <class F>
+void forEachMeshAccessorRef(Json& root, F&& f) {
+  if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array()) {
+    for (Json& mesh : *meshes) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (Json& primitive : mesh["primitives"]) {
+        if (!primitive.is_object()) continue;
+        if (auto a = primitive.find("attributes"); a != primitive.end() && a->is_object())
+          for (auto& [key, value] : a->items()) f(value);
+        if (auto i = primitive.find("indices"); i != primitive.end()) f(*i);
+        if (auto t = primitive.find("targets"); t != primitive.end() && t->is_array())
+          for (Json& target : *t)
+            if (target.is_object())
+              for (auto& [key, value] : target.items()) f(value);
+      }
+    }
+  }
+  if (auto skins = root.find("skins"); skins != root.end() && skins->is_array())
+    for (Json& skin : *skins)
+      if (skin.is_object())
+        if (auto ibm = skin.find("inverseBindMatrices"); ibm != skin.end()) f(*ibm);
+  if (auto nodes = root.find("nodes"); nodes != root.end() && nodes->is_array())
+    for (Json& node : *nodes) {
+      if (!node.is_object() || !node.contains("extensions") || !node["extensions"].is_object()) continue;
+      auto inst = node["extensions"].find("EXT_mesh_gpu_instancing");
+      if (inst == node["extensions"].end() || !inst->is_object() || !inst->contains("attributes")) continue;
+      if ((*inst)["attributes"].is_object())
+        for (auto& [key, value] : (*inst)["attributes"].items()) f(value);
+    }
+}
+
+// Calls f(json value holding a bufferView index) for references other than accessors'.
+template <class F>
+void forEachOtherBufferViewRef(Json& root, F&& f) {
+  if (auto images = root.find("images"); images != root.end() && images->is_array())
+    for (Json& image : *images)
+      if (image.is_object())
+        if (auto bv = image.find("bufferView"); bv != image.end()) f(*bv);
+  if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array())
+    for (Json& mesh : *meshes) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (Json& primitive : mesh["primitives"]) {
+        if (!primitive.is_object() || !primitive.contains("extensions") || !primitive["extensions"].is_object()) continue;
+        auto draco = primitive["extensions"].find("KHR_draco_mesh_compression");
+        if (draco != primitive["extensions"].end() && draco->is_object())
+          if (auto bv = draco->find("bufferView"); bv != draco->end()) f(*bv);
+      }
+    }
+}
+
+template <class F>
+void forEachAccessorBufferViewRef(Json& accessor, F&& f) {
+  if (!accessor.is_object()) return;
+  if (auto bv = accessor.find("bufferView"); bv != accessor.end()) f(*bv);
+  if (auto sparse = accessor.find("sparse"); sparse != accessor.end() && sparse->is_object()) {
+    for (const char* part : {"indices", "values"})
+      if (auto p = sparse->find(part); p != sparse->end() && p->is_object())
+        if (auto bv = p->find("bufferView"); bv != p->end()) f(*bv);
+  }
+}
+
+int asIndex(const Json& value) {
+  if (value.is_number_unsigned()) return int(std::min<uint64_t>(value.get<uint64_t>(), INT32_MAX));
+  if (value.is_number_integer() && value.get<int64_t>() >= 0) return int(std::min<int64_t>(value.get<int64_t>(), INT32_MAX));
+  return -1;
+}
+
+void remapIndex(Json& value, const std::vector<int>& map) {
+  const int old = asIndex(value);
+  if (old >= 0 && size_t(old) < map.size() && map[size_t(old)] >= 0) value = map[size_t(old)];
+}
+
+}  // namespace
+
+Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::vector<SamplerEdit>& edits,
+                                           FileFormat format, const std::string& name, SaveStats* out_stats) {
+  const Document::Impl& doc = document.impl();
+  Json root = doc.json;
+
+  // 1. What each sampler becomes.
+  std::map<std::pair<uint32_t, uint32_t>, const SamplerEdit*> edit_of;
+  for (const SamplerEdit& edit : edits) {
+    if (edit.animation >= doc.animations.size() || edit.sampler >= doc.animations[edit.animation].samplers.size())
+      return outputFailure("edit for a sampler that does not exist");
+    const Sampler& sampler = doc.animations[edit.animation].samplers[edit.sampler];
+    if (!sampler.simplifiable) return outputFailure("edit for a sampler that cannot be simplified");
+    const size_t keys = sampler.curve.keyCount();
+    if (edit.kept.empty() || edit.kept.back() >= keys ||
+        !std::is_sorted(edit.kept.begin(), edit.kept.end(), [](uint32_t a, uint32_t b) { return a <= b; }))
+      return outputFailure("edit with kept keys that are not ascending indices of the sampler");
+    if (edit.interpolation == Interpolation::kCubicSpline &&
+        (sampler.curve.interpolation != Interpolation::kCubicSpline || edit.kept.size() != keys))
+      return outputFailure("CUBICSPLINE output needs every key of a CUBICSPLINE input");
+    edit_of[{edit.animation, edit.sampler}] = &edit;
+  }
+
+  std::vector<NewAccessor> new_accessors;
+  std::map<std::tuple<int, bool, std::string, std::vector<uint8_t>>, int> new_index_of;
+  auto addAccessor = [&](NewAccessor accessor) {
+    auto key = std::make_tuple(accessor.component_code, accessor.is_input, accessor.type, accessor.bytes);
+    auto [it, inserted] = new_index_of.emplace(std::move(key), int(new_accessors.size()));
+    if (inserted) new_accessors.push_back(std::move(accessor));
+    return it->second;
+  };
+  // (animation, sampler) -> new accessor indices, -1 where the sampler is unchanged.
+  std::vector<std::vector<std::pair<int, int>>> rewritten(doc.animations.size());
+  std::vector<std::vector<Interpolation>> new_interpolation(doc.animations.size());
+  for (size_t a = 0; a < doc.animations.size(); ++a) {
+    const Animation& animation = doc.animations[a];
+    rewritten[a].assign(animation.samplers.size(), {-1, -1});
+    new_interpolation[a].resize(animation.samplers.size());
+    for (size_t s = 0; s < animation.samplers.size(); ++s) {
+      const Sampler& sampler = animation.samplers[s];
+      const Curve& curve = sampler.curve;
+      new_interpolation[a][s] = curve.interpolation;
+      if (!sampler.simplifiable) continue;
+      auto it = edit_of.find({uint32_t(a), uint32_t(s)});
+      std::vector<uint32_t> all;
+      const std::vector<uint32_t>* kept = nullptr;
+      Interpolation interpolation = curve.interpolation;
+      if (it != edit_of.end()) {
+        kept = &it->second->kept;
+        interpolation = it->second->interpolation;
+      }
+      // Every edited sampler is rewritten, changed or not, so that the old animation
+      // bufferViews are freed whole (they usually hold every sampler's data).
+      if (!kept && !sampler.repaired) continue;
+      if (!kept) {
+        all.resize(curve.keyCount());
+        for (size_t k = 0; k < all.size(); ++k) all[k] = uint32_t(k);
+        kept = &all;
+      }
+      NewAccessor input;
+      input.is_input = true;
+      input.type = "SCALAR";
+      input.count = kept->size();
+      input.min = curve.times[(*kept)[0]];
+      input.max = curve.times[kept->back()];
+      for (uint32_t k : *kept) encodeComponent(curve.times[k], ComponentType::kFloat, &input.bytes);
+      NewAccessor output;
+      output.component_code = componentCode(sampler.output_component);
+      output.normalized = sampler.output_component != ComponentType::kFloat;
+      output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
+      const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
+      const bool cubic_out = interpolation == Interpolation::kCubicSpline;
+      for (uint32_t k : *kept) {
+        const float* p = cubic_out ? curve.values.data() + size_t(k) * curve.stride() : curve.keyValue(k);
+        const size_t n = cubic_out ? curve.stride() : curve.dimension;
+        for (size_t i = 0; i < n; ++i) encodeComponent(p[i], sampler.output_component, &output.bytes);
+      }
+      output.count = kept->size() * (curve.dimension / per_element) * (cubic_out ? 3 : 1);
+      rewritten[a][s] = {addAccessor(std::move(input)), addAccessor(std::move(output))};
+      new_interpolation[a][s] = interpolation;
+    }
+  }
+
+  // 2. Which old accessors and bufferViews survive.
+  const size_t accessor_count = rootArray(root, "accessors").size();
+  const size_t view_count = rootArray(root, "bufferViews").size();
+  std::vector<uint8_t> used_elsewhere(accessor_count, 0), used_by_old(accessor_count, 0), used_by_new(accessor_count, 0);
+  forEachMeshAccessorRef(root, [&](Json& v) {
+    const int i = asIndex(v);
+    if (i >= 0 && size_t(i) < accessor_count) used_elsewhere[size_t(i)] = 1;
+  });
+  for (size_t a = 0; a < doc.animations.size(); ++a)
+    for (size_t s = 0; s < doc.animations[a].samplers.size(); ++s) {
+      const Sampler& sampler = doc.animations[a].samplers[s];
+      used_by_old[sampler.input_accessor] = used_by_old[sampler.output_accessor] = 1;
+      if (rewritten[a][s].first < 0) used_by_new[sampler.input_accessor] = used_by_new[sampler.output_accessor] = 1;
+    }
+  std::vector<int> accessor_map(accessor_count, -1);
+  int next_accessor = 0;
+  for (size_t i = 0; i < accessor_count; ++i) {
+    const bool drop = !doc.unknown_references && used_by_old[i] && !used_by_new[i] && !used_elsewhere[i];
+    if (!drop) accessor_map[i] = next_accessor++;
+  }
+  std::vector<uint8_t> view_kept(view_count, 0), view_used(view_count, 0);
+  Json& accessors_json = root["accessors"];
+  if (!accessors_json.is_array()) accessors_json = Json::array();
+  for (size_t i = 0; i < accessor_count; ++i)
+    forEachAccessorBufferViewRef(accessors_json[i], [&](Json& v) {
+      const int bv = asIndex(v);
+      if (bv < 0 || size_t(bv) >= view_count) return;
+      view_used[size_t(bv)] = 1;
+      if (accessor_map[i] >= 0) view_kept[size_t(bv)] = 1;
+    });
+  forEachOtherBufferViewRef(root, [&](Json& v) {
+    const int bv = asIndex(v);
+    if (bv >= 0 && size_t(bv) < view_count) view_kept[size_t(bv)] = 1;
+  });
+  bool any_view_dropped = false;
+  for (size_t v = 0; v < view_count; ++v) {
+    if (!view_used[v] || doc.unknown_references) view_kept[v] = 1;  // unreferenced views stay as they are
+    any_view_dropped = any_view_dropped || !view_kept[v];
+  }
+
+  // 3. One output buffer: old views (verbatim), then the new times and values.
+  std::vector<uint8_t> bin;
+  std::vector<int> view_map(view_count, -1);
+  std::vector<uint64_t> view_offset(view_count, 0);
+  const Json& views_in = rootArray(doc.json, "bufferViews");
+  auto viewField = [&](size_t v, const char* key) -> uint64_t {
+    auto it = views_in[v].find(key);
+    return (it != views_in[v].end() && it->is_number_unsigned()) ? it->get<uint64_t>() : 0;
+  };
+  auto viewBuffer = [&](size_t v) { return size_t(viewField(v, "buffer")); };
+  if (!any_view_dropped) {
+    // Whole buffers back to back, each at a multiple of 4: every old offset stays valid.
+    std::vector<uint64_t> buffer_base(doc.buffers.size(), 0);
+    for (size_t b = 0; b < doc.buffers.size(); ++b) {
+      bin.resize((bin.size() + 3) & ~size_t(3), 0);
+      buffer_base[b] = bin.size();
+      bin.insert(bin.end(), doc.buffers[b].begin(), doc.buffers[b].end());
+    }
+    for (size_t v = 0; v < view_count; ++v) {
+      view_map[v] = int(v);
+      view_offset[v] = buffer_base[std::min(viewBuffer(v), doc.buffers.size() - 1)] + viewField(v, "byteOffset");
+    }
+  } else {
+    int next_view = 0;
+    for (size_t v = 0; v < view_count; ++v) {
+      if (!view_kept[v]) continue;
+      const uint64_t offset = viewField(v, "byteOffset"), length = viewField(v, "byteLength");
+      const std::vector<uint8_t>& source = doc.buffers[viewBuffer(v)];
+      if (offset > source.size() || length > source.size() - offset)
+        return outputFailure("bufferView " + std::to_string(v) + " exceeds its buffer; cannot copy it");
+      bin.resize((bin.size() + 3) & ~size_t(3), 0);
+      bin.resize(bin.size() + offset % 4, 0);
+      view_map[v] = next_view++;
+      view_offset[v] = bin.size();
+      bin.insert(bin.end(), source.begin() + ptrdiff_t(offset), source.begin() + ptrdiff_t(offset + length));
+    }
+  }
+  int new_views[2] = {-1, -1};  // times, values
+  uint64_t new_view_offset[2] = {0, 0}, new_view_length[2] = {0, 0};
+  int next_view_index = 0;
+  for (size_t v = 0; v < view_count; ++v) next_view_index = std::max(next_view_index, view_map[v] + 1);
+  for (int part = 0; part < 2; ++part) {
+    bool any = false;
+    for (NewAccessor& accessor : new_accessors) {
+      if (accessor.is_input != (part == 0)) continue;
+      bin.resize((bin.size() + 3) & ~size_t(3), 0);
+      if (!any) new_view_offset[part] = bin.size();
+      any = true;
+      accessor.byte_offset = bin.size() - new_view_offset[part];
+      bin.insert(bin.end(), accessor.bytes.begin(), accessor.bytes.end());
+    }
+    if (any) {
+      new_views[part] = next_view_index++;
+      new_view_length[part] = bin.size() - new_view_offset[part];
+    }
+  }
+
+  // 4. The JSON patch.
+  Json views_out = Json::array();
+  for (size_t v = 0; v < view_count; ++v) {
+    if (view_map[v] < 0) continue;
+    Json view = views_in[v];
+    view["buffer"] = 0;
+    if (view_offset[v] != 0 || view.contains("byteOffset")) view["byteOffset"] = view_offset[v];
+    views_out.push_back(std::move(view));
+  }
+  for (int part = 0; part < 2; ++part)
+    if (new_views[part] >= 0)
+      views_out.push_back(Json{{"buffer", 0}, {"byteOffset", new_view_offset[part]}, {"byteLength", new_view_length[part]}});
+
+  Json accessors_out = Json::array();
+  for (size_t i = 0; i < accessor_count; ++i) {
+    if (accessor_map[i] < 0) continue;
+    Json accessor = accessors_json[i];
+    forEachAccessorBufferViewRef(accessor, [&](Json& v) { remapIndex(v, view_map); });
+    accessors_out.push_back(std::move(accessor));
+  }
+  for (const NewAccessor& accessor : new_accessors) {
+    Json a = Json::object();
+    a["bufferView"] = new_views[accessor.is_input ? 0 : 1];
+    if (accessor.byte_offset) a["byteOffset"] = accessor.byte_offset;
+    a["componentType"] = accessor.component_code;
+    if (accessor.normalized) a["normalized"] = true;
+    a["count"] = accessor.count;
+    a["type"] = accessor.type;
+    if (accessor.is_input) {
+      a["min"] = Json::array({double(accessor.min)});
+      a["max"] = Json::array({double(accessor.max)});
+    }
+    accessors_out.push_back(std::move(a));
+  }
+  const int first_new_accessor = next_accessor;
+
+  forEachMeshAccessorRef(root, [&](Json& v) { remapIndex(v, accessor_map); });
+  forEachOtherBufferViewRef(root, [&](Json& v) { remapIndex(v, view_map); });
+  if (auto animations = root.find("animations"); animations != root.end() && animations->is_array()) {
+    for (size_t a = 0; a < animations->size() && a < doc.animations.size(); ++a) {
+      Json& samplers = (*animations)[a]["samplers"];
+      for (size_t s = 0; s < samplers.size(); ++s) {
+        Json& sampler = samplers[s];
+        const auto [input, output] = rewritten[a][s];
+        if (input >= 0) {
+          sampler["input"] = first_new_accessor + input;
+          sampler["output"] = first_new_accessor + output;
+          const Interpolation interpolation = new_interpolation[a][s];
+          if (sampler.contains("interpolation") || interpolation != Interpolation::kLinear)
+            sampler["interpolation"] = interpolationName(interpolation);
+        } else {
+          remapIndex(sampler["input"], accessor_map);
+          remapIndex(sampler["output"], accessor_map);
+        }
+      }
+    }
+  }
+
+  if (accessors_out.empty()) root.erase("accessors");
+  else root["accessors"] = std::move(accessors_out);
+  if (views_out.empty()) root.erase("bufferViews");
+  else root["bufferViews"] = std::move(views_out);
+  std::vector<OutputFile> files(1);
+  files[0].name = name;
+  const std::string bin_name = stemOf(name) + ".bin";
+  if (bin.empty()) {
+    root.erase("buffers");
+  } else {
+    Json buffer = Json::object();
+    const Json& buffers_in = rootArray(doc.json, "buffers");
+    if (!buffers_in.empty() && buffers_in[0].is_object()) buffer = buffers_in[0];
+    buffer["byteLength"] = bin.size();
+    if (format == FileFormat::kGlb) buffer.erase("uri");
+    else buffer["uri"] = uriEncode(bin_name);
+    // Keep key order: uri before byteLength as glTF writers do, when it was absent.
+    root["buffers"] = Json::array({std::move(buffer)});
+  }
+
+  const std::string text = root.dump();
+  std::vector<uint8_t>& main_bytes = files[0].bytes;
+  if (format == FileFormat::kGltf) {
+    main_bytes.assign(text.begin(), text.end());
+    if (!bin.empty()) files.push_back(OutputFile{bin_name, bin});
+  } else {
+    const size_t json_padded = (text.size() + 3) & ~size_t(3);
+    const size_t bin_padded = (bin.size() + 3) & ~size_t(3);
+    const size_t total = 12 + 8 + json_padded + (bin.empty() ? 0 : 8 + bin_padded);
+    if (total > UINT32_MAX) return outputFailure("the GLB would exceed 4 GiB");
+    main_bytes.reserve(total);
+    auto put32 = [&](uint32_t v) {
+      const uint8_t* b = reinterpret_cast<const uint8_t*>(&v);
+      main_bytes.insert(main_bytes.end(), b, b + 4);
+    };
+    put32(0x46546C67);
+    put32(2);
+    put32(uint32_t(total));
+    put32(uint32_t(json_padded));
+    put32(0x4E4F534A);
+    main_bytes.insert(main_bytes.end(), text.begin(), text.end());
+    main_bytes.resize(main_bytes.size() + (json_padded - text.size()), ' ');
+    if (!bin.empty()) {
+      put32(uint32_t(bin_padded));
+      put32(0x004E4942);
+      main_bytes.insert(main_bytes.end(), bin.begin(), bin.end());
+      main_bytes.resize(main_bytes.size() + (bin_padded - bin.size()), 0);
+    }
+  }
+
+  if (out_stats) {
+    SaveStats stats;
+    for (const OutputFile& file : files) stats.file_bytes += file.bytes.size();
+    stats.json_bytes = text.size();
+    std::set<int> used;
+    if (auto animations = root.find("animations"); animations != root.end() && animations->is_array())
+      for (const Json& animation : *animations)
+        if (animation.contains("samplers"))
+          for (const Json& sampler : animation["samplers"]) {
+            used.insert(asIndex(sampler.value("input", Json())));
+            used.insert(asIndex(sampler.value("output", Json())));
+          }
+    const Json& accessors = rootArray(root, "accessors");
+    for (int i : used) {
+      if (i < 0 || size_t(i) >= accessors.size()) continue;
+      const Json& accessor = accessors[size_t(i)];
+      stats.animation_bytes += accessor.value("count", uint64_t(0)) * accessorElementBytes(accessor);
+    }
+    *out_stats = stats;
+  }
+  return files;
+}
+
+namespace {
+
+bool sameFile(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  if (stat(a.c_str(), &sa) != 0 || stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+Status writeAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  std::string temp = path + ".animopt-XXXXXX";
+  std::vector<char> name(temp.begin(), temp.end());
+  name.push_back('\0');
+  const int fd = mkstemp(name.data());
+  if (fd < 0) return outputFailure(path + ": cannot create a temporary file: " + std::strerror(errno));
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(fd);
+      ::unlink(name.data());
+      return outputFailure(path + ": cannot write: " + reason);
+    }
+    written += size_t(n);
+  }
+  fchmod(fd, 0644);
+  if (::close(fd) != 0 || std::rename(name.data(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(name.data());
+    return outputFailure(path + ": cannot write: " + reason);
+  }
+  return Status();
+}
+
+std::string dirOf(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+}  // namespace
+
+Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits, const std::string& path,
+                bool allow_overwrite_input, SaveStats* out_stats) {
+  Result<FileFormat> format = formatFromPath(path);
+  if (!format.ok()) return outputFailure(format.status().message());
+  Result<std::vector<OutputFile>> files = saveMemory(document, edits, format.value(), baseName(path), out_stats);
+  if (!files.ok()) return files.status();
+  const Document::Impl& doc = document.impl();
+  // Files the input consists of: never written over unless asked.
+  std::vector<std::string> inputs = {doc.path};
+  const Json& buffers = rootArray(doc.json, "buffers");
+  for (const Json& buffer : buffers)
+    if (buffer.is_object() && buffer.contains("uri") && buffer["uri"].is_string() &&
+        buffer["uri"].get<std::string>().rfind("data:", 0) != 0)
+      inputs.push_back(doc.base_dir + "/" + buffer["uri"].get<std::string>());
+  const std::string dir = dirOf(path);
+  for (const OutputFile& file : files.value()) {
+    const std::string target = dir + file.name;
+    for (const std::string& input : inputs)
+      if (sameFile(target, input) && !allow_overwrite_input)
+        return outputFailure(target + ": is an input file; refusing to write over it (use --in-place)");
+  }
+  for (const OutputFile& file : files.value()) ANIMOPT_RETURN_IF_ERROR(writeAtomically(dir + file.name, file.bytes));
+  return Status();
+}
+
+}  // namespace animopt::gltf

@@ -1,0 +1,25 @@
+// The one door to tinygltf: compiled in tinygltf_impl.cpp with hidden visibility.
+// Only standard types cross it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace animopt::gltf {
+
+struct TinyLoadResult {
+  bool ok = false;
+  std::string error;    // tinygltf's error text, or the exception it threw
+  std::string warning;
+  std::vector<std::vector<uint8_t>> buffers;  // resolved bytes of buffers[i]
+};
+
+// Parses `data` (a .gltf's JSON text, or a whole .glb) with tinygltf, read-only:
+// images are never decoded, external files are read only from inside base_dir
+// (canonical paths; nothing when base_dir is empty), up to max_file_bytes each.
+// Never throws.
+TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std::string& base_dir,
+                        uint64_t max_file_bytes);
+
+}  // namespace animopt::gltf

@@ -1,0 +1,242 @@
+// Views of OptimizeReport and of a loaded document: text and JSON.
+#include <nlohmann/json.hpp>
+
+#include <cinttypes>
+#include <cstdarg>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "animopt/optimize.h"
+
+namespace animopt {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kDegreesPerRadian = 57.29577951308232;
+
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, fmt);
+  vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+std::string bytesText(uint64_t bytes) {
+  if (bytes < 1024) return format("%" PRIu64 " B", bytes);
+  if (bytes < 1024 * 1024) return format("%.1f KiB", double(bytes) / 1024.0);
+  return format("%.2f MiB", double(bytes) / (1024.0 * 1024.0));
+}
+
+double percentOf(uint64_t after, uint64_t before) { return before ? 100.0 * double(after) / double(before) : 100.0; }
+
+// An error in the path's display units: degrees for rotation, else as stored.
+double displayError(Path path, double value) { return path == Path::kRotation ? value * kDegreesPerRadian : value; }
+const char* displayUnit(Path path) {
+  switch (path) {
+    case Path::kRotation: return "deg";
+    case Path::kTranslation: return "units";
+    case Path::kScale: return "factor";
+    case Path::kWeights: return "weight";
+  }
+  return "";
+}
+
+std::string animationLabel(uint32_t index, const std::string& name) {
+  return name.empty() ? format("animation %u", index) : format("animation %u '%s'", index, name.c_str());
+}
+
+}  // namespace
+
+std::string reportSummary(const OptimizeReport& r) {
+  std::string line = r.input + ": " + bytesText(r.file_bytes_before) + " -> " + bytesText(r.file_bytes_after) +
+                     format(" (%.1f%%) file, ", percentOf(r.file_bytes_after, r.file_bytes_before)) +
+                     bytesText(r.animation_bytes_before) + " -> " + bytesText(r.animation_bytes_after) +
+                     format(" (%.1f%%) animation, keys %" PRIu64 " -> %" PRIu64 " (%.1f%%), max error", 
+                            percentOf(r.animation_bytes_after, r.animation_bytes_before), r.keys_before, r.keys_after,
+                            percentOf(r.keys_after, r.keys_before));
+  bool any = false;
+  for (int p = 0; p < 4; ++p) {
+    const PathErrorReport& e = r.paths[p];
+    if (!e.present) continue;
+    line += format("%s %s %.3g %s", any ? "," : "", pathName(Path(p)), displayError(Path(p), e.max_error),
+                   displayUnit(Path(p)));
+    any = true;
+  }
+  if (!any) line += " -";
+  line += format(", %.0f ms", r.seconds * 1000.0);
+  return line;
+}
+
+std::string reportTable(const OptimizeReport& r) {
+  std::string out = format("  reference size %.6g (%s)\n", r.reference_size, r.reference_basis.c_str());
+  out += "  animation                         path         channels   keys before    keys after   max error (tolerance)\n";
+  for (const AnimationReport& a : r.animations) {
+    for (int p = 0; p < 4; ++p) {
+      uint64_t channels = 0, before = 0, after = 0;
+      double worst = 0, tolerance = 0;
+      for (const ChannelReport& c : r.channels) {
+        if (c.animation != a.index || int(c.path) != p) continue;
+        ++channels;
+        before += c.keys_before;
+        after += c.keys_after;
+        worst = std::max(worst, c.max_error);
+        tolerance = c.tolerance;
+      }
+      if (!channels) continue;
+      std::string label = animationLabel(a.index, a.name);
+      if (label.size() > 32) label = label.substr(0, 29) + "...";
+      out += format("  %-32s  %-11s  %8" PRIu64 "  %12" PRIu64 "  %12" PRIu64 "   %.3g %s (%.3g)\n", label.c_str(),
+                    pathName(Path(p)), channels, before, after, displayError(Path(p), worst), displayUnit(Path(p)),
+                    displayError(Path(p), tolerance));
+    }
+  }
+  for (const std::string& w : r.warnings) out += "  warning: " + w + "\n";
+  return out;
+}
+
+std::string reportJson(const OptimizeReport& r) {
+  Json j;
+  j["schema"] = "animopt-report";
+  j["version"] = 1;
+  j["input"] = {{"file", r.input}, {"file_bytes", r.file_bytes_before}, {"animation_bytes", r.animation_bytes_before},
+                {"keys", r.keys_before}};
+  j["output"] = {{"file", r.output}, {"file_bytes", r.file_bytes_after}, {"animation_bytes", r.animation_bytes_after},
+                 {"keys", r.keys_after}};
+  j["reference"] = {{"size", r.reference_size}, {"basis", r.reference_basis}};
+  j["options"] = {{"criterion", r.options.criterion == Criterion::kLowe ? "lowe" : "absolute"},
+                  {"rotation_tolerance_deg", r.options.rotation_tolerance_deg},
+                  {"translation_tolerance", r.options.translation.value},
+                  {"translation_tolerance_percent", r.options.translation.percent},
+                  {"scale_tolerance", r.options.scale.value},
+                  {"scale_tolerance_percent", r.options.scale.percent},
+                  {"weights_tolerance", r.options.weights_tolerance},
+                  {"lowe_threshold", r.options.lowe_threshold}};
+  Json errors = Json::object();
+  for (int p = 0; p < 4; ++p) {
+    const PathErrorReport& e = r.paths[p];
+    if (!e.present) continue;
+    errors[pathName(Path(p))] = {{"max_error", e.max_error}, {"tolerance", e.tolerance},
+                                 {"unit", Path(p) == Path::kRotation ? "radian" : displayUnit(Path(p))},
+                                 {"animation", e.animation}, {"channel", e.channel}, {"time", e.time}};
+  }
+  j["max_error"] = errors;
+  Json animations = Json::array();
+  for (const AnimationReport& a : r.animations) {
+    Json channels = Json::array();
+    for (const ChannelReport& c : r.channels) {
+      if (c.animation != a.index) continue;
+      Json row = {{"channel", c.channel}, {"sampler", c.sampler}, {"node", c.node}, {"node_name", c.node_name},
+                  {"path", c.simplified || c.node >= 0 ? pathName(c.path) : "pointer"}, {"simplified", c.simplified},
+                  {"interpolation_before", interpolationName(c.interpolation_before)},
+                  {"interpolation_after", interpolationName(c.interpolation_after)},
+                  {"keys_before", c.keys_before}, {"keys_after", c.keys_after}, {"tolerance", c.tolerance},
+                  {"max_error", c.max_error}, {"max_error_time", c.max_error_time}};
+      channels.push_back(std::move(row));
+    }
+    animations.push_back({{"index", a.index}, {"name", a.name}, {"channels", a.channels},
+                          {"keys_before", a.keys_before}, {"keys_after", a.keys_after},
+                          {"channel_reports", std::move(channels)}});
+  }
+  j["animations"] = std::move(animations);
+  j["warnings"] = r.warnings;
+  j["seconds"] = r.seconds;
+  return j.dump(2) + "\n";
+}
+
+namespace {
+
+struct SamplerFacts {
+  uint64_t keys = 0;
+  double start = 0, end = 0;
+};
+
+SamplerFacts facts(const gltf::Sampler& sampler) {
+  SamplerFacts f;
+  f.keys = sampler.curve.keyCount();
+  if (f.keys) {
+    f.start = sampler.curve.times.front();
+    f.end = sampler.curve.times.back();
+  }
+  return f;
+}
+
+}  // namespace
+
+std::string inspectText(const gltf::Document& doc) {
+  std::string out = format("%s: %s, %s, %zu nodes, %zu skins, %zu animations, reference size %.6g (%s)\n",
+                           doc.path().c_str(), doc.format() == gltf::FileFormat::kGlb ? "GLB" : "glTF",
+                           bytesText(doc.fileBytes()).c_str(), doc.nodes().size(), doc.skins().size(),
+                           doc.animations().size(), doc.referenceSize(), doc.referenceBasis().c_str());
+  out += format("  animation bytes %s\n", bytesText(doc.animationBytes()).c_str());
+  for (size_t a = 0; a < doc.animations().size(); ++a) {
+    const gltf::Animation& animation = doc.animations()[a];
+    double start = 0, end = 0;
+    uint64_t keys = 0;
+    bool first = true;
+    for (const gltf::Channel& channel : animation.channels) {
+      SamplerFacts f = facts(animation.samplers[channel.sampler]);
+      keys += f.keys;
+      if (f.keys && (first || f.start < start)) start = f.start;
+      if (f.keys && (first || f.end > end)) end = f.end;
+      if (f.keys) first = false;
+    }
+    out += format("  %s: %zu channels, %zu samplers, %" PRIu64 " keys, %.3f s .. %.3f s (%.3f s)\n",
+                  animationLabel(uint32_t(a), animation.name).c_str(), animation.channels.size(),
+                  animation.samplers.size(), keys, start, end, end - start);
+    for (size_t c = 0; c < animation.channels.size(); ++c) {
+      const gltf::Channel& channel = animation.channels[c];
+      const gltf::Sampler& sampler = animation.samplers[channel.sampler];
+      SamplerFacts f = facts(sampler);
+      std::string node = channel.node >= 0 ? format("node %d", channel.node) : std::string("(no node)");
+      if (channel.node >= 0 && !doc.nodes()[size_t(channel.node)].name.empty())
+        node += " '" + doc.nodes()[size_t(channel.node)].name + "'";
+      out += format("    channel %zu: %-28s %-11s sampler %u %-11s %6" PRIu64 " keys  %.3f..%.3f s\n", c, node.c_str(),
+                    channel.core_path ? pathName(channel.path) : "pointer", channel.sampler,
+                    interpolationName(sampler.curve.interpolation), f.keys, f.start, f.end);
+    }
+  }
+  for (const std::string& w : doc.warnings()) out += "  warning: " + w + "\n";
+  return out;
+}
+
+std::string inspectJson(const gltf::Document& doc) {
+  Json j;
+  j["schema"] = "animopt-inspect";
+  j["version"] = 1;
+  j["file"] = doc.path();
+  j["format"] = doc.format() == gltf::FileFormat::kGlb ? "glb" : "gltf";
+  j["file_bytes"] = doc.fileBytes();
+  j["json_bytes"] = doc.jsonBytes();
+  j["animation_bytes"] = doc.animationBytes();
+  j["nodes"] = doc.nodes().size();
+  j["skins"] = doc.skins().size();
+  j["reference"] = {{"size", doc.referenceSize()}, {"basis", doc.referenceBasis()}};
+  Json animations = Json::array();
+  for (size_t a = 0; a < doc.animations().size(); ++a) {
+    const gltf::Animation& animation = doc.animations()[a];
+    Json channels = Json::array();
+    uint64_t keys = 0;
+    for (size_t c = 0; c < animation.channels.size(); ++c) {
+      const gltf::Channel& channel = animation.channels[c];
+      const gltf::Sampler& sampler = animation.samplers[channel.sampler];
+      SamplerFacts f = facts(sampler);
+      keys += f.keys;
+      channels.push_back({{"channel", c}, {"node", channel.node},
+                          {"node_name", channel.node >= 0 ? doc.nodes()[size_t(channel.node)].name : std::string()},
+                          {"path", channel.core_path ? pathName(channel.path) : "pointer"},
+                          {"sampler", channel.sampler}, {"interpolation", interpolationName(sampler.curve.interpolation)},
+                          {"keys", f.keys}, {"start", f.start}, {"end", f.end}});
+    }
+    animations.push_back({{"index", a}, {"name", animation.name}, {"channels", std::move(channels)},
+                          {"samplers", animation.samplers.size()}, {"keys", keys}});
+  }
+  j["animations"] = std::move(animations);
+  j["warnings"] = doc.warnings();
+  return j.dump(2) + "\n";
+}
+
+}  // namespace animopt
