@@ -41,7 +41,8 @@ const char* pathName(Path path);                    // "translation", "rotation"
 const char* interpolationName(Interpolation interp);  // "LINEAR", "STEP", "CUBICSPLINE"
 
 // The curve made of keys `kept` (ascending indices into `curve`) with `interpolation`.
-// Values are copied bit-exact. From CUBICSPLINE to LINEAR/STEP only the key values are kept.
+// Values are copied bit-exact. From CUBICSPLINE to LINEAR/STEP only the key values are kept;
+// from LINEAR/STEP to CUBICSPLINE the tangents are zero.
 Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpolation interpolation);
 
 }  // namespace animopt

@@ -13,6 +13,7 @@ namespace animopt {
 void evaluateCurve(const Curve& curve, double t, double* out);
 
 // Same, with the key interval k (t_k <= t <= t_{k+1}) already known: no search.
+// A t outside the interval gives the nearer end key's value; k >= keyCount() - 1 the last key's.
 void evaluateCurveInInterval(const Curve& curve, size_t k, double t, double* out);
 
 // The error between two values of a path, in the path's error units (see Path).

@@ -39,8 +39,9 @@ struct SimplifyResult {
   double max_error = 0.0;           // largest error measured, path's error units
   double max_error_time = 0.0;      // seconds, where max_error was measured
   // The order in which the recursive split added keys: first, last, then each split
-  // key; a prefix of length m is the m most significant keys. Empty for STEP and
-  // for CUBICSPLINE kept as it is.
+  // key; a prefix of length m is the m most significant keys. Segments are split in
+  // decreasing order of their largest candidate deviation (ties: the earlier segment).
+  // Empty for STEP and for CUBICSPLINE kept as it is.
   std::vector<uint32_t> split_order;
 };
 

@@ -1,0 +1,53 @@
+// Curve names and key selection.
+#include "animopt/curve.h"
+
+#include <cstring>
+
+namespace animopt {
+
+const char* pathName(Path path) {
+  switch (path) {
+    case Path::kTranslation: return "translation";
+    case Path::kRotation: return "rotation";
+    case Path::kScale: return "scale";
+    case Path::kWeights: return "weights";
+  }
+  return "unknown";
+}
+
+const char* interpolationName(Interpolation interp) {
+  switch (interp) {
+    case Interpolation::kLinear: return "LINEAR";
+    case Interpolation::kStep: return "STEP";
+    case Interpolation::kCubicSpline: return "CUBICSPLINE";
+  }
+  return "unknown";
+}
+
+Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpolation interpolation) {
+  Curve out;
+  out.path = curve.path;
+  out.interpolation = interpolation;
+  out.dimension = curve.dimension;
+  out.times.reserve(kept.size());
+  const size_t dim = curve.dimension;
+  const size_t out_stride = out.stride();
+  // Zero-filled: a LINEAR/STEP source turned CUBICSPLINE gets zero tangents.
+  out.values.assign(kept.size() * out_stride, 0.0f);
+  const bool copy_whole_key =
+      (curve.interpolation == Interpolation::kCubicSpline) == (interpolation == Interpolation::kCubicSpline);
+  const size_t value_offset = interpolation == Interpolation::kCubicSpline ? dim : 0;
+  for (size_t i = 0; i < kept.size(); ++i) {
+    const size_t k = kept[i];
+    out.times.push_back(curve.times[k]);
+    float* dst = out.values.data() + i * out_stride;
+    if (copy_whole_key) {
+      std::memcpy(dst, curve.values.data() + k * curve.stride(), out_stride * sizeof(float));
+    } else {
+      std::memcpy(dst + value_offset, curve.keyValue(k), dim * sizeof(float));
+    }
+  }
+  return out;
+}
+
+}  // namespace animopt

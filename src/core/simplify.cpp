@@ -1,0 +1,357 @@
+// Keyframe reduction by Lowe's recursive split (Ramer-Douglas-Peucker), run with an
+// explicit priority queue instead of recursion.
+//
+// Lim & Thalmann, "Key-posture extraction out of human motion data by curve
+// simplification", EMBS 2001; Lowe, "Three-dimensional object recognition from single
+// two-dimensional images", AI 31 (1987). glTF 2.0 Appendix C for the interpolations.
+//
+// A segment [a, b] of kept keys is accepted when the channel rebuilt from keys a and b
+// with the output interpolation is within tolerance at every reference sample strictly
+// inside it, its original rotation path is shorter than pi, and (kLowe) its
+// significance is at most lowe_threshold. Otherwise it splits at the interior key of
+// largest deviation in candidate space. Split keys depend only on the candidates, never
+// on the tolerance, so the split tree is fixed and a larger tolerance accepts segments
+// higher in it: the kept set can only shrink as the tolerance grows.
+//
+// A rotation segment whose original path spans pi or more is never accepted at any
+// tolerance; it splits at the key nearest the middle of its path instead (ties: the
+// lower index), so a steady spin is not peeled one key at a time. This rule, too, is
+// independent of the tolerance.
+//
+// split_order: segments wait in a max-heap keyed by their split deviation (ties: the
+// segment starting earlier), so keys are added in decreasing deviation of the segment
+// they split, "most significant first".
+#include "animopt/simplify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "animopt/error.h"
+#include "animopt/rotation.h"
+#include "animopt/sample.h"
+#include "core/curve_math.h"
+
+namespace animopt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// CUBICSPLINE originals are checked at this many points between consecutive keys.
+constexpr int kCubicSubsamples = 3;
+
+struct Segment {
+  uint32_t first = 0;
+  uint32_t last = 0;
+  uint32_t split = 0;        // interior key of largest deviation
+  double deviation = 0.0;    // at `split`: vertical (kAbsolute) or perpendicular (kLowe)
+  double significance = 0.0;  // kLowe: largest perpendicular distance / chord length
+};
+
+// Heap order: larger deviation first, then the earlier segment.
+bool lowerPriority(const Segment& a, const Segment& b) {
+  if (a.deviation != b.deviation) return a.deviation < b.deviation;
+  return a.first > b.first;
+}
+
+// Everything one call needs, allocated once.
+struct Workspace {
+  const Curve* curve = nullptr;
+  SimplifyOptions options;
+  size_t key_count = 0;
+  uint32_t dimension = 0;
+  uint32_t samples_per_key = 1;       // reference samples from one key to the next
+  std::vector<double> key_times;
+  std::vector<double> sample_times;   // reference: key times, plus subsamples for cubic
+  std::vector<double> sample_values;  // reference values, dimension each
+  std::vector<double> path_prefix;    // rotation: original path angle up to each sample
+  uint32_t candidate_dimension = 0;
+  std::vector<double> candidates;     // raw values or continuous axis-angle
+  std::vector<double> normalized;     // kLowe: (time, candidates) scaled, 1 + candidate_dimension each
+  std::vector<double> rebuilt;        // dimension
+  std::vector<double> direction;      // kLowe chord, 1 + candidate_dimension
+  std::vector<Segment> heap;
+};
+
+void buildReference(Workspace& ws) {
+  const Curve& curve = *ws.curve;
+  const size_t n = ws.key_count;
+  const uint32_t dim = ws.dimension;
+  const size_t sample_count = (n - 1) * ws.samples_per_key + 1;
+  const int subsamples = int(ws.samples_per_key) - 1;
+  ws.key_times.resize(n);
+  ws.sample_times.resize(sample_count);
+  ws.sample_values.resize(sample_count * dim);
+  for (size_t k = 0; k < n; ++k) {
+    ws.key_times[k] = curve.times[k];
+    const size_t s = k * ws.samples_per_key;
+    ws.sample_times[s] = ws.key_times[k];
+    evaluateCurveInInterval(curve, k, ws.key_times[k], &ws.sample_values[s * dim]);
+    if (k + 1 == n) break;
+    const double t1 = curve.times[k + 1];
+    for (int j = 1; j <= subsamples; ++j) {
+      const double t = detail::subsampleTime(ws.key_times[k], t1, j, subsamples);
+      ws.sample_times[s + j] = t;
+      evaluateCurveInInterval(curve, k, t, &ws.sample_values[(s + j) * dim]);
+    }
+  }
+  if (curve.path == Path::kRotation) {
+    ws.path_prefix.assign(sample_count, 0.0);
+    for (size_t s = 1; s < sample_count; ++s) {
+      ws.path_prefix[s] = ws.path_prefix[s - 1] + rotationAngle(&ws.sample_values[(s - 1) * 4], &ws.sample_values[s * 4]);
+    }
+  }
+}
+
+void buildCandidates(Workspace& ws) {
+  const Curve& curve = *ws.curve;
+  const size_t n = ws.key_count;
+  ws.candidate_dimension = curve.path == Path::kRotation ? 4 : ws.dimension;
+  const uint32_t cdim = ws.candidate_dimension;
+  ws.candidates.resize(n * cdim);
+  if (curve.path == Path::kRotation) {
+    std::vector<float> quaternions(4 * n);
+    std::vector<float> axis_angle(4 * n);
+    for (size_t k = 0; k < n; ++k) std::memcpy(&quaternions[4 * k], curve.keyValue(k), 4 * sizeof(float));
+    quaternionsToAxisAngle(quaternions.data(), n, axis_angle.data());
+    for (size_t i = 0; i < 4 * n; ++i) ws.candidates[i] = axis_angle[i];
+  } else {
+    for (size_t k = 0; k < n; ++k) {
+      const float* v = curve.keyValue(k);
+      for (uint32_t i = 0; i < cdim; ++i) ws.candidates[k * cdim + i] = v[i];
+    }
+  }
+  if (ws.options.criterion != Criterion::kLowe) return;
+  // Lowe's space: time over the clip length, each component over its range (a
+  // component of range 0 is left unscaled).
+  const uint32_t ndim = cdim + 1;
+  ws.normalized.resize(n * ndim);
+  ws.direction.resize(ndim);
+  const double inv_duration = 1.0 / (ws.key_times[n - 1] - ws.key_times[0]);
+  for (size_t k = 0; k < n; ++k) ws.normalized[k * ndim] = (ws.key_times[k] - ws.key_times[0]) * inv_duration;
+  for (uint32_t i = 0; i < cdim; ++i) {
+    double lo = ws.candidates[i];
+    double hi = lo;
+    for (size_t k = 1; k < n; ++k) {
+      lo = std::min(lo, ws.candidates[k * cdim + i]);
+      hi = std::max(hi, ws.candidates[k * cdim + i]);
+    }
+    const double scale = hi > lo ? 1.0 / (hi - lo) : 1.0;
+    for (size_t k = 0; k < n; ++k) ws.normalized[k * ndim + 1 + i] = ws.candidates[k * cdim + i] * scale;
+  }
+}
+
+// Fills split, deviation and significance of a segment with interior keys.
+void findSplit(Workspace& ws, Segment& segment) {
+  const uint32_t a = segment.first;
+  const uint32_t b = segment.last;
+  segment.split = a + 1;
+  segment.deviation = -1.0;
+  segment.significance = 0.0;
+  if (ws.options.criterion == Criterion::kAbsolute) {
+    const uint32_t cdim = ws.candidate_dimension;
+    const double* ca = &ws.candidates[size_t(a) * cdim];
+    const double* cb = &ws.candidates[size_t(b) * cdim];
+    for (uint32_t k = a + 1; k < b; ++k) {
+      const double u = detail::intervalFraction(ws.key_times[a], ws.key_times[b], ws.key_times[k]);
+      const double* ck = &ws.candidates[size_t(k) * cdim];
+      double sum = 0.0;
+      for (uint32_t i = 0; i < cdim; ++i) {
+        const double d = ck[i] - (ca[i] + u * (cb[i] - ca[i]));
+        sum += d * d;
+      }
+      const double deviation = std::sqrt(sum);
+      if (deviation > segment.deviation) {
+        segment.deviation = deviation;
+        segment.split = k;
+      }
+    }
+    return;
+  }
+  const uint32_t ndim = ws.candidate_dimension + 1;
+  const double* pa = &ws.normalized[size_t(a) * ndim];
+  const double* pb = &ws.normalized[size_t(b) * ndim];
+  double* e = ws.direction.data();
+  double chord2 = 0.0;
+  for (uint32_t i = 0; i < ndim; ++i) {
+    e[i] = pb[i] - pa[i];
+    chord2 += e[i] * e[i];
+  }
+  const double chord = std::sqrt(chord2);  // > 0: times strictly increase
+  for (uint32_t i = 0; i < ndim; ++i) e[i] /= chord;
+  for (uint32_t k = a + 1; k < b; ++k) {
+    const double* pk = &ws.normalized[size_t(k) * ndim];
+    double along = 0.0;
+    for (uint32_t i = 0; i < ndim; ++i) along += (pk[i] - pa[i]) * e[i];
+    double sum = 0.0;
+    for (uint32_t i = 0; i < ndim; ++i) {
+      const double d = pk[i] - pa[i] - along * e[i];
+      sum += d * d;
+    }
+    const double deviation = std::sqrt(sum);
+    if (deviation > segment.deviation) {
+      segment.deviation = deviation;
+      segment.split = k;
+    }
+  }
+  segment.significance = segment.deviation / chord;
+}
+
+// Rotation segments spanning pi or more of path split at their path's middle (see top).
+void findSplitOrPathMiddle(Workspace& ws, Segment& segment) {
+  findSplit(ws, segment);
+  if (ws.path_prefix.empty()) return;
+  const double start = ws.path_prefix[size_t(segment.first) * ws.samples_per_key];
+  const double end = ws.path_prefix[size_t(segment.last) * ws.samples_per_key];
+  if (end - start < kPi) return;
+  const double middle = 0.5 * (start + end);
+  double best = -1.0;
+  for (uint32_t k = segment.first + 1; k < segment.last; ++k) {
+    const double distance = std::abs(ws.path_prefix[size_t(k) * ws.samples_per_key] - middle);
+    if (best < 0.0 || distance < best) {
+      best = distance;
+      segment.split = k;
+    }
+  }
+}
+
+bool accept(Workspace& ws, const Segment& segment) {
+  const size_t s0 = size_t(segment.first) * ws.samples_per_key;
+  const size_t s1 = size_t(segment.last) * ws.samples_per_key;
+  if (!ws.path_prefix.empty() && ws.path_prefix[s1] - ws.path_prefix[s0] >= kPi) return false;
+  if (ws.options.criterion == Criterion::kLowe && segment.significance > ws.options.lowe_threshold) return false;
+  const Curve& curve = *ws.curve;
+  const float* va = curve.keyValue(segment.first);
+  const float* vb = curve.keyValue(segment.last);
+  const double ta = ws.key_times[segment.first];
+  const double tb = ws.key_times[segment.last];
+  const uint32_t dim = ws.dimension;
+  for (size_t s = s0 + 1; s < s1; ++s) {
+    const double u = detail::intervalFraction(ta, tb, ws.sample_times[s]);
+    detail::interpolateLinear(curve.path, dim, va, vb, u, ws.rebuilt.data());
+    if (valueError(curve.path, dim, &ws.sample_values[s * dim], ws.rebuilt.data()) > ws.options.tolerance) return false;
+  }
+  return true;
+}
+
+// True when every key holds the first key's value bit-exactly (cubic: with zero tangents).
+bool isConstant(const Curve& curve) {
+  const size_t bytes = curve.dimension * sizeof(float);
+  for (size_t k = 1; k < curve.keyCount(); ++k) {
+    if (std::memcmp(curve.keyValue(k), curve.keyValue(0), bytes) != 0) return false;
+  }
+  if (curve.interpolation != Interpolation::kCubicSpline) return true;
+  for (size_t k = 0; k < curve.keyCount(); ++k) {
+    const float* key = curve.values.data() + k * curve.stride();
+    for (uint32_t i = 0; i < curve.dimension; ++i) {
+      if (key[i] != 0.0f || key[2 * curve.dimension + i] != 0.0f) return false;
+    }
+  }
+  return true;
+}
+
+void measureInto(const Curve& curve, SimplifyResult& result) {
+  const int subsamples = curve.interpolation == Interpolation::kCubicSpline ? kCubicSubsamples : 0;
+  const CurveError error = measureCurveError(curve, selectKeys(curve, result.kept, result.interpolation), subsamples);
+  result.max_error = error.max_error;
+  result.max_error_time = error.time;
+}
+
+SimplifyResult simplifyStep(const Curve& curve) {
+  SimplifyResult result;
+  result.interpolation = Interpolation::kStep;
+  const size_t n = curve.keyCount();
+  const size_t bytes = curve.dimension * sizeof(float);
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || k + 1 == n || std::memcmp(curve.keyValue(k), curve.keyValue(k - 1), bytes) != 0) {
+      result.kept.push_back(uint32_t(k));
+    }
+  }
+  measureInto(curve, result);
+  return result;
+}
+
+SimplifyResult keepCubic(const Curve& curve) {
+  SimplifyResult result;
+  result.interpolation = Interpolation::kCubicSpline;
+  result.kept.resize(curve.keyCount());
+  for (size_t k = 0; k < curve.keyCount(); ++k) result.kept[k] = uint32_t(k);
+  result.max_error = 0.0;
+  result.max_error_time = curve.times.front();
+  return result;
+}
+
+}  // namespace
+
+SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options) {
+  const size_t n = curve.keyCount();
+  if (n == 0) return SimplifyResult();
+  if (curve.interpolation == Interpolation::kStep) return simplifyStep(curve);
+  const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
+
+  SimplifyResult result;
+  result.interpolation = Interpolation::kLinear;
+  if (n == 1 || isConstant(curve)) {
+    result.kept.push_back(0);
+    if (n > 1) result.kept.push_back(uint32_t(n - 1));
+    result.split_order = result.kept;
+    measureInto(curve, result);
+    return result;
+  }
+
+  Workspace ws;
+  ws.curve = &curve;
+  ws.options = options;
+  ws.key_count = n;
+  ws.dimension = curve.dimension;
+  ws.samples_per_key = cubic ? kCubicSubsamples + 1 : 1;
+  buildReference(ws);
+  buildCandidates(ws);
+  ws.rebuilt.resize(curve.dimension);
+  ws.heap.reserve(n);
+  std::vector<uint8_t> kept(n, 0);
+  kept[0] = kept[n - 1] = 1;
+  result.split_order.reserve(n);
+  result.split_order.push_back(0);
+  result.split_order.push_back(uint32_t(n - 1));
+
+  // A segment without interior keys cannot split: it is checked at once, and failing
+  // (only cubic originals have samples inside it) means LINEAR cannot hold the bound.
+  bool holds = true;
+  auto enqueue = [&](uint32_t first, uint32_t last) {
+    Segment segment;
+    segment.first = first;
+    segment.last = last;
+    if (last - first < 2) {
+      if (cubic && !accept(ws, segment)) holds = false;
+      return;
+    }
+    findSplitOrPathMiddle(ws, segment);
+    ws.heap.push_back(segment);
+    std::push_heap(ws.heap.begin(), ws.heap.end(), lowerPriority);
+  };
+  enqueue(0, uint32_t(n - 1));
+  while (holds && !ws.heap.empty()) {
+    std::pop_heap(ws.heap.begin(), ws.heap.end(), lowerPriority);
+    const Segment segment = ws.heap.back();
+    ws.heap.pop_back();
+    if (accept(ws, segment)) continue;
+    kept[segment.split] = 1;
+    result.split_order.push_back(segment.split);
+    enqueue(segment.first, segment.split);
+    enqueue(segment.split, segment.last);
+  }
+  if (!holds) return keepCubic(curve);
+
+  for (size_t k = 0; k < n; ++k) {
+    if (kept[k]) result.kept.push_back(uint32_t(k));
+  }
+  if (cubic) {
+    const size_t linear_bytes = result.kept.size() * (4 + 4 * size_t(curve.dimension));
+    const size_t cubic_bytes = n * (4 + 12 * size_t(curve.dimension));
+    if (linear_bytes >= cubic_bytes) return keepCubic(curve);
+  }
+  measureInto(curve, result);
+  return result;
+}
+
+}  // namespace animopt

@@ -1,0 +1,557 @@
+// simplifyCurve: exact key counts on small hand-made curves, and on 1,000 random
+// curves per interpolation mode the properties the header promises, checked against
+// an independent re-measurement and a brute-force optimum.
+#include "animopt/simplify.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "animopt/error.h"
+#include "animopt/rotation.h"
+#include "animopt/sample.h"
+#include "test_curves.h"
+
+namespace animopt {
+namespace {
+
+using testing_curves::makeCurve;
+using testing_curves::quatAxisAngle;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kCubicSubsamples = 3;
+// A bit-constant rotation rebuilt by slerp differs from its key by double roundoff
+// (renormalization); nothing else may exceed the tolerance at all.
+constexpr double kRoundoff = 1e-12;
+
+SimplifyResult simplify(const Curve& curve, double tolerance, Criterion criterion = Criterion::kAbsolute,
+                        double lowe_threshold = 0.005) {
+  SimplifyOptions options;
+  options.tolerance = tolerance;
+  options.criterion = criterion;
+  options.lowe_threshold = lowe_threshold;
+  return simplifyCurve(curve, options);
+}
+
+using Keys = std::vector<uint32_t>;
+
+TEST(SimplifyCurve, StraightLineKeepsTwo) {
+  // 100 keys on x = 2t - 1, y = 0.5, z = -t: one straight line in time.
+  std::vector<float> times;
+  std::vector<float> values;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.04 * k;
+    times.push_back(float(t));
+    values.insert(values.end(), {float(2 * t - 1), 0.5f, float(-t)});
+  }
+  const SimplifyResult result = simplify(makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, values), 1e-6);
+  EXPECT_EQ(result.kept, (Keys{0, 99}));
+  EXPECT_EQ(result.split_order, (Keys{0, 99}));
+  EXPECT_LE(result.max_error, 1e-6);
+  EXPECT_EQ(result.interpolation, Interpolation::kLinear);
+}
+
+TEST(SimplifyCurve, VShapeKeepsThree) {
+  // y = |k - 4| at t = k, k = 0..8:
+  //  4 |.       .
+  //    |  .   .
+  //  0 |    .
+  std::vector<float> times;
+  std::vector<float> values;
+  for (int k = 0; k <= 8; ++k) {
+    times.push_back(float(k));
+    values.push_back(float(std::abs(k - 4)));
+  }
+  const Curve curve = makeCurve(Path::kWeights, Interpolation::kLinear, 1, times, values);
+  for (const Criterion criterion : {Criterion::kAbsolute, Criterion::kLowe}) {
+    const SimplifyResult result = simplify(curve, 1e-6, criterion);
+    EXPECT_EQ(result.kept, (Keys{0, 4, 8}));
+    EXPECT_EQ(result.split_order, (Keys{0, 8, 4}));
+    EXPECT_EQ(result.max_error, 0.0);
+  }
+  // At tolerance 4 the flat line 4..4 is close enough everywhere (the valley is 4 off).
+  EXPECT_EQ(simplify(curve, 4.0).kept, (Keys{0, 8}));
+  const SimplifyResult loose = simplify(curve, 3.999);
+  EXPECT_EQ(loose.kept, (Keys{0, 4, 8}));
+}
+
+TEST(SimplifyCurve, ReportsWorstErrorAndTime) {
+  // y = 0, 1, 0.2, 0, 0 at t = 0..4: at tolerance 1 keys 0 and 4 are kept, and the
+  // worst error is at t = 1.
+  const Curve curve = makeCurve(Path::kWeights, Interpolation::kLinear, 1, {0, 1, 2, 3, 4}, {0, 1, 0.2f, 0, 0});
+  const SimplifyResult result = simplify(curve, 1.0);
+  EXPECT_EQ(result.kept, (Keys{0, 4}));
+  EXPECT_DOUBLE_EQ(result.max_error, 1.0);
+  EXPECT_DOUBLE_EQ(result.max_error_time, 1.0);
+  // At 0.5 the split at the peak is enough: from key 1 the line 1..0 misses key 2 by
+  // 0.4667 and key 3 by 0.3333.
+  const SimplifyResult tight = simplify(curve, 0.5);
+  EXPECT_EQ(tight.kept, (Keys{0, 1, 4}));
+  EXPECT_NEAR(tight.max_error, 1.0 / 1.5 - 0.2, 1e-6);
+  EXPECT_DOUBLE_EQ(tight.max_error_time, 2.0);
+}
+
+TEST(SimplifyCurve, SmallAndConstantCurves) {
+  const Curve one = makeCurve(Path::kScale, Interpolation::kLinear, 3, {0.5f}, {1, 1, 1});
+  EXPECT_EQ(simplify(one, 0.0).kept, (Keys{0}));
+  const Curve two = makeCurve(Path::kScale, Interpolation::kLinear, 3, {0, 1}, {1, 1, 1, 2, 2, 2});
+  EXPECT_EQ(simplify(two, 10.0).kept, (Keys{0, 1}));
+  // Ten keys of one rotation, at tolerance 0.
+  std::vector<float> times;
+  std::vector<float> values;
+  for (int k = 0; k < 10; ++k) {
+    times.push_back(0.1f * k);
+    for (float c : quatAxisAngle(1, 2, 3, 0.7)) values.push_back(c);
+  }
+  const SimplifyResult rotation = simplify(makeCurve(Path::kRotation, Interpolation::kLinear, 4, times, values), 0.0);
+  EXPECT_EQ(rotation.kept, (Keys{0, 9}));
+  EXPECT_LT(rotation.max_error, kRoundoff);
+  // A flat cubic (zero tangents) becomes a 2-key LINEAR curve.
+  const Curve flat_cubic = makeCurve(Path::kWeights, Interpolation::kCubicSpline, 1, {0, 1, 2},
+                                     {0, 3, 0, 0, 3, 0, 0, 3, 0});
+  const SimplifyResult cubic = simplify(flat_cubic, 0.0);
+  EXPECT_EQ(cubic.kept, (Keys{0, 2}));
+  EXPECT_EQ(cubic.interpolation, Interpolation::kLinear);
+  EXPECT_EQ(cubic.max_error, 0.0);
+}
+
+TEST(SimplifyCurve, StepRemovesOnlyExactRepeats) {
+  // STEP values 0 0 1 1 1.0000001 1.0000001 0 0: repeats go, the near-repeat stays,
+  // and the last key stays although it repeats.
+  const Curve curve = makeCurve(Path::kWeights, Interpolation::kStep, 1, {0, 1, 2, 3, 4, 5, 6, 7},
+                                {0, 0, 1, 1, 1.0000001f, 1.0000001f, 0, 0});
+  const SimplifyResult result = simplify(curve, 100.0);
+  EXPECT_EQ(result.kept, (Keys{0, 2, 4, 6, 7}));
+  EXPECT_EQ(result.interpolation, Interpolation::kStep);
+  EXPECT_TRUE(result.split_order.empty());
+  EXPECT_EQ(result.max_error, 0.0);
+}
+
+TEST(SimplifyCurve, SpinSplitsBelowHalfTurn) {
+  // 270 degrees about z at a steady 10 degrees a key (28 keys). Slerp rebuilds any
+  // part exactly, but no kept segment may span 180 degrees: the spin splits once at
+  // its path's middle, 135 degrees, between keys 13 and 14 (float rounding decides).
+  std::vector<float> times;
+  std::vector<float> values;
+  for (int k = 0; k < 28; ++k) {
+    times.push_back(float(k) / 27.0f);
+    for (float c : quatAxisAngle(0, 0, 1, k * 10.0 * kPi / 180.0)) values.push_back(c);
+  }
+  const Curve curve = makeCurve(Path::kRotation, Interpolation::kLinear, 4, times, values);
+  const SimplifyResult result = simplify(curve, 1e-4);
+  ASSERT_EQ(result.kept.size(), 3u);
+  EXPECT_TRUE(result.kept[1] == 13 || result.kept[1] == 14) << result.kept[1];
+  EXPECT_LE(result.max_error, 1e-4);
+  // 170 degrees (first 18 keys) fit in one segment.
+  const Curve short_spin = makeCurve(Path::kRotation, Interpolation::kLinear, 4,
+                                     std::vector<float>(times.begin(), times.begin() + 18),
+                                     std::vector<float>(values.begin(), values.begin() + 72));
+  EXPECT_EQ(simplify(short_spin, 1e-4).kept, (Keys{0, 17}));
+}
+
+TEST(SimplifyCurve, CubicBecomesLinearOnlyWithinTolerance) {
+  // Ease in/out steps (zero tangents) along the ramp 0, 1, 2, 3 at t = 0..3. Between
+  // keys the cubic is off the line by h01(u) - u: 0.09375 at u = 0.25 and 0.75.
+  const Curve curve = makeCurve(Path::kWeights, Interpolation::kCubicSpline, 1, {0, 1, 2, 3},
+                                {0, 0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0});
+  const SimplifyResult tight = simplify(curve, 0.09);
+  EXPECT_EQ(tight.interpolation, Interpolation::kCubicSpline);
+  EXPECT_EQ(tight.kept, (Keys{0, 1, 2, 3}));
+  EXPECT_EQ(tight.max_error, 0.0);
+  EXPECT_TRUE(tight.split_order.empty());
+  const SimplifyResult loose = simplify(curve, 0.094);
+  EXPECT_EQ(loose.interpolation, Interpolation::kLinear);
+  EXPECT_EQ(loose.kept, (Keys{0, 3}));
+  EXPECT_NEAR(loose.max_error, 0.09375, 1e-9);
+  // Tangents that match the slope make the cubic a straight line: 2 LINEAR keys.
+  const Curve straight = makeCurve(Path::kWeights, Interpolation::kCubicSpline, 1, {0, 1, 2, 3},
+                                   {1, 0, 1, 1, 1, 1, 1, 2, 1, 1, 3, 1});
+  const SimplifyResult line = simplify(straight, 1e-6);
+  EXPECT_EQ(line.interpolation, Interpolation::kLinear);
+  EXPECT_EQ(line.kept, (Keys{0, 3}));
+}
+
+TEST(SimplifyCurve, LoweThresholdAndToleranceBothHold) {
+  // A ramp 0, 0.25, 0.505, 0.75, 1 at t = 0..4: a bump of 0.005 at key 2.
+  // Normalized, key 2 lies 0.0025 * sqrt(2) off the chord of length sqrt(2):
+  // significance 0.0025.
+  const Curve curve = makeCurve(Path::kWeights, Interpolation::kLinear, 1, {0, 1, 2, 3, 4},
+                                {0, 0.25f, 0.505f, 0.75f, 1});
+  EXPECT_EQ(simplify(curve, 1.0, Criterion::kLowe, 0.01).kept, (Keys{0, 4}));
+  EXPECT_EQ(simplify(curve, 1.0, Criterion::kLowe, 0.001).kept, (Keys{0, 1, 2, 3, 4}));
+  // The tolerance (0.003 < 0.005 at key 2) still forces the split the ratio allows.
+  EXPECT_EQ(simplify(curve, 0.003, Criterion::kLowe, 0.01).kept, (Keys{0, 2, 4}));
+  EXPECT_EQ(simplify(curve, 0.003, Criterion::kAbsolute).kept, (Keys{0, 2, 4}));
+  EXPECT_EQ(simplify(curve, 0.006, Criterion::kAbsolute).kept, (Keys{0, 4}));
+}
+
+// Random curves: smooth motion plus noise plus steps, seeded.
+
+std::vector<float> randomTimes(std::mt19937& rng, size_t count) {
+  std::uniform_real_distribution<double> start(0.0, 0.5);
+  std::uniform_real_distribution<double> step(0.005, 0.1);
+  std::vector<float> times;
+  double t = start(rng);
+  for (size_t k = 0; k < count; ++k) {
+    float time = float(t);
+    if (!times.empty() && time <= times.back()) time = std::nextafter(times.back(), 1e9f);
+    times.push_back(time);
+    t += step(rng);
+  }
+  return times;
+}
+
+struct Shape {
+  double noise = 0.0;       // amplitude of per-key noise
+  double step_chance = 0.0; // chance of a jump at a key
+  double quantum = 0.0;     // > 0: values rounded to this, so that holds repeat exactly
+};
+
+Shape randomShape(std::mt19937& rng) {
+  std::uniform_int_distribution<int> kind(0, 3);
+  Shape shape;
+  switch (kind(rng)) {
+    case 0: break;  // smooth
+    case 1: shape.noise = 0.01; break;
+    case 2: shape.step_chance = 0.05; shape.noise = 0.001; break;
+    default: shape.quantum = 0.25; shape.step_chance = 0.02; break;
+  }
+  return shape;
+}
+
+// `dimension` components, each a sum of two sines over the clip plus noise and jumps.
+std::vector<float> randomVectorValues(std::mt19937& rng, size_t count, uint32_t dimension, const Shape& shape) {
+  std::uniform_real_distribution<double> amplitude(0.0, 2.0);
+  std::uniform_real_distribution<double> cycles(0.1, 3.0);
+  std::uniform_real_distribution<double> phase(0.0, 2 * kPi);
+  std::uniform_real_distribution<double> jump(-1.0, 1.0);
+  std::uniform_real_distribution<double> chance(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<float> values(count * dimension);
+  for (uint32_t i = 0; i < dimension; ++i) {
+    const double a0 = amplitude(rng), f0 = cycles(rng), p0 = phase(rng);
+    const double a1 = 0.3 * amplitude(rng), f1 = 3 * cycles(rng), p1 = phase(rng);
+    double offset = 0.0;
+    for (size_t k = 0; k < count; ++k) {
+      const double x = count > 1 ? double(k) / double(count - 1) : 0.0;
+      if (chance(rng) < shape.step_chance) offset += jump(rng);
+      double v = a0 * std::sin(2 * kPi * f0 * x + p0) + a1 * std::sin(2 * kPi * f1 * x + p1) + offset +
+                 shape.noise * normal(rng);
+      if (shape.quantum > 0) v = shape.quantum * std::round(v / shape.quantum);
+      values[k * dimension + i] = float(v);
+    }
+  }
+  return values;
+}
+
+// A turn about a slowly swinging axis, up to 4 turns over the clip, with noise,
+// jumps and (when `flip_signs`) a third of the keys stored as -q.
+std::vector<float> randomRotationValues(std::mt19937& rng, size_t count, const Shape& shape, bool flip_signs) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> total(0.0, 25.0);
+  std::uniform_real_distribution<double> chance(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double axis0[3] = {unit(rng), unit(rng), unit(rng) + 0.1};
+  const double axis1[3] = {unit(rng), unit(rng), unit(rng)};
+  const double turn = total(rng) * (chance(rng) < 0.3 ? 0.05 : 1.0);
+  const double wobble = 0.5 * chance(rng);
+  std::vector<float> values;
+  double offset = 0.0;
+  for (size_t k = 0; k < count; ++k) {
+    const double x = count > 1 ? double(k) / double(count - 1) : 0.0;
+    if (chance(rng) < shape.step_chance) offset += 1.2 * unit(rng);
+    double angle = turn * x + wobble * std::sin(5 * x) + offset + 0.3 * shape.noise * normal(rng);
+    if (shape.quantum > 0) angle = shape.quantum * std::round(angle / shape.quantum);
+    std::vector<float> q = quatAxisAngle(axis0[0] + axis1[0] * x, axis0[1] + axis1[1] * x, axis0[2] + axis1[2] * x, angle);
+    if (flip_signs && chance(rng) < 0.33) {
+      for (float& c : q) c = -c;
+    }
+    values.insert(values.end(), q.begin(), q.end());
+  }
+  return values;
+}
+
+// CUBICSPLINE from key values: finite-difference tangents, scaled and perturbed at random.
+std::vector<float> withTangents(std::mt19937& rng, const std::vector<float>& times, const std::vector<float>& values,
+                                uint32_t dimension) {
+  std::uniform_real_distribution<double> factor(0.0, 1.5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double scale = factor(rng);
+  const double jitter = factor(rng) < 0.5 ? 0.0 : 0.3;
+  const size_t count = times.size();
+  std::vector<float> out(count * 3 * dimension);
+  for (size_t k = 0; k < count; ++k) {
+    const size_t lo = k > 0 ? k - 1 : k;
+    const size_t hi = k + 1 < count ? k + 1 : k;
+    for (uint32_t i = 0; i < dimension; ++i) {
+      double slope = 0.0;
+      if (hi > lo) slope = (double(values[hi * dimension + i]) - values[lo * dimension + i]) / (double(times[hi]) - times[lo]);
+      float* key = &out[k * 3 * dimension];
+      key[i] = float(scale * slope + jitter * normal(rng));
+      key[dimension + i] = values[k * dimension + i];
+      key[2 * dimension + i] = float(scale * slope + jitter * normal(rng));
+    }
+  }
+  return out;
+}
+
+// The original rotation path from key a to key b, measured here independently:
+// angles between consecutive samples (key times, plus subsamples for cubic).
+double pathAngle(const Curve& curve, uint32_t a, uint32_t b) {
+  const int subsamples = curve.interpolation == Interpolation::kCubicSpline ? kCubicSubsamples : 0;
+  double previous[4];
+  double current[4];
+  evaluateCurve(curve, curve.times[a], previous);
+  double sum = 0.0;
+  for (uint32_t k = a; k < b; ++k) {
+    for (int j = 1; j <= subsamples + 1; ++j) {
+      const double t = double(curve.times[k]) + (double(curve.times[k + 1]) - curve.times[k]) * j / (subsamples + 1);
+      evaluateCurve(curve, j == subsamples + 1 ? double(curve.times[k + 1]) : t, current);
+      sum += rotationAngle(previous, current);
+      std::memcpy(previous, current, sizeof(current));
+    }
+  }
+  return sum;
+}
+
+// Whether keys a..b alone, rebuilt as LINEAR, hold the tolerance at every sample
+// between them (and, for rotations, span less than pi): brute force, via evaluateCurve.
+bool shortcutHolds(const Curve& curve, uint32_t a, uint32_t b, double tolerance) {
+  if (curve.path == Path::kRotation && b > a + 1 && pathAngle(curve, a, b) >= kPi) return false;
+  const Curve chord = selectKeys(curve, {a, b}, Interpolation::kLinear);
+  const int subsamples = curve.interpolation == Interpolation::kCubicSpline ? kCubicSubsamples : 0;
+  double expected[8];
+  double actual[8];
+  for (uint32_t k = a; k < b; ++k) {
+    for (int j = 0; j <= subsamples; ++j) {
+      if (k == a && j == 0) continue;
+      const double t = double(curve.times[k]) + (double(curve.times[k + 1]) - curve.times[k]) * j / (subsamples + 1);
+      evaluateCurve(curve, t, expected);
+      evaluateCurve(chord, t, actual);
+      if (valueError(curve.path, curve.dimension, expected, actual) > tolerance) return false;
+    }
+  }
+  return true;
+}
+
+// The fewest LINEAR keys (first and last kept) that hold the tolerance: a shortest
+// path over all feasible shortcuts, O(n^3). 0 when no LINEAR curve on these keys does.
+size_t optimalKeyCount(const Curve& curve, double tolerance) {
+  const size_t n = curve.keyCount();
+  std::vector<size_t> best(n, 0);
+  best[0] = 1;
+  for (uint32_t b = 1; b < n; ++b) {
+    for (uint32_t a = 0; a < b; ++a) {
+      if (best[a] == 0 || (best[b] != 0 && best[a] + 1 >= best[b])) continue;
+      if (shortcutHolds(curve, a, b, tolerance)) best[b] = best[a] + 1;
+    }
+  }
+  return best[n - 1];
+}
+
+struct Totals {
+  size_t curves = 0;
+  size_t keys_in = 0;
+  std::vector<size_t> kept_per_level;  // keys kept over all curves, per tolerance
+  size_t optimal_checked = 0;
+  size_t kept_in_checked = 0;  // keys kept where the optimum was computed
+  size_t optimal_keys = 0;
+};
+
+// Runs the tolerance ladder on one curve and checks every promise of simplify.h.
+void checkLadder(const Curve& curve, const std::vector<double>& ladder, Criterion criterion, size_t brute_force_index,
+                 Totals& totals) {
+  const size_t n = curve.keyCount();
+  const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
+  const bool step = curve.interpolation == Interpolation::kStep;
+  std::vector<uint32_t> previous;
+  for (size_t level = 0; level < ladder.size(); ++level) {
+    const double tolerance = ladder[level];
+    SCOPED_TRACE(testing::Message() << "tolerance " << tolerance << ", " << n << " keys");
+    const SimplifyResult result = simplify(curve, tolerance, criterion);
+    const std::vector<uint32_t>& kept = result.kept;
+    ASSERT_FALSE(kept.empty());
+    ASSERT_EQ(kept.front(), 0u);
+    ASSERT_EQ(kept.back(), n - 1);
+    for (size_t i = 1; i < kept.size(); ++i) ASSERT_LT(kept[i - 1], kept[i]);
+
+    if (step) {
+      ASSERT_EQ(result.interpolation, Interpolation::kStep);
+      ASSERT_TRUE(result.split_order.empty());
+      size_t next = 0;
+      for (uint32_t k = 0; k < n; ++k) {
+        const bool is_kept = next < kept.size() && kept[next] == k;
+        if (is_kept) ++next;
+        const bool repeat = k > 0 && k + 1 < n &&
+                            std::memcmp(curve.keyValue(k), curve.keyValue(k - 1), curve.dimension * sizeof(float)) == 0;
+        ASSERT_EQ(is_kept, !repeat) << "key " << k;
+      }
+    } else if (result.interpolation == Interpolation::kCubicSpline) {
+      ASSERT_TRUE(cubic);
+      ASSERT_EQ(kept.size(), n);
+      ASSERT_EQ(result.max_error, 0.0);
+      ASSERT_TRUE(result.split_order.empty());
+    } else {
+      ASSERT_EQ(result.interpolation, Interpolation::kLinear);
+      std::vector<uint32_t> order = result.split_order;
+      ASSERT_EQ(order.front(), 0u);
+      ASSERT_EQ(order[std::min<size_t>(1, order.size() - 1)], n - 1);
+      std::sort(order.begin(), order.end());
+      ASSERT_EQ(order, kept);
+      if (curve.path == Path::kRotation) {
+        for (size_t i = 1; i < kept.size(); ++i) {
+          if (kept[i] > kept[i - 1] + 1 || cubic) {
+            ASSERT_LT(pathAngle(curve, kept[i - 1], kept[i]), kPi);
+          }
+        }
+      }
+    }
+
+    // The bound, re-measured independently of the simplifier's own bookkeeping.
+    const CurveError error =
+        measureCurveError(curve, selectKeys(curve, kept, result.interpolation), cubic ? kCubicSubsamples : 0);
+    ASSERT_LE(error.max_error, tolerance + kRoundoff);
+    ASSERT_DOUBLE_EQ(error.max_error, result.max_error);
+
+    // A larger tolerance keeps a subset of the keys (the split tree is fixed).
+    if (level > 0) {
+      ASSERT_LE(kept.size(), previous.size());
+      ASSERT_TRUE(std::includes(previous.begin(), previous.end(), kept.begin(), kept.end()));
+    }
+    previous = kept;
+
+    if (level == brute_force_index && !step && n <= 40) {
+      const size_t optimal = optimalKeyCount(curve, tolerance);
+      if (result.interpolation == Interpolation::kLinear) {
+        ASSERT_GE(kept.size(), optimal);
+        ASSERT_GT(optimal, 0u);
+        ++totals.optimal_checked;
+        totals.kept_in_checked += kept.size();
+        totals.optimal_keys += optimal;
+      }
+    }
+    totals.kept_per_level.resize(ladder.size());
+    totals.kept_per_level[level] += kept.size();
+  }
+  ++totals.curves;
+  totals.keys_in += n;
+}
+
+enum class Mode { kLinearVector, kLinearRotation, kStep, kCubicVector, kCubicRotation };
+
+Curve randomCurve(std::mt19937& rng, Mode mode) {
+  std::uniform_int_distribution<size_t> length(1, 200);
+  std::uniform_int_distribution<int> which(0, 2);
+  std::uniform_int_distribution<uint32_t> morphs(1, 5);
+  const size_t n = length(rng);
+  const Shape shape = randomShape(rng);
+  Curve curve;
+  curve.times = randomTimes(rng, n);
+  bool rotation = mode == Mode::kLinearRotation || mode == Mode::kCubicRotation;
+  if (mode == Mode::kStep) rotation = which(rng) == 0;
+  if (rotation) {
+    curve.path = Path::kRotation;
+    curve.dimension = 4;
+    curve.values = randomRotationValues(rng, n, shape, mode != Mode::kCubicRotation);
+  } else {
+    const int kind = which(rng);
+    curve.path = kind == 0 ? Path::kTranslation : kind == 1 ? Path::kScale : Path::kWeights;
+    curve.dimension = curve.path == Path::kWeights ? morphs(rng) : 3;
+    curve.values = randomVectorValues(rng, n, curve.dimension, shape);
+  }
+  curve.interpolation = mode == Mode::kStep ? Interpolation::kStep : Interpolation::kLinear;
+  if (mode == Mode::kCubicVector || mode == Mode::kCubicRotation) {
+    curve.interpolation = Interpolation::kCubicSpline;
+    curve.values = withTangents(rng, curve.times, curve.values, curve.dimension);
+  }
+  return curve;
+}
+
+// Brute force runs at ladder[brute_force_index] on curves of at most 40 keys.
+Totals runRandom(Mode mode, uint32_t seed, Criterion criterion, int curve_count, size_t brute_force_index) {
+  std::mt19937 rng(seed);
+  const std::vector<double> ladder = {0.0, 1e-4, 1e-3, 1e-2, 0.05, 0.2, 1.0};
+  Totals totals;
+  for (int i = 0; i < curve_count; ++i) {
+    const Curve curve = randomCurve(rng, mode);
+    SCOPED_TRACE(testing::Message() << "curve " << i);
+    checkLadder(curve, ladder, criterion, brute_force_index, totals);
+    if (testing::Test::HasFatalFailure()) break;
+  }
+  std::printf("  %zu curves, %zu keys; kept per tolerance:", totals.curves, totals.keys_in);
+  for (size_t level = 0; level < ladder.size(); ++level) {
+    std::printf(" %g:%zu", ladder[level], totals.kept_per_level.empty() ? 0 : totals.kept_per_level[level]);
+  }
+  std::printf("\n  brute force at %g on %zu curves: %zu kept, %zu optimal\n", ladder[brute_force_index],
+              totals.optimal_checked, totals.kept_in_checked, totals.optimal_keys);
+  return totals;
+}
+
+TEST(SimplifyRandom, LinearVector) {
+  const Totals totals = runRandom(Mode::kLinearVector, 1, Criterion::kAbsolute, 1000, 3);
+  EXPECT_LT(totals.kept_per_level[3], totals.keys_in);  // something is removed
+  EXPECT_GT(totals.optimal_checked, 50u);
+}
+
+TEST(SimplifyRandom, LinearRotation) {
+  const Totals totals = runRandom(Mode::kLinearRotation, 2, Criterion::kAbsolute, 1000, 3);
+  EXPECT_LT(totals.kept_per_level[3], totals.keys_in);
+  EXPECT_GT(totals.optimal_checked, 50u);
+}
+
+TEST(SimplifyRandom, Step) {
+  const Totals totals = runRandom(Mode::kStep, 3, Criterion::kAbsolute, 1000, 3);
+  EXPECT_LT(totals.kept_per_level[3], totals.keys_in);
+}
+
+TEST(SimplifyRandom, CubicVector) {
+  const Totals totals = runRandom(Mode::kCubicVector, 4, Criterion::kAbsolute, 1000, 5);
+  EXPECT_GT(totals.optimal_checked, 20u);
+}
+
+TEST(SimplifyRandom, CubicRotation) {
+  const Totals totals = runRandom(Mode::kCubicRotation, 5, Criterion::kAbsolute, 1000, 5);
+  EXPECT_GT(totals.optimal_checked, 20u);
+}
+
+TEST(SimplifyRandom, LoweCriterion) {
+  runRandom(Mode::kLinearVector, 6, Criterion::kLowe, 300, 3);
+  runRandom(Mode::kLinearRotation, 7, Criterion::kLowe, 300, 3);
+  runRandom(Mode::kCubicVector, 8, Criterion::kLowe, 300, 5);
+}
+
+TEST(SimplifyCurve, HundredThousandKeysWithoutRecursion) {
+  // Long noisy curves: the split runs on an explicit heap, not the call stack.
+  std::mt19937 rng(7);
+  const size_t n = 100000;
+  Shape noisy;
+  noisy.noise = 0.01;
+  Curve translation;
+  translation.path = Path::kTranslation;
+  translation.dimension = 3;
+  translation.times = randomTimes(rng, n);
+  translation.values = randomVectorValues(rng, n, 3, noisy);
+  for (const double tolerance : {0.0, 0.05}) {
+    const SimplifyResult result = simplify(translation, tolerance);
+    EXPECT_EQ(result.kept.front(), 0u);
+    EXPECT_EQ(result.kept.back(), n - 1);
+    EXPECT_LE(result.max_error, tolerance);
+    if (tolerance > 0) {
+      EXPECT_LT(result.kept.size(), n / 2);
+    }
+  }
+  Curve rotation = translation;
+  rotation.path = Path::kRotation;
+  rotation.dimension = 4;
+  rotation.values = randomRotationValues(rng, n, noisy, true);
+  const SimplifyResult result = simplify(rotation, 0.01);
+  EXPECT_EQ(result.kept.back(), n - 1);
+  EXPECT_LE(result.max_error, 0.01);
+}
+
+}  // namespace
+}  // namespace animopt
