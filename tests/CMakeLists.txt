@@ -24,6 +24,16 @@ if(ANIMOPT_GLTF_TESTS)
   gtest_discover_tests(animopt_gltf_tests DISCOVERY_TIMEOUT 60)
 endif()
 
+file(GLOB ANIMOPT_PIPELINE_TESTS CONFIGURE_DEPENDS pipeline/*_test.cpp)
+add_executable(animopt_pipeline_tests ${ANIMOPT_PIPELINE_TESTS})
+target_link_libraries(animopt_pipeline_tests PRIVATE animopt::animopt GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_options(animopt_pipeline_tests PRIVATE ${ANIMOPT_WARNINGS})
+target_compile_definitions(animopt_pipeline_tests PRIVATE
+  ANIMOPT_SHARED_DATA_DIR="${ANIMOPT_SHARED_DATA_DIR}"
+  ANIMOPT_SAMPLES_DIR="${ANIMOPT_SAMPLES_DIR}"
+  ANIMOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(animopt_pipeline_tests DISCOVERY_TIMEOUT 60)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()

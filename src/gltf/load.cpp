@@ -502,6 +502,7 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
   doc.file_bytes = size;
   const uint8_t* json_text = nullptr;
   size_t json_size = 0;
+  if (size == 0) return invalidInput("the file is empty");
   ANIMOPT_RETURN_IF_ERROR(parseContainer(data, size, doc, &json_text, &json_size));
   doc.json_bytes = json_size;
   if (jsonDepth(json_text, json_size, kMaxJsonDepth) > kMaxJsonDepth)

@@ -66,6 +66,8 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       slot = slot < 0 ? t : std::min(slot, t);
     }
     std::vector<SimplifyResult> simplified(animation.samplers.size());
+    const size_t first_edit = result.edits.size();
+    bool any_change = false;
     for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
       const gltf::Sampler& sampler = animation.samplers[s];
       if (!sampler.simplifiable) continue;
@@ -79,8 +81,12 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       edit.sampler = s;
       edit.kept = simplified[s].kept;
       edit.interpolation = simplified[s].interpolation;
+      any_change = any_change || edit.kept.size() != sampler.curve.keyCount() ||
+                   edit.interpolation != sampler.curve.interpolation;
       result.edits.push_back(std::move(edit));
     }
+    // An animation that nothing could reduce keeps its layout as it is.
+    if (!any_change) result.edits.resize(first_edit);
     AnimationReport animation_report;
     animation_report.index = a;
     animation_report.name = animation.name;

@@ -1,0 +1,225 @@
+// The optimize pipeline end to end on the bundled samples and, when present, on
+// ../shared/data: the tolerance holds at every original key time with the
+// interpolation the output really uses, no channel is lost, keys go down, and the
+// Khronos glTF-Validator finds no new error and no animation error.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "animopt/error.h"
+#include "animopt/gltf/gltf_io.h"
+#include "animopt/optimize.h"
+
+namespace fs = std::filesystem;
+using animopt::Path;
+
+namespace {
+
+std::vector<std::string> assets(const std::string& dir) {
+  std::vector<std::string> files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".glb" || ext == ".gltf") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<std::string> sharedAssets() { return assets(ANIMOPT_SHARED_DATA_DIR); }
+
+struct Optimized {
+  animopt::gltf::Document input;
+  animopt::OptimizeResult result;
+  std::vector<animopt::gltf::OutputFile> files;
+};
+
+Optimized optimizeFile(const std::string& path, const animopt::OptimizeOptions& options, bool* ok) {
+  Optimized out;
+  auto doc = animopt::gltf::loadFile(path);
+  *ok = doc.ok();
+  EXPECT_TRUE(doc.ok()) << doc.status().message();
+  if (!doc.ok()) return out;
+  out.input = std::move(doc.value());
+  out.result = animopt::optimizeDocument(out.input, options);
+  auto files = animopt::gltf::saveMemory(out.input, out.result.edits, animopt::gltf::FileFormat::kGlb, "out.glb");
+  *ok = files.ok();
+  EXPECT_TRUE(files.ok()) << files.status().message();
+  if (files.ok()) out.files = std::move(files.value());
+  return out;
+}
+
+// Checks the promise on one file: every channel of every animation, every original key time.
+void checkBound(const std::string& path, const animopt::OptimizeOptions& options, uint64_t* keys_before,
+                uint64_t* keys_after) {
+  SCOPED_TRACE(path);
+  bool ok = false;
+  Optimized o = optimizeFile(path, options, &ok);
+  if (!ok) return;
+  const auto& bytes = o.files[0].bytes;
+  auto reloaded = animopt::gltf::loadMemory(bytes.data(), bytes.size(), "", "out.glb");
+  ASSERT_TRUE(reloaded.ok()) << reloaded.status().message();
+  const auto& before = o.input.animations();
+  const auto& after = reloaded->animations();
+  ASSERT_EQ(before.size(), after.size());
+  *keys_before = *keys_after = 0;
+  size_t row = 0;
+  for (size_t a = 0; a < before.size(); ++a) {
+    ASSERT_EQ(before[a].channels.size(), after[a].channels.size()) << "animation " << a;
+    EXPECT_EQ(before[a].name, after[a].name);
+    for (size_t c = 0; c < before[a].channels.size(); ++c, ++row) {
+      const auto& cb = before[a].channels[c];
+      const auto& ca = after[a].channels[c];
+      EXPECT_EQ(cb.node, ca.node);
+      EXPECT_EQ(int(cb.path), int(ca.path));
+      const animopt::Curve& original = before[a].samplers[cb.sampler].curve;
+      const animopt::Curve& reduced = after[a].samplers[ca.sampler].curve;
+      *keys_before += original.keyCount();
+      *keys_after += reduced.keyCount();
+      if (!cb.core_path) continue;
+      EXPECT_EQ(original.times.front(), reduced.times.front()) << "animation " << a << " channel " << c;
+      EXPECT_EQ(original.times.back(), reduced.times.back()) << "animation " << a << " channel " << c;
+      const int subsamples = original.interpolation == animopt::Interpolation::kCubicSpline ? 3 : 0;
+      const animopt::CurveError error = animopt::measureCurveError(original, reduced, subsamples);
+      const double tolerance = o.result.report.channels[row].tolerance;
+      EXPECT_LE(error.max_error, tolerance * (1 + 1e-9) + 1e-12)
+          << "animation " << a << " channel " << c << " (" << animopt::pathName(cb.path) << ") at t=" << error.time;
+    }
+  }
+  EXPECT_EQ(*keys_before, o.result.report.keys_before);
+  EXPECT_EQ(*keys_after, o.result.report.keys_after);
+}
+
+bool anyChannelWithTenKeys(const std::string& path) {
+  auto doc = animopt::gltf::loadFile(path);
+  if (!doc.ok()) return false;
+  for (const auto& animation : doc->animations())
+    for (const auto& channel : animation.channels)
+      if (animation.samplers[channel.sampler].curve.keyCount() >= 10) return true;
+  return false;
+}
+
+TEST(Pipeline, SamplesHoldTheBoundAndShrink) {
+  const std::vector<std::string> files = assets(ANIMOPT_SAMPLES_DIR);
+  ASSERT_GE(files.size(), 2u);
+  for (const std::string& file : files) {
+    uint64_t before = 0, after = 0;
+    checkBound(file, {}, &before, &after);
+    EXPECT_LT(after, before) << file;
+  }
+}
+
+TEST(Pipeline, WalkerKeyCountsAtDefaults) {
+  uint64_t before = 0, after = 0;
+  checkBound(std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb", {}, &before, &after);
+  EXPECT_EQ(before, 9870u);
+  // A smooth 120 Hz walk: the default tolerances keep well under half of the keys.
+  EXPECT_LT(after, before / 2);
+  EXPECT_GT(after, 26u * 2);
+}
+
+TEST(Pipeline, LooserTolerancesKeepFewerKeys) {
+  const std::string file = std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb";
+  uint64_t previous = UINT64_MAX;
+  for (double degrees : {0.01, 0.05, 0.2, 1.0}) {
+    animopt::OptimizeOptions options;
+    options.rotation_tolerance_deg = degrees;
+    uint64_t before = 0, after = 0;
+    checkBound(file, options, &before, &after);
+    EXPECT_LT(after, previous) << degrees << " degrees";
+    previous = after;
+  }
+}
+
+TEST(Pipeline, LoweCriterionHoldsTheBound) {
+  animopt::OptimizeOptions options;
+  options.criterion = animopt::Criterion::kLowe;
+  for (const std::string& file : assets(ANIMOPT_SAMPLES_DIR)) {
+    uint64_t before = 0, after = 0;
+    checkBound(file, options, &before, &after);
+    EXPECT_LT(after, before) << file;
+  }
+}
+
+TEST(Pipeline, SharedDataHoldsTheBound) {
+  const std::vector<std::string> files = sharedAssets();
+  if (files.empty()) GTEST_SKIP() << "no ../shared/data";
+  for (const std::string& file : files) {
+    uint64_t before = 0, after = 0;
+    checkBound(file, {}, &before, &after);
+    if (anyChannelWithTenKeys(file)) EXPECT_LT(after, before) << file;
+    else EXPECT_LE(after, before) << file;
+  }
+}
+
+TEST(Pipeline, OutputIsNotLargerOnSharedData) {
+  const std::vector<std::string> files = sharedAssets();
+  if (files.empty()) GTEST_SKIP() << "no ../shared/data";
+  for (const std::string& file : files) {
+    if (fs::path(file).extension() != ".glb") continue;
+    bool ok = false;
+    Optimized o = optimizeFile(file, {}, &ok);
+    if (!ok) continue;
+    EXPECT_LE(o.files[0].bytes.size(), fs::file_size(file)) << file;
+  }
+}
+
+// --- Khronos glTF-Validator ---
+
+std::string validatorScript() { return std::string(ANIMOPT_SOURCE_DIR) + "/tools/validator/validate.mjs"; }
+
+bool validatorAvailable() {
+  return fs::exists(std::string(ANIMOPT_SOURCE_DIR) + "/tools/validator/node_modules/gltf-validator") &&
+         std::system("node --version > /dev/null 2>&1") == 0;
+}
+
+nlohmann::json validate(const std::string& file) {
+  const std::string out = (fs::temp_directory_path() / ("animopt-validate-" + std::to_string(::getpid()) + ".json")).string();
+  const std::string command = "node '" + validatorScript() + "' '" + file + "' > '" + out + "' 2>/dev/null";
+  if (std::system(command.c_str()) != 0) return nullptr;
+  std::ifstream in(out);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  fs::remove(out);
+  return j;
+}
+
+void checkValidator(const std::string& file, const fs::path& dir) {
+  SCOPED_TRACE(file);
+  bool ok = false;
+  const std::string name = fs::path(file).stem().string() + ".glb";
+  Optimized o = optimizeFile(file, {}, &ok);
+  if (!ok) return;
+  const fs::path out = dir / name;
+  { std::ofstream(out, std::ios::binary).write(reinterpret_cast<const char*>(o.files[0].bytes.data()), std::streamsize(o.files[0].bytes.size())); }
+  const nlohmann::json before = validate(file);
+  const nlohmann::json after = validate(out.string());
+  ASSERT_TRUE(before.is_object());
+  ASSERT_TRUE(after.is_object());
+  EXPECT_EQ(after["animationErrors"].get<int>(), 0);
+  for (auto& [code, count] : after["errorCodes"].items()) {
+    const int had = before["errorCodes"].contains(code) ? before["errorCodes"][code].get<int>() : 0;
+    // A missing external image of the input is not copied, so IO_ERROR may come and go.
+    EXPECT_LE(count.get<int>(), had) << "new validator error " << code;
+  }
+}
+
+TEST(Validator, OutputsHaveNoNewErrors) {
+  if (!validatorAvailable()) GTEST_SKIP() << "glTF-Validator not installed (scripts/setup installs it with npm)";
+  const fs::path dir = fs::temp_directory_path() / ("animopt-validator-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<std::string> files = assets(ANIMOPT_SAMPLES_DIR);
+  for (const std::string& f : sharedAssets()) files.push_back(f);
+  for (const std::string& file : files) checkValidator(file, dir);
+  fs::remove_all(dir);
+}
+
+}  // namespace
