@@ -12,6 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -508,6 +511,47 @@ std::string dirOf(const std::string& path) {
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
 }
 
+std::string uriDecode(const std::string& uri) {
+  std::string out;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uint8_t(uri[i + 1])) && std::isxdigit(uint8_t(uri[i + 2]))) {
+      out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+// A relative image URI resolves against the file that names it: when the output
+// goes to another folder, the image files go along (same relative names), so the
+// output does not point at nothing. Missing or unsafe ones are left alone.
+void copyExternalImages(const Document::Impl& doc, const std::string& out_dir, std::vector<OutputFile>* files) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path in_dir = fs::weakly_canonical(doc.base_dir.empty() ? "." : doc.base_dir, error);
+  const fs::path target_dir = fs::weakly_canonical(out_dir.empty() ? "." : out_dir, error);
+  if (doc.base_dir.empty() || in_dir == target_dir) return;
+  for (const Json& image : rootArray(doc.json, "images")) {
+    if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) continue;
+    const std::string uri = image["uri"].get<std::string>();
+    if (uri.rfind("data:", 0) == 0 || uri.find("://") != std::string::npos) continue;
+    const std::string name = uriDecode(uri);
+    const fs::path relative(name);
+    if (name.empty() || relative.is_absolute() ||
+        std::any_of(relative.begin(), relative.end(), [](const fs::path& part) { return part == ".."; }))
+      continue;
+    const fs::path source = fs::weakly_canonical(in_dir / relative, error);
+    if (error || !fs::is_regular_file(source, error)) continue;
+    const std::string source_text = source.string(), base_text = in_dir.string() + "/";
+    if (source_text.compare(0, base_text.size(), base_text) != 0) continue;  // a link out of the folder
+    std::ifstream in(source, std::ios::binary);
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.bad()) files->push_back(OutputFile{name, std::move(bytes)});
+  }
+}
+
 }  // namespace
 
 Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits, const std::string& path,
@@ -525,13 +569,21 @@ Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits,
         buffer["uri"].get<std::string>().rfind("data:", 0) != 0)
       inputs.push_back(doc.base_dir + "/" + buffer["uri"].get<std::string>());
   const std::string dir = dirOf(path);
+  copyExternalImages(doc, dir, &files.value());
   for (const OutputFile& file : files.value()) {
     const std::string target = dir + file.name;
     for (const std::string& input : inputs)
       if (sameFile(target, input) && !allow_overwrite_input)
         return outputFailure(target + ": is an input file; refusing to write over it (use --in-place)");
   }
-  for (const OutputFile& file : files.value()) ANIMOPT_RETURN_IF_ERROR(writeAtomically(dir + file.name, file.bytes));
+  for (const OutputFile& file : files.value()) {
+    const auto slash = file.name.find_last_of('/');
+    if (slash != std::string::npos) {
+      std::error_code ignored;
+      std::filesystem::create_directories(dir + file.name.substr(0, slash), ignored);
+    }
+    ANIMOPT_RETURN_IF_ERROR(writeAtomically(dir + file.name, file.bytes));
+  }
   return Status();
 }
 

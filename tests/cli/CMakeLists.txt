@@ -41,3 +41,15 @@ cli_test(optimize_verbose 0 "animation 0 'Walk' +rotation +24 " -- ${TOOL} optim
 cli_test(copy 0 "rigid.gltf -> .*rigid_copy.glb" -- ${TOOL} copy ${SAMPLES}/rigid.gltf ${WORK}/rigid_copy.glb)
 cli_test(inspect 0 "animation 0 'Walk': 26 channels, 26 samplers, 9386 keys" -- ${TOOL} inspect ${SAMPLES}/walker.glb)
 cli_test(inspect_json 0 "\"schema\": \"animopt-inspect\"" -- ${TOOL} inspect --json ${SAMPLES}/walker.glb)
+
+# External images go along when the output is in another folder.
+file(MAKE_DIRECTORY ${WORK}/images/tex ${WORK}/images_out)
+file(WRITE ${WORK}/images/tex/a%20b.png "not really a png")
+file(WRITE ${WORK}/images/with_image.gltf "{\"asset\":{\"version\":\"2.0\"},\"images\":[{\"uri\":\"tex/a%2520b.png\"}],\"textures\":[{\"source\":0}]}")
+add_test(NAME cli.copy_external_image
+  COMMAND sh -c "rm -rf '${WORK}/images_out/tex' && '${TOOL}' copy '${WORK}/images/with_image.gltf' '${WORK}/images_out/copy.gltf' && cmp '${WORK}/images/tex/a%20b.png' '${WORK}/images_out/tex/a%20b.png'")
+# --in-place writes over the input, atomically; through a symlink without it, refused.
+add_test(NAME cli.in_place
+  COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/inplace.gltf' && '${TOOL}' optimize '${WORK}/inplace.gltf' --in-place -q && '${TOOL}' inspect '${WORK}/inplace.gltf' | grep -q '176 keys' && ! ls '${WORK}' | grep -q animopt-")
+add_test(NAME cli.symlink_to_input
+  COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/linked.gltf' && ln -sf '${WORK}/linked.gltf' '${WORK}/link.gltf' && '${TOOL}' optimize '${WORK}/linked.gltf' -o '${WORK}/link.gltf'; test $? -eq 1 && cmp '${SAMPLES}/rigid.gltf' '${WORK}/linked.gltf'")
