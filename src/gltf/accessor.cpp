@@ -167,11 +167,25 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
   out->count = count;
   out->components = components;
   out->component = toComponentType(component_type);
-  out->values.assign(size_t(count * components), 0.0f);
+  ViewRange view;
+  const bool has_view = accessor.contains("bufferView");
+  if (has_view) ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, accessor, "bufferView", where, &view));
+  if (has_view) {
+    // Ranges first: only then is the allocation bounded by bytes that exist.
+    const uint64_t stride = view.stride ? view.stride : element_bytes;
+    if (byte_offset > view.length || element_bytes > view.length - byte_offset ||
+        count - 1 > (view.length - byte_offset - element_bytes) / std::max<uint64_t>(stride, 1))
+      return invalidInput(where + ": " + std::to_string(count) + " elements of " + std::to_string(element_bytes) +
+                          " bytes at offset " + std::to_string(byte_offset) + " exceed its bufferView (" +
+                          std::to_string(view.length) + " bytes)");
+  }
+  try {
+    out->values.assign(size_t(count * components), 0.0f);
+  } catch (const std::bad_alloc&) {
+    return invalidInput(where + ": count " + std::to_string(count) + " needs more memory than is available");
+  }
 
-  if (accessor.contains("bufferView")) {
-    ViewRange view;
-    ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, accessor, "bufferView", where, &view));
+  if (has_view) {
     const uint64_t stride = view.stride ? view.stride : element_bytes;
     if (stride < element_bytes)
       return invalidInput(where + ": byteStride " + std::to_string(stride) + " is smaller than the element (" +

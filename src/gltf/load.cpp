@@ -419,10 +419,14 @@ class Loader {
     const uint64_t per_key = uint64_t(curve.dimension / output.components) *
                              (curve.interpolation == Interpolation::kCubicSpline ? 3 : 1);
     if (output.count != input.count * per_key)
+      {
+      std::string why;
+      if (curve.interpolation == Interpolation::kCubicSpline) why = "3 per key for CUBICSPLINE";
+      if (path == Path::kWeights) why += (why.empty() ? "x" : ", x") + std::to_string(morph_targets) + " morph targets";
       return invalidInput(place + ": output has " + std::to_string(output.count) + " elements where " +
                           std::to_string(input.count) + " keys need " + std::to_string(input.count * per_key) +
-                          (curve.interpolation == Interpolation::kCubicSpline ? " (3 per key for CUBICSPLINE" : " (") +
-                          (path == Path::kWeights ? ", x" + std::to_string(morph_targets) + " morph targets)" : ")"));
+                          (why.empty() ? std::string() : " (" + why + ")"));
+    }
     sampler->output_component = output.component;
     curve.times = std::move(input.values);
     curve.values = std::move(output.values);
@@ -491,6 +495,25 @@ Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, con
   return Status();
 }
 
+// What tinygltf would refuse with a message naming no place: checked first.
+Status checkBufferViewsJson(const Json& root) {
+  const Json& views = rootArray(root, "bufferViews");
+  const size_t buffers = rootArray(root, "buffers").size();
+  for (size_t v = 0; v < views.size(); ++v) {
+    const std::string place = "bufferView " + std::to_string(v);
+    if (!views[v].is_object()) return invalidInput(place + ": not an object");
+    int buffer = -1;
+    uint64_t stride = 0, value = 0;
+    ANIMOPT_RETURN_IF_ERROR(readIndex(views[v], "buffer", true, buffers, &buffer, place, "buffer"));
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(views[v], "byteOffset", false, &value, place));
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(views[v], "byteLength", true, &value, place));
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(views[v], "byteStride", false, &stride, place));
+    if (views[v].contains("byteStride") && (stride < 4 || stride > 252 || stride % 4 != 0))
+      return invalidInput(place + ": byteStride " + std::to_string(stride) + " is not a multiple of 4 in 4..252");
+  }
+  return Status();
+}
+
 }  // namespace
 
 Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
@@ -524,6 +547,7 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
         return invalidInput("buffer 0: byteLength is 0");
     }
   }
+  ANIMOPT_RETURN_IF_ERROR(checkBufferViewsJson(doc.json));
   TinyLoadResult tiny = tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir, options.max_file_bytes);
   if (!tiny.ok) {
     std::string message = firstLine(tiny.error.empty() ? std::string("tinygltf could not load the file") : tiny.error);

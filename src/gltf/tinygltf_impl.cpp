@@ -101,11 +101,29 @@ TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std
     loader.SetFsCallbacks(callbacks);
     tinygltf::Model model;
     const std::string dir = context.base_dir.empty() ? std::string("/nonexistent-animopt-dir") : context.base_dir;
-    bool ok = is_glb ? loader.LoadBinaryFromMemory(&model, &result.error, &result.warning, data,
+    const bool ok = is_glb ? loader.LoadBinaryFromMemory(&model, &result.error, &result.warning, data,
                                                    static_cast<unsigned int>(size), dir)
                      : loader.LoadASCIIFromString(&model, &result.error, &result.warning,
                                                   reinterpret_cast<const char*>(data),
                                                   static_cast<unsigned int>(size), dir);
+    // tinygltf 2.7.0 writes errors for some valid files and loads on: a channel
+    // without target.node (KHR_animation_pointer) and a skin without
+    // inverseBindMatrices (optional in glTF 2.0, section 5.28). animopt reads those
+    // itself from the JSON, so these lines are not failures; any other text is.
+    static const char* const kBenign[] = {"'node' property is missing.", "`node` field is missing in animation.channels.target",
+                                          "'inverseBindMatrices' property is missing in Skin."};
+    std::string remaining;
+    size_t start = 0;
+    while (start < result.error.size()) {
+      size_t end = result.error.find('\n', start);
+      if (end == std::string::npos) end = result.error.size();
+      const std::string line = result.error.substr(start, end - start);
+      bool benign = line.empty();
+      for (const char* text : kBenign) benign = benign || line == text;
+      if (!benign) remaining += line + "\n";
+      start = end + 1;
+    }
+    result.error = remaining;
     result.ok = ok && result.error.empty();
     if (result.ok) {
       result.buffers.reserve(model.buffers.size());
