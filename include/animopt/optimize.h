@@ -47,6 +47,10 @@ struct ChannelReport {
   Interpolation interpolation_after = Interpolation::kLinear;
   uint64_t keys_before = 0;
   uint64_t keys_after = 0;
+  // Bytes of this channel's keys: 4 a time plus its values, as stored (times
+  // counted for each channel even where samplers share them).
+  uint64_t bytes_before = 0;
+  uint64_t bytes_after = 0;
   double tolerance = 0.0;   // path's error units (radians for rotation)
   double max_error = 0.0;   // path's error units
   double max_error_time = 0.0;  // seconds
@@ -58,6 +62,8 @@ struct AnimationReport {
   uint64_t channels = 0;
   uint64_t keys_before = 0;  // over channels
   uint64_t keys_after = 0;
+  uint64_t bytes_before = 0;  // of the accessors its samplers use, each counted once
+  uint64_t bytes_after = 0;   // filled by applySaveStats
 };
 
 // The worst error of one path over the whole document and where it is.
@@ -94,6 +100,9 @@ struct OptimizeResult {
 // Simplifies every simplifiable sampler of doc. A sampler shared by several
 // channels gets the tightest of their tolerances. Lossy within the tolerances.
 OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions& options);
+
+// Copies the output sizes of a save into the report.
+void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);
 
 // Views of the report: the one-line summary, the -v table, the JSON report
 // (schema "animopt-report", version 1; see README).

@@ -117,9 +117,7 @@ int runOptimize(const OptimizeCli& cli) {
   status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats);
   if (!status.ok()) return fail(status);
   animopt::OptimizeReport& report = result.report;
-  report.output = output;
-  report.file_bytes_after = stats.file_bytes;
-  report.animation_bytes_after = stats.animation_bytes;
+  animopt::applySaveStats(stats, output, &report);
   if (!cli.quiet) {
     for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", cli.input.c_str(), warning.c_str());
     std::printf("%s\n", animopt::reportSummary(report).c_str());

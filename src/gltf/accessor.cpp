@@ -3,6 +3,7 @@
 // before any read (tinygltf 2.7.0 checks none of them).
 #include "gltf/accessor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -110,6 +111,44 @@ uint64_t accessorElementBytes(const Json& accessor) {
   if (type == accessor.end() || !type->is_string() || component == accessor.end() || !component->is_number_integer())
     return 0;
   return uint64_t(componentCount(type->get<std::string>())) * componentSize(component->get<int>());
+}
+
+std::vector<uint64_t> animationAccessorBytes(const Json& root, uint64_t* out_total) {
+  const Json& accessors = rootArray(root, "accessors");
+  const Json& animations = rootArray(root, "animations");
+  std::vector<uint64_t> per_animation(animations.size(), 0);
+  std::vector<uint8_t> counted(accessors.size(), 0);
+  *out_total = 0;
+  auto bytesOf = [&](size_t index) {
+    const Json& accessor = accessors[index];
+    auto count = accessor.is_object() ? accessor.find("count") : accessor.end();
+    if (!accessor.is_object() || count == accessor.end() || !count->is_number_unsigned()) return uint64_t(0);
+    return count->get<uint64_t>() * accessorElementBytes(accessor);
+  };
+  for (size_t a = 0; a < animations.size(); ++a) {
+    auto samplers = animations[a].is_object() ? animations[a].find("samplers") : animations[a].end();
+    if (!animations[a].is_object() || samplers == animations[a].end() || !samplers->is_array()) continue;
+    std::vector<size_t> seen;
+    for (const Json& sampler : *samplers) {
+      if (!sampler.is_object()) continue;
+      for (const char* key : {"input", "output"}) {
+        auto it = sampler.find(key);
+        if (it == sampler.end() || !it->is_number_integer() || it->get<int64_t>() < 0 ||
+            uint64_t(it->get<int64_t>()) >= accessors.size())
+          continue;
+        const size_t index = size_t(it->get<int64_t>());
+        if (std::find(seen.begin(), seen.end(), index) == seen.end()) {
+          seen.push_back(index);
+          per_animation[a] += bytesOf(index);
+        }
+        if (!counted[index]) {
+          counted[index] = 1;
+          *out_total += bytesOf(index);
+        }
+      }
+    }
+  }
+  return per_animation;
 }
 
 Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uint64_t max_bytes,

@@ -35,4 +35,8 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
 // Bytes of one element of an accessor of this JSON description (no stride padding).
 uint64_t accessorElementBytes(const Json& accessor);
 
+// Bytes of the accessors that animation samplers reference (count x element size),
+// each accessor counted once: per animation, and over the document in *out_total.
+std::vector<uint64_t> animationAccessorBytes(const Json& root, uint64_t* out_total);
+
 }  // namespace animopt::gltf

@@ -20,6 +20,7 @@ struct Document::Impl {
   uint64_t file_bytes = 0;
   uint64_t json_bytes = 0;
   uint64_t animation_bytes = 0;
+  std::vector<uint64_t> animation_bytes_per;  // per animation
 
   Json json;                                 // the input's document, key order kept
   std::vector<std::vector<uint8_t>> buffers; // resolved bytes of each buffer

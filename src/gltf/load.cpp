@@ -25,6 +25,7 @@ const std::string& Document::path() const { return impl_->path; }
 FileFormat Document::format() const { return impl_->format; }
 uint64_t Document::fileBytes() const { return impl_->file_bytes; }
 uint64_t Document::animationBytes() const { return impl_->animation_bytes; }
+const std::vector<uint64_t>& Document::animationBytesPerAnimation() const { return impl_->animation_bytes_per; }
 uint64_t Document::jsonBytes() const { return impl_->json_bytes; }
 const std::vector<Node>& Document::nodes() const { return impl_->nodes; }
 const std::vector<Skin>& Document::skins() const { return impl_->skins; }
@@ -282,7 +283,6 @@ class Loader {
 
   Status readAnimations() {
     const Json& animations = rootArray(doc_.json, "animations");
-    std::set<int> animation_accessors;
     for (size_t a = 0; a < animations.size(); ++a) {
       const Json& object = animations[a];
       const std::string place = namedPlace("animation", a, object);
@@ -315,8 +315,6 @@ class Loader {
           else if (name == "CUBICSPLINE") target.curve.interpolation = Interpolation::kCubicSpline;
           else return invalidInput(sampler_place + ": unknown interpolation '" + name + "'");
         }
-        animation_accessors.insert(input);
-        animation_accessors.insert(output);
       }
       std::set<std::pair<int, int>> targets;
       std::vector<int> sampler_path(samplers->size(), -1);  // the core path each sampler was decoded as
@@ -375,14 +373,7 @@ class Loader {
         animation.samplers[s].simplifiable = sampler_path[s] >= 0 && !sampler_passthrough[s];
       doc_.animations.push_back(std::move(animation));
     }
-    const Json& accessors = rootArray(doc_.json, "accessors");
-    for (int index : animation_accessors) {
-      const Json& accessor = accessors[size_t(index)];
-      uint64_t count = 0;
-      if (accessor.is_object() && accessor.contains("count") && accessor["count"].is_number_unsigned())
-        count = accessor["count"].get<uint64_t>();
-      doc_.animation_bytes += count * accessorElementBytes(accessor);
-    }
+    doc_.animation_bytes_per = animationAccessorBytes(doc_.json, &doc_.animation_bytes);
     return Status();
   }
 

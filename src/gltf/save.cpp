@@ -161,6 +161,11 @@ void remapIndex(Json& value, const std::vector<int>& map) {
 
 }  // namespace
 
+uint64_t storedKeyBytes(const Sampler& sampler, uint64_t keys, Interpolation interpolation) {
+  const uint64_t values = uint64_t(sampler.curve.dimension) * (interpolation == Interpolation::kCubicSpline ? 3 : 1);
+  return keys * (4 + values * componentSize(componentCode(sampler.output_component)));
+}
+
 Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::vector<SamplerEdit>& edits,
                                            FileFormat format, const std::string& name, SaveStats* out_stats) {
   const Document::Impl& doc = document.impl();
@@ -452,20 +457,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     SaveStats stats;
     for (const OutputFile& file : files) stats.file_bytes += file.bytes.size();
     stats.json_bytes = text.size();
-    std::set<int> used;
-    if (auto animations = root.find("animations"); animations != root.end() && animations->is_array())
-      for (const Json& animation : *animations)
-        if (animation.contains("samplers"))
-          for (const Json& sampler : animation["samplers"]) {
-            used.insert(asIndex(sampler.value("input", Json())));
-            used.insert(asIndex(sampler.value("output", Json())));
-          }
-    const Json& accessors = rootArray(root, "accessors");
-    for (int i : used) {
-      if (i < 0 || size_t(i) >= accessors.size()) continue;
-      const Json& accessor = accessors[size_t(i)];
-      stats.animation_bytes += accessor.value("count", uint64_t(0)) * accessorElementBytes(accessor);
-    }
+    stats.animation_bytes_per_animation = animationAccessorBytes(root, &stats.animation_bytes);
     *out_stats = stats;
   }
   return files;

@@ -91,6 +91,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     animation_report.index = a;
     animation_report.name = animation.name;
     animation_report.channels = animation.channels.size();
+    if (a < doc.animationBytesPerAnimation().size()) animation_report.bytes_before = doc.animationBytesPerAnimation()[a];
     for (uint32_t c = 0; c < animation.channels.size(); ++c) {
       const gltf::Channel& channel = animation.channels[c];
       const gltf::Sampler& sampler = animation.samplers[channel.sampler];
@@ -105,10 +106,12 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       row.interpolation_before = sampler.curve.interpolation;
       row.interpolation_after = sampler.curve.interpolation;
       row.keys_before = row.keys_after = sampler.curve.keyCount();
+      row.bytes_before = row.bytes_after = gltf::storedKeyBytes(sampler, row.keys_before, row.interpolation_before);
       if (sampler.simplifiable) {
         const SimplifyResult& r = simplified[channel.sampler];
         row.interpolation_after = r.interpolation;
         row.keys_after = r.kept.size();
+        row.bytes_after = gltf::storedKeyBytes(sampler, row.keys_after, row.interpolation_after);
         row.tolerance = tolerance[channel.sampler];
         row.max_error = r.max_error;
         row.max_error_time = r.max_error_time;
@@ -131,6 +134,14 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report) {
+  report->output = output;
+  report->file_bytes_after = stats.file_bytes;
+  report->animation_bytes_after = stats.animation_bytes;
+  for (AnimationReport& a : report->animations)
+    if (a.index < stats.animation_bytes_per_animation.size()) a.bytes_after = stats.animation_bytes_per_animation[a.index];
 }
 
 }  // namespace animopt

@@ -133,12 +133,14 @@ std::string reportJson(const OptimizeReport& r) {
                   {"path", c.simplified || c.node >= 0 ? pathName(c.path) : "pointer"}, {"simplified", c.simplified},
                   {"interpolation_before", interpolationName(c.interpolation_before)},
                   {"interpolation_after", interpolationName(c.interpolation_after)},
-                  {"keys_before", c.keys_before}, {"keys_after", c.keys_after}, {"tolerance", c.tolerance},
+                  {"keys_before", c.keys_before}, {"keys_after", c.keys_after},
+                  {"bytes_before", c.bytes_before}, {"bytes_after", c.bytes_after}, {"tolerance", c.tolerance},
                   {"max_error", c.max_error}, {"max_error_time", c.max_error_time}};
       channels.push_back(std::move(row));
     }
     animations.push_back({{"index", a.index}, {"name", a.name}, {"channels", a.channels},
                           {"keys_before", a.keys_before}, {"keys_after", a.keys_after},
+                          {"bytes_before", a.bytes_before}, {"bytes_after", a.bytes_after},
                           {"channel_reports", std::move(channels)}});
   }
   j["animations"] = std::move(animations);
@@ -184,9 +186,10 @@ std::string inspectText(const gltf::Document& doc) {
       if (f.keys && (first || f.end > end)) end = f.end;
       if (f.keys) first = false;
     }
-    out += format("  %s: %zu channels, %zu samplers, %" PRIu64 " keys, %.3f s .. %.3f s (%.3f s)\n",
+    const uint64_t bytes = a < doc.animationBytesPerAnimation().size() ? doc.animationBytesPerAnimation()[a] : 0;
+    out += format("  %s: %zu channels, %zu samplers, %" PRIu64 " keys, %.3f s .. %.3f s (%.3f s), %s\n",
                   animationLabel(uint32_t(a), animation.name).c_str(), animation.channels.size(),
-                  animation.samplers.size(), keys, start, end, end - start);
+                  animation.samplers.size(), keys, start, end, end - start, bytesText(bytes).c_str());
     for (size_t c = 0; c < animation.channels.size(); ++c) {
       const gltf::Channel& channel = animation.channels[c];
       const gltf::Sampler& sampler = animation.samplers[channel.sampler];
@@ -194,9 +197,10 @@ std::string inspectText(const gltf::Document& doc) {
       std::string node = channel.node >= 0 ? format("node %d", channel.node) : std::string("(no node)");
       if (channel.node >= 0 && !doc.nodes()[size_t(channel.node)].name.empty())
         node += " '" + doc.nodes()[size_t(channel.node)].name + "'";
-      out += format("    channel %zu: %-28s %-11s sampler %u %-11s %6" PRIu64 " keys  %.3f..%.3f s\n", c, node.c_str(),
-                    channel.core_path ? pathName(channel.path) : "pointer", channel.sampler,
-                    interpolationName(sampler.curve.interpolation), f.keys, f.start, f.end);
+      out += format("    channel %zu: %-28s %-11s sampler %u %-11s %6" PRIu64 " keys  %.3f..%.3f s  %" PRIu64 " B\n", c,
+                    node.c_str(), channel.core_path ? pathName(channel.path) : "pointer", channel.sampler,
+                    interpolationName(sampler.curve.interpolation), f.keys, f.start, f.end,
+                    channel.core_path ? gltf::storedKeyBytes(sampler, f.keys, sampler.curve.interpolation) : 0);
     }
   }
   for (const std::string& w : doc.warnings()) out += "  warning: " + w + "\n";
@@ -229,10 +233,12 @@ std::string inspectJson(const gltf::Document& doc) {
                           {"node_name", channel.node >= 0 ? doc.nodes()[size_t(channel.node)].name : std::string()},
                           {"path", channel.core_path ? pathName(channel.path) : "pointer"},
                           {"sampler", channel.sampler}, {"interpolation", interpolationName(sampler.curve.interpolation)},
-                          {"keys", f.keys}, {"start", f.start}, {"end", f.end}});
+                          {"keys", f.keys}, {"start", f.start}, {"end", f.end},
+                          {"bytes", channel.core_path ? gltf::storedKeyBytes(sampler, f.keys, sampler.curve.interpolation) : 0}});
     }
     animations.push_back({{"index", a}, {"name", animation.name}, {"channels", std::move(channels)},
-                          {"samplers", animation.samplers.size()}, {"keys", keys}});
+                          {"samplers", animation.samplers.size()}, {"keys", keys},
+                          {"bytes", a < doc.animationBytesPerAnimation().size() ? doc.animationBytesPerAnimation()[a] : 0}});
   }
   j["animations"] = std::move(animations);
   j["warnings"] = doc.warnings();

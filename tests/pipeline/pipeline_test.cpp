@@ -223,3 +223,49 @@ TEST(Validator, OutputsHaveNoNewErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
+  const std::string file = std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb";
+  bool ok = false;
+  animopt::gltf::SaveStats stats;
+  auto doc = animopt::gltf::loadFile(file);
+  ASSERT_TRUE(doc.ok());
+  animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), {});
+  auto files = animopt::gltf::saveMemory(doc.value(), result.edits, animopt::gltf::FileFormat::kGlb, "w.glb", &stats);
+  ASSERT_TRUE(files.ok());
+  ok = true;
+  animopt::applySaveStats(stats, "w.glb", &result.report);
+  const nlohmann::json j = nlohmann::json::parse(animopt::reportJson(result.report));
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(j["schema"], "animopt-report");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["input"]["keys"].get<uint64_t>(), 9870u);
+  EXPECT_EQ(j["input"]["file_bytes"].get<uint64_t>(), std::filesystem::file_size(file));
+  EXPECT_EQ(j["output"]["file_bytes"].get<uint64_t>(), files.value()[0].bytes.size());
+  // The two animations share no accessor: their bytes add up to the total.
+  uint64_t before = 0, after = 0, keys_after = 0;
+  for (const auto& a : j["animations"]) {
+    before += a["bytes_before"].get<uint64_t>();
+    after += a["bytes_after"].get<uint64_t>();
+    keys_after += a["keys_after"].get<uint64_t>();
+    for (const auto& c : a["channel_reports"]) {
+      EXPECT_LE(c["max_error"].get<double>(), c["tolerance"].get<double>());
+      if (c["path"] == "rotation" && c["interpolation_after"] == "LINEAR")
+        EXPECT_EQ(c["bytes_after"].get<uint64_t>(), c["keys_after"].get<uint64_t>() * (4 + 16));
+    }
+  }
+  EXPECT_EQ(before, j["input"]["animation_bytes"].get<uint64_t>());
+  EXPECT_EQ(after, j["output"]["animation_bytes"].get<uint64_t>());
+  EXPECT_EQ(keys_after, j["output"]["keys"].get<uint64_t>());
+  EXPECT_LT(after, before);
+  // The worst rotation error names a channel and a time inside the clip.
+  const auto& worst = j["max_error"]["rotation"];
+  EXPECT_GT(worst["max_error"].get<double>(), 0.0);
+  EXPECT_LE(worst["max_error"].get<double>(), worst["tolerance"].get<double>());
+  EXPECT_GE(worst["time"].get<double>(), 0.0);
+  EXPECT_LE(worst["time"].get<double>(), 3.0);
+}
+
+}  // namespace

@@ -58,6 +58,10 @@ struct Sampler {
   bool repaired = false;     // rotations normalized on load: must be rewritten on save
 };
 
+// Bytes that `keys` keys of this sampler take as stored: a float time and the
+// values in the output's component type (x3 for CUBICSPLINE) each.
+uint64_t storedKeyBytes(const Sampler& sampler, uint64_t keys, Interpolation interpolation);
+
 struct Channel {
   uint32_t sampler = 0;  // index into Animation::samplers
   int node = -1;         // -1: no node target (e.g. KHR_animation_pointer): passed through
@@ -83,6 +87,7 @@ class Document {
   FileFormat format() const;
   uint64_t fileBytes() const;           // the main file plus external buffers it loaded
   uint64_t animationBytes() const;      // bytes of the accessors that animation samplers use
+  const std::vector<uint64_t>& animationBytesPerAnimation() const;  // the same per animation
   uint64_t jsonBytes() const;           // bytes of the JSON text
 
   const std::vector<Node>& nodes() const;
@@ -134,6 +139,7 @@ struct SamplerEdit {
 struct SaveStats {
   uint64_t file_bytes = 0;       // all files written
   uint64_t animation_bytes = 0;  // bytes of the accessors the animations use
+  std::vector<uint64_t> animation_bytes_per_animation;  // the same per animation
   uint64_t json_bytes = 0;
 };
 
