@@ -20,6 +20,7 @@
 #include "animopt/gltf/gltf_io.h"
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
+#include "gltf/json_util.h"
 
 namespace animopt::gltf::testing {
 
@@ -136,6 +137,14 @@ struct GltfBuilder {
   template <class T>
   int addNormalized(const std::vector<T>& values, int component_type, const char* type) {
     return addAccessor(addView(toBytes(values)), component_type, type, values.size() / componentCount(type), true);
+  }
+
+  // `joint_count` identity MAT4 inverse bind matrices.
+  int addInverseBindMatrices(int joint_count) {
+    std::vector<float> matrices;
+    for (int j = 0; j < joint_count; ++j)
+      for (int i = 0; i < 16; ++i) matrices.push_back(i % 5 == 0 ? 1.0f : 0.0f);
+    return addFloats(matrices, "MAT4");
   }
 
   int addNode(OJson node) { return push("nodes", std::move(node)); }
@@ -322,6 +331,8 @@ inline std::vector<std::string> sharedModels() {
   }
   return files;
 }
+
+inline Result<Document> loadShared(const std::string& name) { return loadFile(sharedDataDir() + "/" + name); }
 
 #define SKIP_WITHOUT_SHARED_DATA()                                                        \
   do {                                                                                    \

@@ -163,11 +163,8 @@ TEST(GltfLoadRanges, HugeCountsWithATinyBuffer) {
   }
 }
 
+// Regression: the range check used to come after allocating count * components floats.
 TEST(GltfLoadRanges, HugeCountWithARaisedDecodeLimitIsRefusedWithoutThrowing) {
-  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/accessor.cpp:170 allocates count * components floats before the range check at "
-                  "line 180; with max_decoded_bytes raised, count 2^53 on a 20-byte view throws std::bad_alloc "
-                  "out of loadMemory (documented: never throws); with the default limit a 300-byte file makes it "
-                  "allocate and zero up to 1 GiB";
   GltfBuilder b = basicDocument();
   b.accessor(1)["count"] = uint64_t(1) << 53;
   LoadOptions options;
@@ -197,22 +194,18 @@ TEST(GltfLoadRanges, StrideZero) {
   EXPECT_LOAD_ERROR(loadGltf(b), kInvalid, "bufferView 2: byteStride 0 is not a multiple of 4 in 4..252");
 }
 
+// Regression: tinygltf's own message for this named no bufferView (fixed in d634f91).
 TEST(GltfLoadRanges, StrideNotAMultipleOf4) {
   GltfBuilder b = basicDocument();
   b.view(2)["byteStride"] = 14;
-  const Result<Document> doc = loadGltf(b);
-  ASSERT_FALSE(doc.ok());
-  EXPECT_EQ(doc.status().code(), kInvalid);
-  EXPECT_NE(doc.status().message().find("byteStride"), std::string::npos) << doc.status().message();
+  EXPECT_LOAD_ERROR(loadGltf(b), kInvalid, "bufferView 2");
+  EXPECT_LOAD_ERROR(loadGltf(b), kInvalid, "byteStride 14");
 }
 
-TEST(GltfLoadRanges, StrideNotAMultipleOf4NamesTheBufferView) {
-  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/load.cpp:526-529 runs tinygltf before animopt's own checks and passes its text "
-                  "through: \"Invalid `byteStride' value ... : 14\" names no bufferView (accessor.cpp:75 would say "
-                  "\"bufferView 2: byteStride 14 ...\")";
+TEST(GltfLoadRanges, UnusedBufferViewWithABadBufferIndex) {
   GltfBuilder b = basicDocument();
-  b.view(2)["byteStride"] = 14;
-  EXPECT_LOAD_ERROR(loadGltf(b), kInvalid, "bufferView 2");
+  b.push("bufferViews", {{"buffer", 3}, {"byteLength", 4}});
+  EXPECT_LOAD_ERROR(loadGlb(b), kInvalid, "bufferView 5: buffer index 3 out of range (1 buffers)");
 }
 
 TEST(GltfLoadRanges, StridedTranslationsAreRead) {
@@ -327,8 +320,6 @@ TEST(GltfLoadValues, CountMismatchWeights) {
 }
 
 TEST(GltfLoadValues, CountMismatchMessageIsWellFormed) {
-  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/load.cpp:424-425 builds the suffix as \"(\" + \")\" for LINEAR/STEP: "
-                  "\"... need 5 ()\" and, for weights, \"... need 10 (, x2 morph targets)\"";
   GltfBuilder b = basicDocument();
   b.accessor(2)["count"] = 4;
   Result<Document> doc = loadGltf(b);
@@ -725,9 +716,6 @@ TEST(GltfLoadExtensions, MeshoptCompressionIsUnsupported) {
 // A KHR_animation_pointer channel has no target.node: passed through, its sampler
 // not simplifiable (gltf_io.h, Channel::node == -1).
 TEST(GltfLoadExtensions, AnimationPointerChannelIsPassedThrough) {
-  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/tinygltf_impl.cpp:109 treats any text in tinygltf's err as failure; tinygltf "
-                  "2.7.0 (tiny_gltf.h:5005) drops a channel without target.node and writes \"'node' property is "
-                  "missing.\" to err (returning true), so every KHR_animation_pointer file fails to load";
   GltfBuilder b = basicDocument();
   b.json["extensionsUsed"] = {"KHR_animation_pointer"};
   const int sampler = b.addSampler(1, 2);
@@ -993,18 +981,10 @@ TEST(GltfDocument, SharedSamplerAcrossTranslationAndScale) {
   EXPECT_LOAD_ERROR(loadGltf(b), kInvalid, "channel 4: shares sampler 0 with a channel of another kind");
 }
 
-// Two identity inverse bind matrices.
-int addInverseBindMatrices(GltfBuilder& b) {
-  std::vector<float> matrices;
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 16; ++i) matrices.push_back(i % 5 == 0 ? 1.0f : 0.0f);
-  return b.addFloats(matrices, "MAT4");
-}
-
 TEST(GltfDocument, SkinsAndSkinReferenceSize) {
   GltfBuilder b = basicDocument();
   b.node(2)["translation"] = {0, 3, 4};
-  b.push("skins", {{"name", "Armature"}, {"inverseBindMatrices", addInverseBindMatrices(b)}, {"joints", {1, 2}}});
+  b.push("skins", {{"name", "Armature"}, {"inverseBindMatrices", b.addInverseBindMatrices(2)}, {"joints", {1, 2}}});
   b.node(2)["skin"] = 0;
   Result<Document> doc = loadGltf(b);
   ASSERT_LOADS(doc);
@@ -1019,10 +999,6 @@ TEST(GltfDocument, SkinsAndSkinReferenceSize) {
 
 // glTF 2.0 section 5.28: skin.inverseBindMatrices is optional (identity matrices).
 TEST(GltfDocument, SkinWithoutInverseBindMatricesLoads) {
-  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/tinygltf_impl.cpp:109 treats any text in tinygltf's err as failure; "
-                  "tinygltf 2.7.0 (tiny_gltf.h:5210) parses skin.inverseBindMatrices as required and writes "
-                  "\"'inverseBindMatrices' property is missing in Skin.\" to err while loading on, so a valid skin "
-                  "without inverse bind matrices fails";
   GltfBuilder b = basicDocument();
   b.push("skins", {{"joints", {1, 2}}});
   Result<Document> doc = loadGltf(b);
@@ -1032,7 +1008,7 @@ TEST(GltfDocument, SkinWithoutInverseBindMatricesLoads) {
 
 TEST(GltfDocument, SkinJointOutOfRange) {
   GltfBuilder b = basicDocument();
-  b.push("skins", {{"inverseBindMatrices", addInverseBindMatrices(b)}, {"joints", {1, 3}}});
+  b.push("skins", {{"inverseBindMatrices", b.addInverseBindMatrices(2)}, {"joints", {1, 3}}});
   EXPECT_LOAD_ERROR(loadGltf(b), kInvalid, "skin 0: joint 1 is not a node index");
 }
 
@@ -1102,7 +1078,7 @@ TEST(GltfSharedData, EveryFileLoads) {
   SKIP_WITHOUT_SHARED_DATA();
   for (const std::string& name : sharedModels()) {
     SCOPED_TRACE(name);
-    Result<Document> doc = loadFile(sharedDataDir() + "/" + name);
+    Result<Document> doc = loadShared(name);
     ASSERT_LOADS(doc);
     EXPECT_FALSE(doc->animations().empty());
     for (const Animation& animation : doc->animations())
@@ -1123,7 +1099,7 @@ TEST(GltfSharedData, ReferenceSizesMatchValidationJson) {
   for (const OJson& entry : summary) {
     const std::string name = entry["file"].get<std::string>();
     SCOPED_TRACE(name);
-    Result<Document> doc = loadFile(sharedDataDir() + "/" + name);
+    Result<Document> doc = loadShared(name);
     ASSERT_LOADS(doc);
     const double expected = entry["reference"]["diagonal"].get<double>();
     EXPECT_NEAR(doc->referenceSize(), expected, 1e-4 * expected);

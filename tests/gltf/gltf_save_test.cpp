@@ -1,0 +1,540 @@
+// Saving (gltf_io.h): faithful copies without edits, sampler edits, and saveFile's
+// refusal to overwrite the input and its atomic writes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gltf_builder.h"
+
+namespace animopt::gltf::testing {
+namespace {
+
+const char* formatName(FileFormat format) { return format == FileFormat::kGlb ? "glb" : "gltf"; }
+
+// Writes every output file into dir and loads the main one from there.
+Result<Document> writeAndLoad(const std::vector<OutputFile>& files, const TempDir& dir) {
+  for (const OutputFile& file : files) writeFile(dir.file(file.name), file.bytes);
+  return loadFile(dir.file(files[0].name));
+}
+
+// saveMemory + writeAndLoad; fails the test when either fails.
+Result<Document> saveAndReload(const Document& doc, const std::vector<SamplerEdit>& edits, FileFormat format,
+                               const TempDir& dir, std::vector<OutputFile>* out_files = nullptr) {
+  Result<std::vector<OutputFile>> files = saveMemory(doc, edits, format, std::string("out.") + formatName(format));
+  EXPECT_TRUE(files.ok()) << files.status().message();
+  if (!files.ok()) return files.status();
+  if (out_files) *out_files = files.value();
+  return writeAndLoad(files.value(), dir);
+}
+
+// The JSON a faithful copy must keep: all but buffers[].uri/byteLength, and, when
+// the input had several buffers (merged into one), the bufferViews' buffer/byteOffset.
+OJson comparableJson(const Json& json, bool several_buffers) {
+  OJson out = json;
+  if (several_buffers) {
+    out.erase("buffers");
+    if (out.contains("bufferViews"))
+      for (OJson& view : out["bufferViews"]) {
+        view.erase("buffer");
+        view.erase("byteOffset");
+      }
+  } else if (out.contains("buffers")) {
+    for (OJson& buffer : out["buffers"]) {
+      buffer.erase("uri");
+      buffer.erase("byteLength");
+    }
+  }
+  return out;
+}
+
+void expectSameCurves(const Document& a, const Document& b) {
+  ASSERT_EQ(a.animations().size(), b.animations().size());
+  for (size_t i = 0; i < a.animations().size(); ++i) {
+    ASSERT_EQ(a.animations()[i].samplers.size(), b.animations()[i].samplers.size());
+    for (size_t s = 0; s < a.animations()[i].samplers.size(); ++s) {
+      const Curve& x = a.animations()[i].samplers[s].curve;
+      const Curve& y = b.animations()[i].samplers[s].curve;
+      EXPECT_TRUE(sameBits(x.times, y.times)) << "animation " << i << " sampler " << s;
+      EXPECT_TRUE(sameBits(x.values, y.values)) << "animation " << i << " sampler " << s;
+      EXPECT_EQ(x.interpolation, y.interpolation);
+    }
+  }
+}
+
+// A copy without edits: loads, same JSON (but the buffers), same curves bit for
+// bit, same bytes in every bufferView.
+void expectFaithfulCopy(const Document& in, FileFormat format) {
+  SCOPED_TRACE(std::string("to .") + formatName(format));
+  TempDir dir;
+  Result<Document> out = saveAndReload(in, {}, format, dir);
+  ASSERT_LOADS(out);
+  EXPECT_EQ(out->format(), format);
+  const bool several = rootArray(in.impl().json, "buffers").size() > 1;
+  EXPECT_EQ(comparableJson(out->impl().json, several), comparableJson(in.impl().json, several));
+  expectSameCurves(in, out.value());
+  const size_t views = rootArray(in.impl().json, "bufferViews").size();
+  ASSERT_EQ(rootArray(out->impl().json, "bufferViews").size(), views);
+  for (size_t v = 0; v < views; ++v) EXPECT_EQ(viewBytes(out.value(), v), viewBytes(in, v)) << "bufferView " << v;
+}
+
+// basicDocument plus what a save must not disturb:
+//   accessor 5 / view 5: sampler 0's own times {0, 0.25, 0.5, 1, 2} (only it uses them)
+//   accessor 6 / view 6: the skin's inverse bind matrices; view 7: an embedded image
+//   names, extras and an undeclared extension object on several levels
+GltfBuilder richDocument() {
+  GltfBuilder b = basicDocument();
+  b.sampler(0)["input"] = b.addFloats({0, 0.25f, 0.5f, 1, 2}, "SCALAR");
+  b.push("skins", {{"name", "Armature"}, {"inverseBindMatrices", b.addInverseBindMatrices(2)}, {"joints", {1, 2}}});
+  b.node(2)["skin"] = 0;
+  b.push("images", {{"name", "tex"}, {"bufferView", b.addView({0x89, 'P', 'N', 'G', 13, 10, 26, 10})},
+                    {"mimeType", "image/png"}});
+  b.json["extras"] = {{"note", "keep me"}};
+  b.json["animations"][0]["name"] = "Wave";
+  b.json["animations"][0]["extras"] = {{"take", 3}};
+  b.node(1)["extras"] = {{"tag", 1}};
+  b.node(1)["extensions"] = {{"EXT_animopt_private", {{"x", 1}}}};
+  b.channel(0)["extras"] = {{"channel", "t"}};
+  b.channel(0)["target"]["extras"] = {{"target", "t"}};
+  b.sampler(0)["extras"] = {{"sampler", 0}};
+  b.sampler(1)["extensions"] = {{"EXT_animopt_private", {{"y", 2}}}};
+  return b;
+}
+
+// ---- Copies without edits ------------------------------------------------------
+
+TEST(GltfSaveCopy, GeneratedFiles) {
+  const GltfBuilder b = richDocument();
+  Result<Document> gltf = loadGltf(b), glb = loadGlb(b);
+  ASSERT_LOADS(gltf);
+  ASSERT_LOADS(glb);
+  expectFaithfulCopy(glb.value(), FileFormat::kGlb);
+  expectFaithfulCopy(glb.value(), FileFormat::kGltf);
+  expectFaithfulCopy(gltf.value(), FileFormat::kGlb);
+  expectFaithfulCopy(gltf.value(), FileFormat::kGltf);
+}
+
+TEST(GltfSaveCopy, SeveralBuffersBecomeOne) {
+  // Buffer 1 holds the rotations (bufferView 3); buffer 0 all the rest.
+  GltfBuilder b = basicDocument();
+  const std::vector<uint8_t> rotations(b.bin.begin() + 116, b.bin.begin() + 196);
+  OJson root = b.json;
+  root["bufferViews"][3]["buffer"] = 1;
+  root["bufferViews"][3]["byteOffset"] = 4;
+  std::vector<uint8_t> second = {9, 9, 9, 9};
+  second.insert(second.end(), rotations.begin(), rotations.end());
+  root["buffers"] = OJson::array(
+      {{{"uri", "data:application/octet-stream;base64," + base64(b.bin)}, {"byteLength", b.bin.size()}},
+       {{"uri", "data:application/octet-stream;base64," + base64(second)}, {"byteLength", second.size()}}});
+  const std::string text = root.dump();
+  Result<Document> in = loadBytes(std::vector<uint8_t>(text.begin(), text.end()));
+  ASSERT_LOADS(in);
+  expectFaithfulCopy(in.value(), FileFormat::kGlb);
+  expectFaithfulCopy(in.value(), FileFormat::kGltf);
+}
+
+TEST(GltfSaveCopy, SharedDataFiles) {
+  SKIP_WITHOUT_SHARED_DATA();
+  for (const std::string& name : sharedModels()) {
+    SCOPED_TRACE(name);
+    Result<Document> in = loadShared(name);
+    ASSERT_LOADS(in);
+    expectFaithfulCopy(in.value(), FileFormat::kGlb);
+    expectFaithfulCopy(in.value(), FileFormat::kGltf);
+  }
+}
+
+TEST(GltfSaveCopy, GlbLayout) {
+  Result<Document> in = loadGlb(basicDocument());
+  ASSERT_LOADS(in);
+  SaveStats stats;
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), {}, FileFormat::kGlb, "x.glb", &stats);
+  ASSERT_TRUE(files.ok()) << files.status().message();
+  ASSERT_EQ(files->size(), 1u);
+  const std::vector<uint8_t>& glb = files.value()[0].bytes;
+  EXPECT_EQ(files.value()[0].name, "x.glb");
+  EXPECT_EQ(get32(glb, 0), 0x46546C67u);
+  EXPECT_EQ(get32(glb, 4), 2u);
+  EXPECT_EQ(get32(glb, 8), glb.size());
+  EXPECT_EQ(get32(glb, 12) % 4, 0u);
+  EXPECT_EQ(glb.size() % 4, 0u);
+  EXPECT_EQ(stats.file_bytes, glb.size());
+  EXPECT_EQ(stats.animation_bytes, in->animationBytes());
+  const uint64_t json_padded = (stats.json_bytes + 3) & ~uint64_t(3);
+  EXPECT_EQ(get32(glb, 12), json_padded);
+  EXPECT_EQ(glb.size(), 12 + 8 + json_padded + 8 + 236);  // the 236-byte buffer copied whole
+}
+
+TEST(GltfSaveCopy, RepairedRotationsAreRewrittenNormalized) {
+  GltfBuilder b = basicDocument();
+  b.setFloat(3, 3, 2.0f);  // key 0 = (0, 0, 0, 2)
+  Result<Document> in = loadGltf(b);
+  ASSERT_LOADS(in);
+  ASSERT_TRUE(in->animations()[0].samplers[1].repaired);
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  EXPECT_FALSE(out->animations()[0].samplers[1].repaired);
+  EXPECT_TRUE(out->warnings().empty());
+  expectSameCurves(in.value(), out.value());
+}
+
+// ---- Edits ---------------------------------------------------------------------
+
+// Keys {0, 2, 4} of sampler 0 (translation, its own times accessor 5).
+//   x  4 |              *            4 |              *
+//      2 |     *    *          ->    2 |          *
+//      0 |  *                        0 |  *
+TEST(GltfSaveEdit, KeepFirstMiddleLast) {
+  for (const FileFormat format : {FileFormat::kGlb, FileFormat::kGltf}) {
+    SCOPED_TRACE(formatName(format));
+    Result<Document> in = loadGlb(richDocument());
+    ASSERT_LOADS(in);
+    TempDir dir;
+    Result<Document> out = saveAndReload(in.value(), {{0, 0, {0, 2, 4}, Interpolation::kLinear}}, format, dir);
+    ASSERT_LOADS(out);
+
+    const Curve& before = in->animations()[0].samplers[0].curve;
+    const Curve& after = out->animations()[0].samplers[0].curve;
+    ASSERT_EQ(after.keyCount(), 3u);
+    const std::vector<float> times = {before.times[0], before.times[2], before.times[4]};
+    std::vector<float> values;
+    for (size_t k : {0, 2, 4}) values.insert(values.end(), before.keyValue(k), before.keyValue(k) + 3);
+    EXPECT_TRUE(sameBits(after.times, times));
+    EXPECT_TRUE(sameBits(after.values, values));
+    EXPECT_EQ(after.interpolation, Interpolation::kLinear);
+    // The other samplers are untouched.
+    for (size_t s = 1; s < 3; ++s) {
+      EXPECT_TRUE(sameBits(out->animations()[0].samplers[s].curve.values, in->animations()[0].samplers[s].curve.values));
+      EXPECT_TRUE(sameBits(out->animations()[0].samplers[s].curve.times, in->animations()[0].samplers[s].curve.times));
+    }
+
+    const Json& json = out->impl().json;
+    const Json& input = json["accessors"][out->animations()[0].samplers[0].input_accessor];
+    EXPECT_EQ(input["min"], OJson::array({0.0}));
+    EXPECT_EQ(input["max"], OJson::array({2.0}));
+    EXPECT_EQ(input["count"], 3);
+
+    // Accessors 2 and 5 only sampler 0 used: gone (7 - 2 old + 2 new); bufferViews likewise.
+    EXPECT_EQ(json["accessors"].size(), 7u);
+    EXPECT_EQ(json["bufferViews"].size(), 8u);
+    for (const Json& accessor : json["accessors"]) EXPECT_NE(accessor["count"], 15) << "translation output left behind";
+
+    // Meshes, skins and images still point at the same bytes.
+    const Json& in_json = in->impl().json;
+    auto position = [](const Json& j) { return j["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<size_t>(); };
+    EXPECT_EQ(accessorBytes(out.value(), position(json)), accessorBytes(in.value(), position(in_json)));
+    EXPECT_EQ(json["meshes"][0]["primitives"][0]["targets"][1]["POSITION"].get<size_t>(), position(json));
+    EXPECT_EQ(accessorBytes(out.value(), json["skins"][0]["inverseBindMatrices"].get<size_t>()),
+              accessorBytes(in.value(), in_json["skins"][0]["inverseBindMatrices"].get<size_t>()));
+    EXPECT_EQ(viewBytes(out.value(), json["images"][0]["bufferView"].get<size_t>()),
+              viewBytes(in.value(), in_json["images"][0]["bufferView"].get<size_t>()));
+
+    // Names, extras and unknown extension objects survive; only indices are renumbered.
+    for (const char* key : {"extras", "meshes", "nodes", "asset"}) EXPECT_EQ(json[key], in_json[key]) << key;
+    auto withoutIndex = [](OJson object, const char* key) {
+      object.erase(key);
+      return object;
+    };
+    EXPECT_EQ(withoutIndex(json["skins"][0], "inverseBindMatrices"), withoutIndex(in_json["skins"][0], "inverseBindMatrices"));
+    EXPECT_EQ(withoutIndex(json["images"][0], "bufferView"), withoutIndex(in_json["images"][0], "bufferView"));
+    const Json& animation = json["animations"][0];
+    EXPECT_EQ(animation["name"], "Wave");
+    EXPECT_EQ(animation["extras"], in_json["animations"][0]["extras"]);
+    EXPECT_EQ(animation["channels"], in_json["animations"][0]["channels"]);
+    EXPECT_EQ(animation["samplers"][0]["extras"], in_json["animations"][0]["samplers"][0]["extras"]);
+    EXPECT_EQ(animation["samplers"][1]["extensions"], in_json["animations"][0]["samplers"][1]["extensions"]);
+  }
+}
+
+TEST(GltfSaveEdit, DeclaredUnknownExtensionKeepsEveryAccessor) {
+  GltfBuilder b = richDocument();
+  b.json["extensionsUsed"] = {"EXT_animopt_private"};
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {{0, 0, {0, 4}, Interpolation::kLinear}}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  const Json& json = out->impl().json;
+  const Json& in_json = in->impl().json;
+  EXPECT_EQ(json["accessors"].size(), in_json["accessors"].size() + 2);
+  for (size_t a = 0; a < in_json["accessors"].size(); ++a) {
+    EXPECT_EQ(json["accessors"][a], in_json["accessors"][a]) << "accessor " << a;
+    EXPECT_EQ(accessorBytes(out.value(), a), accessorBytes(in.value(), a)) << "accessor " << a;
+  }
+  EXPECT_EQ(json["extensionsUsed"], in_json["extensionsUsed"]);
+  EXPECT_EQ(json["nodes"][1]["extensions"], in_json["nodes"][1]["extensions"]);
+  EXPECT_EQ(out->animations()[0].samplers[0].curve.keyCount(), 2u);
+}
+
+TEST(GltfSaveEdit, SharedInputAccessorSurvives) {
+  // Sampler 1 (rotation) shares times accessor 1 with sampler 2: editing it keeps accessor 1.
+  Result<Document> in = loadGlb(basicDocument());
+  ASSERT_LOADS(in);
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {{0, 1, {0, 1, 4}, Interpolation::kLinear}}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  EXPECT_EQ(out->animations()[0].samplers[1].curve.keyCount(), 3u);
+  EXPECT_TRUE(sameBits(out->animations()[0].samplers[2].curve.times, in->animations()[0].samplers[2].curve.times));
+  EXPECT_EQ(out->impl().json["accessors"].size(), 5u - 1 + 2);  // the rotation output went, times stayed
+}
+
+TEST(GltfSaveEdit, CubicSplineToLinear) {
+  // 3 keys, translation x: values 0, 1, 0 with in/out tangents 10+k / 20+k
+  GltfBuilder b = basicDocument();
+  const int times = b.addFloats({0, 1, 2}, "SCALAR");
+  std::vector<float> data;
+  for (int k = 0; k < 3; ++k)
+    data.insert(data.end(), {10.0f + k, 0, 0, k == 1 ? 1.0f : 0.0f, float(k), 0, 20.0f + k, 0, 0});
+  b.sampler(0) = {{"input", times}, {"output", b.addFloats(data, "VEC3")}, {"interpolation", "CUBICSPLINE"}};
+  Result<Document> in = loadGltf(b);
+  ASSERT_LOADS(in);
+  for (const std::vector<uint32_t>& kept : {std::vector<uint32_t>{0, 1, 2}, std::vector<uint32_t>{0, 2}}) {
+    SCOPED_TRACE(kept.size());
+    TempDir dir;
+    Result<Document> out = saveAndReload(in.value(), {{0, 0, kept, Interpolation::kLinear}}, FileFormat::kGlb, dir);
+    ASSERT_LOADS(out);
+    const Curve& curve = out->animations()[0].samplers[0].curve;
+    EXPECT_EQ(curve.interpolation, Interpolation::kLinear);
+    EXPECT_EQ(out->impl().json["animations"][0]["samplers"][0]["interpolation"], "LINEAR");
+    std::vector<float> values, times;
+    for (uint32_t k : kept) {
+      values.insert(values.end(), in->animations()[0].samplers[0].curve.keyValue(k),
+                    in->animations()[0].samplers[0].curve.keyValue(k) + 3);
+      times.push_back(float(k));
+    }
+    EXPECT_TRUE(sameBits(curve.values, values));
+    EXPECT_TRUE(sameBits(curve.times, times));
+  }
+}
+
+TEST(GltfSaveEdit, CubicSplineKeptWhole) {
+  GltfBuilder b = basicDocument();
+  const int times = b.addFloats({0, 1}, "SCALAR");
+  b.sampler(0) = {{"input", times},
+                  {"output", b.addFloats({1, 0, 0, 0, 0, 0, 2, 0, 0, 3, 0, 0, 1, 0, 0, 4, 0, 0}, "VEC3")},
+                  {"interpolation", "CUBICSPLINE"}};
+  Result<Document> in = loadGltf(b);
+  ASSERT_LOADS(in);
+  TempDir dir;
+  Result<Document> out =
+      saveAndReload(in.value(), {{0, 0, {0, 1}, Interpolation::kCubicSpline}}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  expectSameCurves(in.value(), out.value());
+  EXPECT_EQ(out->animations()[0].samplers[0].curve.interpolation, Interpolation::kCubicSpline);
+}
+
+TEST(GltfSaveEdit, LinearToStep) {
+  Result<Document> in = loadGltf(basicDocument());
+  ASSERT_LOADS(in);
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {{0, 2, {0, 1, 2, 3, 4}, Interpolation::kStep}}, FileFormat::kGltf, dir);
+  ASSERT_LOADS(out);
+  EXPECT_EQ(out->animations()[0].samplers[2].curve.interpolation, Interpolation::kStep);
+  EXPECT_TRUE(sameBits(out->animations()[0].samplers[2].curve.values, in->animations()[0].samplers[2].curve.values));
+}
+
+TEST(GltfSaveEdit, NormalizedShortRotationStaysShortAndBitExact) {
+  GltfBuilder b = basicDocument();
+  const std::vector<int16_t> raw = {0,     0, 0, 32767, 0, 0, 23170, 23170, 0, 0, 32767, 0, 0,
+                                    0,     -23170, 23170, 0, 0, 0, -32767};
+  b.sampler(1)["output"] = b.addNormalized(raw, kShort, "VEC4");
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {{0, 1, {0, 2, 4}, Interpolation::kLinear}}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  const Sampler& sampler = out->animations()[0].samplers[1];
+  EXPECT_EQ(sampler.output_component, ComponentType::kShort);
+  const Json& accessor = out->impl().json["accessors"][sampler.output_accessor];
+  EXPECT_EQ(accessor["componentType"], kShort);
+  EXPECT_EQ(accessor["normalized"], true);
+  std::vector<int16_t> expected;
+  for (size_t k : {0, 2, 4}) expected.insert(expected.end(), raw.begin() + ptrdiff_t(4 * k), raw.begin() + ptrdiff_t(4 * k + 4));
+  EXPECT_EQ(accessorBytes(out.value(), sampler.output_accessor), toBytes(expected));
+}
+
+// Every code of each normalized type through load -> edit -> save -> load, as a
+// weights track of 2 targets: decoded values stay bit-identical; stored codes too,
+// except the signed minimum (-128, -32768), which decodes to -1 like its neighbour.
+template <class T>
+void checkEveryCode(int component_type) {
+  std::vector<T> codes;
+  for (int64_t c = std::numeric_limits<T>::min(); c <= std::numeric_limits<T>::max(); ++c) codes.push_back(T(c));
+  const size_t keys = codes.size() / 2;
+  std::vector<float> times(keys);
+  for (size_t k = 0; k < keys; ++k) times[k] = float(k);
+  GltfBuilder b = basicDocument();
+  b.sampler(2) = {{"input", b.addFloats(times, "SCALAR")}, {"output", b.addNormalized(codes, component_type, "SCALAR")}};
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  std::vector<uint32_t> kept;
+  for (uint32_t k = 0; k < keys; ++k)
+    if (k != 1) kept.push_back(k);  // drop one key so that the sampler is rewritten
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {{0, 2, kept, Interpolation::kLinear}}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  const Sampler& sampler = out->animations()[0].samplers[2];
+  EXPECT_EQ(out->impl().json["accessors"][sampler.output_accessor]["componentType"], component_type);
+  std::vector<float> expected;
+  std::vector<T> expected_codes;
+  const Curve& before = in->animations()[0].samplers[2].curve;
+  for (uint32_t k : kept)
+    for (size_t i = 0; i < 2; ++i) {
+      expected.push_back(before.keyValue(k)[i]);
+      const T code = codes[2 * k + i];
+      expected_codes.push_back(code == std::numeric_limits<T>::min() && code < 0 ? T(code + 1) : code);
+    }
+  EXPECT_TRUE(sameBits(sampler.curve.values, expected));
+  EXPECT_EQ(accessorBytes(out.value(), sampler.output_accessor), toBytes(expected_codes));
+}
+
+TEST(GltfSaveEdit, EveryNormalizedCodeRoundTrips) {
+  checkEveryCode<int8_t>(kByte);
+  checkEveryCode<uint8_t>(kUnsignedByte);
+  checkEveryCode<int16_t>(kShort);
+  checkEveryCode<uint16_t>(kUnsignedShort);
+}
+
+TEST(GltfSaveEdit, BadEditsAreRefused) {
+  GltfBuilder b = basicDocument();
+  b.addSampler(1, 2);  // sampler 3: used by no channel, not simplifiable
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  const std::vector<SamplerEdit> bad[] = {
+      {{1, 0, {0, 4}, Interpolation::kLinear}},                // no animation 1
+      {{0, 9, {0, 4}, Interpolation::kLinear}},                // no sampler 9
+      {{0, 3, {0, 4}, Interpolation::kLinear}},                // not simplifiable
+      {{0, 0, {}, Interpolation::kLinear}},                    // no key
+      {{0, 0, {0, 5}, Interpolation::kLinear}},                // key 5 of 5
+      {{0, 0, {2, 1}, Interpolation::kLinear}},                // descending
+      {{0, 0, {0, 0, 4}, Interpolation::kLinear}},             // repeated
+      {{0, 0, {0, 1, 2, 3, 4}, Interpolation::kCubicSpline}},  // CUBICSPLINE from LINEAR
+  };
+  for (const std::vector<SamplerEdit>& edits : bad) {
+    const Result<std::vector<OutputFile>> files = saveMemory(in.value(), edits, FileFormat::kGlb, "x.glb");
+    ASSERT_FALSE(files.ok()) << "sampler " << edits[0].sampler << ", " << edits[0].kept.size() << " keys";
+    EXPECT_EQ(files.status().code(), StatusCode::kOutputFailure);
+  }
+}
+
+// ---- saveFile ------------------------------------------------------------------
+
+class SaveFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(dir_.path().empty());
+    input_ = dir_.file("in.glb");
+    writeFile(input_, basicDocument().glb());
+    Result<Document> doc = loadFile(input_);
+    ASSERT_LOADS(doc);
+    doc_ = std::move(doc.value());
+  }
+
+  TempDir dir_;
+  std::string input_;
+  Document doc_;
+  const std::vector<SamplerEdit> edits_ = {{0, 0, {0, 4}, Interpolation::kLinear}};
+};
+
+TEST_F(SaveFileTest, RefusesToWriteOverTheInput) {
+  const std::vector<uint8_t> before = readFile(input_);
+  const Status status = saveFile(doc_, edits_, input_);
+  EXPECT_EQ(status.code(), StatusCode::kOutputFailure);
+  EXPECT_NE(status.message().find("is an input file"), std::string::npos) << status.message();
+  EXPECT_EQ(readFile(input_), before);
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb"}));
+}
+
+TEST_F(SaveFileTest, RefusesToWriteOverTheInputThroughALink) {
+  ASSERT_EQ(symlink(input_.c_str(), dir_.file("link.glb").c_str()), 0);
+  ASSERT_EQ(link(input_.c_str(), dir_.file("hard.glb").c_str()), 0);
+  const std::vector<uint8_t> before = readFile(input_);
+  for (const char* name : {"link.glb", "hard.glb"}) {
+    const Status status = saveFile(doc_, edits_, dir_.file(name));
+    EXPECT_EQ(status.code(), StatusCode::kOutputFailure) << name;
+    EXPECT_EQ(readFile(input_), before) << name;
+  }
+  EXPECT_EQ(saveFile(doc_, edits_, dir_.path() + "/./in.glb").code(), StatusCode::kOutputFailure);
+}
+
+TEST_F(SaveFileTest, OverwritesTheInputWhenAllowed) {
+  ASSERT_TRUE(saveFile(doc_, edits_, input_, true).ok());
+  Result<Document> again = loadFile(input_);
+  ASSERT_LOADS(again);
+  EXPECT_EQ(again->animations()[0].samplers[0].curve.keyCount(), 2u);
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb"}));
+}
+
+TEST_F(SaveFileTest, WritesAtomicallyWithoutLeftovers) {
+  SaveStats stats;
+  ASSERT_TRUE(saveFile(doc_, edits_, dir_.file("out.glb"), false, &stats).ok());
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb", "out.glb"}));
+  EXPECT_EQ(stats.file_bytes, readFile(dir_.file("out.glb")).size());
+  struct stat info;
+  ASSERT_EQ(stat(dir_.file("out.glb").c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0644u);
+  // Writing over an earlier output replaces it whole.
+  ASSERT_TRUE(saveFile(doc_, {}, dir_.file("out.glb")).ok());
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb", "out.glb"}));
+  Result<Document> out = loadFile(dir_.file("out.glb"));
+  ASSERT_LOADS(out);
+  EXPECT_EQ(out->animations()[0].samplers[0].curve.keyCount(), 5u);
+}
+
+TEST_F(SaveFileTest, FailureLeavesNothingBehind) {
+  const Status status = saveFile(doc_, edits_, dir_.file("missing/out.glb"));
+  EXPECT_EQ(status.code(), StatusCode::kOutputFailure);
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb"}));
+  EXPECT_EQ(saveFile(doc_, edits_, dir_.file("out.obj")).code(), StatusCode::kOutputFailure);
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb"}));
+}
+
+TEST_F(SaveFileTest, GltfOutputWritesTheBinBesideIt) {
+  ASSERT_TRUE(saveFile(doc_, edits_, dir_.file("out.gltf")).ok());
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb", "out.gltf", "out.bin"}));
+  const std::vector<uint8_t> text = readFile(dir_.file("out.gltf"));
+  const OJson json = OJson::parse(text.begin(), text.end());
+  ASSERT_EQ(json["buffers"].size(), 1u);
+  EXPECT_EQ(json["buffers"][0]["uri"], "out.bin");
+  EXPECT_EQ(json["buffers"][0]["byteLength"], readFile(dir_.file("out.bin")).size());
+  Result<Document> out = loadFile(dir_.file("out.gltf"));
+  ASSERT_LOADS(out);
+  EXPECT_EQ(out->animations()[0].samplers[0].curve.keyCount(), 2u);
+}
+
+TEST_F(SaveFileTest, GltfOutputNameWithASpace) {
+  ASSERT_TRUE(saveFile(doc_, edits_, dir_.file("my model.gltf")).ok());
+  EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb", "my model.gltf", "my model.bin"}));
+  const std::vector<uint8_t> text = readFile(dir_.file("my model.gltf"));
+  EXPECT_EQ(OJson::parse(text.begin(), text.end())["buffers"][0]["uri"], "my%20model.bin");
+  ASSERT_LOADS(loadFile(dir_.file("my model.gltf")));
+}
+
+// a.gltf reads its buffer from `uri`; saving b.gltf would write b.bin / "b c.bin".
+void expectBinOfInputProtected(const std::string& uri, const std::string& bin_name, const std::string& output) {
+  TempDir dir;
+  const GltfBuilder b = basicDocument();
+  OJson root = b.json;
+  root["buffers"] = OJson::array({{{"uri", uri}, {"byteLength", b.bin.size()}}});
+  const std::string text = root.dump();
+  writeFile(dir.file("a.gltf"), std::vector<uint8_t>(text.begin(), text.end()));
+  writeFile(dir.file(bin_name), b.bin);
+  Result<Document> doc = loadFile(dir.file("a.gltf"));
+  ASSERT_LOADS(doc);
+  const Status status = saveFile(doc.value(), {{0, 0, {0, 4}, Interpolation::kLinear}}, dir.file(output));
+  EXPECT_EQ(status.code(), StatusCode::kOutputFailure) << "wrote over the input's buffer " << bin_name;
+  EXPECT_EQ(readFile(dir.file(bin_name)), b.bin);
+  EXPECT_EQ(listDir(dir.path()), (std::set<std::string>{"a.gltf", bin_name}));
+}
+
+TEST(GltfSaveFile, RefusesToWriteOverTheInputsBuffer) { expectBinOfInputProtected("b.bin", "b.bin", "b.gltf"); }
+
+TEST(GltfSaveFile, RefusesToWriteOverTheInputsPercentEncodedBuffer) {
+  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/save.cpp:523 compares the output with doc.base_dir + \"/\" + the "
+                  "buffer URI as written (\"b%20c.bin\"), but the loader reads the percent-decoded name "
+                  "(tinygltf urldecode: \"b c.bin\"); saving \"b c.gltf\" then overwrites the input's buffer";
+  expectBinOfInputProtected("b%20c.bin", "b c.bin", "b c.gltf");
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
