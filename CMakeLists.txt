@@ -14,6 +14,7 @@ option(ANIMOPT_BUILD_SAMPLES "Build the sample generator" ON)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(meshoptimizer REQUIRED)
 
 set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
@@ -27,7 +28,7 @@ add_library(animopt STATIC ${ANIMOPT_CORE_SOURCES} ${ANIMOPT_GLTF_SOURCES} ${ANI
 add_library(animopt::animopt ALIAS animopt)
 target_include_directories(animopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json)
+target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 target_compile_options(animopt PRIVATE ${ANIMOPT_WARNINGS})
 set_target_properties(animopt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # tinygltf is compiled here, in one translation unit with hidden visibility: Debian's

@@ -35,6 +35,9 @@ struct Document::Impl {
   // Some extension in use may reference accessors or bufferViews in ways we do not
   // know: the writer then renumbers nothing and removes nothing.
   bool unknown_references = false;
+  // Buffers hold bytes no bufferView needs (decoded EXT_meshopt_compression): the
+  // writer copies bufferViews, never whole buffers.
+  bool compact_buffers = false;
 };
 
 // Size in bytes of one component of a glTF componentType code; 0 when unknown.

@@ -12,6 +12,7 @@
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
 #include "gltf/json_util.h"
+#include "gltf/meshopt.h"
 #include "gltf/scene.h"
 #include "gltf/tinygltf_bridge.h"
 
@@ -61,7 +62,8 @@ const std::set<std::string>& knownExtensions() {
       "KHR_materials_variants", "KHR_materials_volume", "KHR_materials_anisotropy", "KHR_materials_dispersion",
       "KHR_materials_pbrSpecularGlossiness", "KHR_lights_punctual", "KHR_xmp_json_ld", "KHR_animation_pointer",
       "EXT_texture_webp", "EXT_texture_avif", "EXT_mesh_gpu_instancing", "EXT_lights_image_based",
-      "MSFT_texture_dds", "KHR_materials_diffuse_transmission"};
+      "MSFT_texture_dds", "KHR_materials_diffuse_transmission",
+      "EXT_meshopt_compression"};  // decoded on load (meshopt.cpp)
   return known;
 }
 
@@ -159,15 +161,9 @@ class Loader {
     std::vector<std::string> used, required;
     ANIMOPT_RETURN_IF_ERROR(names("extensionsUsed", &used));
     ANIMOPT_RETURN_IF_ERROR(names("extensionsRequired", &required));
-    for (const std::string& name : required) {
-      if (name == "EXT_meshopt_compression")
-        return unsupported("EXT_meshopt_compression is not supported yet: decompress the file first (gltfpack -noq "
-                           "without -c, or gltf-transform copy)");
+    for (const std::string& name : required)
       if (!knownExtensions().count(name)) return unsupported("required extension " + name + " is not supported");
-    }
     for (const std::string& name : used) {
-      if (name == "EXT_meshopt_compression")
-        return unsupported("EXT_meshopt_compression is not supported yet: decompress the file first");
       if (!knownExtensions().count(name)) {
         doc_.unknown_references = true;
         doc_.warnings.push_back("extension " + name + " is unknown: kept as it is; no accessor or bufferView is "
@@ -486,6 +482,21 @@ Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, con
   return Status();
 }
 
+// The same container (.gltf text, or GLB with the original BIN chunk) around new JSON text.
+std::vector<uint8_t> rebuildContainer(const std::string& json, const uint8_t* data, size_t size, FileFormat format) {
+  if (format == FileFormat::kGltf) return std::vector<uint8_t>(json.begin(), json.end());
+  std::vector<uint8_t> out(12 + 8);
+  const size_t padded = (json.size() + 3) & ~size_t(3);
+  out.insert(out.end(), json.begin(), json.end());
+  out.resize(20 + padded, ' ');
+  // Chunks after the JSON chunk, as they are (parseContainer checked their lengths).
+  const size_t rest = 12 + 8 + size_t(readU32(data + 12));
+  out.insert(out.end(), data + rest, data + size);
+  const uint32_t header[5] = {kGlbMagic, 2, uint32_t(out.size()), uint32_t(padded), kChunkJson};
+  std::memcpy(out.data(), header, sizeof header);
+  return out;
+}
+
 // What tinygltf would refuse with a message naming no place: checked first.
 Status checkBufferViewsJson(const Json& root) {
   const Json& views = rootArray(root, "bufferViews");
@@ -539,7 +550,12 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
     }
   }
   ANIMOPT_RETURN_IF_ERROR(checkBufferViewsJson(doc.json));
-  TinyLoadResult tiny = tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir, options.max_file_bytes);
+  const bool meshopt = usesMeshopt(doc.json);
+  std::vector<uint8_t> patched;  // what tinygltf reads when fallback buffers need stand-ins
+  if (meshopt) patched = rebuildContainer(withLoadableFallbacks(doc.json).dump(), data, size, doc.format);
+  TinyLoadResult tiny = meshopt ? tinyLoad(patched.data(), patched.size(), doc.format == FileFormat::kGlb, base_dir,
+                                           options.max_file_bytes)
+                                : tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir, options.max_file_bytes);
   if (!tiny.ok) {
     std::string message = firstLine(tiny.error.empty() ? std::string("tinygltf could not load the file") : tiny.error);
     return invalidInput(message);
@@ -553,6 +569,7 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
     if (uri != buffers[b].end() && uri->is_string() && uri->get<std::string>().rfind("data:", 0) != 0)
       doc.file_bytes += doc.buffers[b].size();
   }
+  if (meshopt) ANIMOPT_RETURN_IF_ERROR(decodeMeshopt(doc, options.max_decoded_bytes));
   Loader loader(doc, options);
   ANIMOPT_RETURN_IF_ERROR(loader.run());
   return document;

@@ -298,7 +298,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     return (it != views_in[v].end() && it->is_number_unsigned()) ? it->get<uint64_t>() : 0;
   };
   auto viewBuffer = [&](size_t v) { return size_t(viewField(v, "buffer")); };
-  if (!any_view_dropped) {
+  if (!any_view_dropped && !doc.compact_buffers) {
     // Whole buffers back to back, each at a multiple of 4: every old offset stays valid.
     std::vector<uint64_t> buffer_base(doc.buffers.size(), 0);
     for (size_t b = 0; b < doc.buffers.size(); ++b) {
@@ -559,7 +559,7 @@ Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits,
   for (const Json& buffer : buffers)
     if (buffer.is_object() && buffer.contains("uri") && buffer["uri"].is_string() &&
         buffer["uri"].get<std::string>().rfind("data:", 0) != 0)
-      inputs.push_back(doc.base_dir + "/" + buffer["uri"].get<std::string>());
+      inputs.push_back(doc.base_dir + "/" + uriDecode(buffer["uri"].get<std::string>()));
   const std::string dir = dirOf(path);
   copyExternalImages(doc, dir, &files.value());
   for (const OutputFile& file : files.value()) {

@@ -53,3 +53,6 @@ add_test(NAME cli.in_place
   COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/inplace.gltf' && '${TOOL}' optimize '${WORK}/inplace.gltf' --in-place -q && '${TOOL}' inspect '${WORK}/inplace.gltf' | grep -q '176 keys' && ! ls '${WORK}' | grep -q animopt-")
 add_test(NAME cli.symlink_to_input
   COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/linked.gltf' && ln -sf '${WORK}/linked.gltf' '${WORK}/link.gltf' && '${TOOL}' optimize '${WORK}/linked.gltf' -o '${WORK}/link.gltf'; test $? -eq 1 && cmp '${SAMPLES}/rigid.gltf' '${WORK}/linked.gltf'")
+
+add_test(NAME cli.shared_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shared_data.sh ${TOOL} ${ANIMOPT_SHARED_DATA_DIR} ${WORK}/shared)
+set_tests_properties(cli.shared_data PROPERTIES SKIP_RETURN_CODE 77)

@@ -705,12 +705,44 @@ TEST(GltfLoadExtensions, KnownRequiredExtensionLoads) {
   EXPECT_TRUE(doc->warnings().empty());
 }
 
-TEST(GltfLoadExtensions, MeshoptCompressionIsUnsupported) {
+// EXT_meshopt_compression is decoded on load (valid data: pipeline Meshopt test with
+// gltfpack); every range and field of the extension is checked first.
+TEST(GltfLoadExtensions, MeshoptCompressionFieldsAreChecked) {
+  auto broken = [](const Json& extension) {
+    GltfBuilder b = basicDocument();
+    b.json["extensionsUsed"] = {"EXT_meshopt_compression"};
+    b.view(2)["extensions"] = {{"EXT_meshopt_compression", extension}};
+    return b;
+  };
+  const Json good = {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 8}, {"byteStride", 4}, {"count", 2}, {"mode", "ATTRIBUTES"}};
+  Json e = good;
+  e["buffer"] = 7;
+  EXPECT_LOAD_ERROR(loadGltf(broken(e)), kInvalid, "bufferView 2 EXT_meshopt_compression: buffer index 7 out of range");
+  e = good;
+  e["byteLength"] = 1u << 30;
+  EXPECT_LOAD_ERROR(loadGlb(broken(e)), kInvalid, "bufferView 2 EXT_meshopt_compression: bytes 0..");
+  e = good;
+  e["mode"] = "SPIRAL";
+  EXPECT_LOAD_ERROR(loadGltf(broken(e)), kInvalid, "unknown mode 'SPIRAL'");
+  e = good;
+  e["byteStride"] = 6;
+  EXPECT_LOAD_ERROR(loadGltf(broken(e)), kInvalid, "byteStride 6 is not valid for ATTRIBUTES");
+  e = good;
+  e["count"] = 1000000;
+  EXPECT_LOAD_ERROR(loadGltf(broken(e)), kInvalid, "exceed the bufferView");
+  e = good;
+  e["filter"] = "QUATERNION";
+  EXPECT_LOAD_ERROR(loadGltf(broken(e)), kInvalid, "filter 'QUATERNION' is not valid");
+  // Bytes that are not a meshopt stream: the decoder's error, no crash.
+  EXPECT_LOAD_ERROR(loadGltf(broken(good)), kInvalid, "compressed data cannot be decoded");
+  // Declared but unused: loads, and the warning says the output is uncompressed.
   GltfBuilder b = basicDocument();
   b.json["extensionsUsed"] = {"EXT_meshopt_compression"};
-  EXPECT_LOAD_ERROR(loadGltf(b), kUnsupported, "EXT_meshopt_compression is not supported");
   b.json["extensionsRequired"] = {"EXT_meshopt_compression"};
-  EXPECT_LOAD_ERROR(loadGlb(b), kUnsupported, "EXT_meshopt_compression is not supported");
+  Result<Document> doc = loadGlb(b);
+  ASSERT_LOADS(doc);
+  ASSERT_EQ(doc->warnings().size(), 1u);
+  EXPECT_NE(doc->warnings()[0].find("written uncompressed"), std::string::npos);
 }
 
 // A KHR_animation_pointer channel has no target.node: passed through, its sampler

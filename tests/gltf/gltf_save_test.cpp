@@ -530,9 +530,7 @@ void expectBinOfInputProtected(const std::string& uri, const std::string& bin_na
 TEST(GltfSaveFile, RefusesToWriteOverTheInputsBuffer) { expectBinOfInputProtected("b.bin", "b.bin", "b.gltf"); }
 
 TEST(GltfSaveFile, RefusesToWriteOverTheInputsPercentEncodedBuffer) {
-  if (!runKnownBugs()) GTEST_SKIP() << "BUG: src/gltf/save.cpp:562 (saveFile) compares the output with doc.base_dir + \"/\" + the "
-                  "buffer URI as written (\"b%20c.bin\"), but the loader reads the percent-decoded name "
-                  "(tinygltf urldecode: \"b c.bin\"); saving \"b c.gltf\" then overwrites the input's buffer";
+  // Regression: the URI as written ("b%20c.bin") names the file "b c.bin".
   expectBinOfInputProtected("b%20c.bin", "b c.bin", "b c.gltf");
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -266,6 +267,49 @@ TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
   EXPECT_LE(worst["max_error"].get<double>(), worst["tolerance"].get<double>());
   EXPECT_GE(worst["time"].get<double>(), 0.0);
   EXPECT_LE(worst["time"].get<double>(), 3.0);
+}
+
+}  // namespace
+
+namespace {
+
+// EXT_meshopt_compression: gltfpack -c writes the same quantized data as gltfpack
+// without -c, compressed; decoded, every curve must be bit-identical to it.
+TEST(Meshopt, DecodedCurvesEqualTheUncompressedTwin) {
+  if (std::system("gltfpack -h > /dev/null 2>&1") != 0 && std::system("command -v gltfpack > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "gltfpack not installed (scripts/setup installs it)";
+  const fs::path dir = fs::temp_directory_path() / ("animopt-meshopt-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string input = std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb";
+  const std::string packed = (dir / "c.glb").string(), plain = (dir / "u.glb").string();
+  ASSERT_EQ(std::system(("gltfpack -i '" + input + "' -o '" + packed + "' -c > /dev/null 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system(("gltfpack -i '" + input + "' -o '" + plain + "' > /dev/null 2>&1").c_str()), 0);
+  auto c = animopt::gltf::loadFile(packed);
+  auto u = animopt::gltf::loadFile(plain);
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  ASSERT_TRUE(u.ok()) << u.status().message();
+  ASSERT_EQ(c->animations().size(), u->animations().size());
+  size_t curves = 0;
+  for (size_t a = 0; a < c->animations().size(); ++a) {
+    const auto& ca = c->animations()[a];
+    const auto& ua = u->animations()[a];
+    ASSERT_EQ(ca.samplers.size(), ua.samplers.size());
+    for (size_t s = 0; s < ca.samplers.size(); ++s) {
+      const animopt::Curve& x = ca.samplers[s].curve;
+      const animopt::Curve& y = ua.samplers[s].curve;
+      ASSERT_EQ(x.times.size(), y.times.size());
+      ASSERT_EQ(x.values.size(), y.values.size());
+      EXPECT_EQ(0, std::memcmp(x.times.data(), y.times.data(), x.times.size() * sizeof(float))) << a << "/" << s;
+      EXPECT_EQ(0, std::memcmp(x.values.data(), y.values.data(), x.values.size() * sizeof(float))) << a << "/" << s;
+      ++curves;
+    }
+  }
+  EXPECT_GT(curves, 20u);
+  uint64_t before = 0, after = 0;
+  checkBound(packed, {}, &before, &after);
+  EXPECT_LT(after, before);
+  if (validatorAvailable()) checkValidator(packed, dir);
+  fs::remove_all(dir);
 }
 
 }  // namespace
