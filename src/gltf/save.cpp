@@ -568,7 +568,10 @@ Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits,
       if (sameFile(target, input) && !allow_overwrite_input)
         return outputFailure(target + ": is an input file; refusing to write over it (use --in-place)");
   }
-  for (const OutputFile& file : files.value()) {
+  // The main file last: it never names a .bin or an image that is not written yet.
+  std::vector<OutputFile>& outputs = files.value();
+  std::rotate(outputs.begin(), outputs.begin() + 1, outputs.end());
+  for (const OutputFile& file : outputs) {
     const auto slash = file.name.find_last_of('/');
     if (slash != std::string::npos) {
       std::error_code ignored;

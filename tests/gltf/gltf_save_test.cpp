@@ -536,3 +536,36 @@ TEST(GltfSaveFile, RefusesToWriteOverTheInputsPercentEncodedBuffer) {
 
 }  // namespace
 }  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+// KHR_draco_mesh_compression: never decoded; its bufferView's bytes and the
+// extension object come out unchanged, renumbered only.
+TEST(GltfSaveEdit, DracoPrimitivePassesThroughUntouched) {
+  GltfBuilder b = basicDocument();
+  const std::vector<uint8_t> draco = {'D', 'R', 'A', 'C', 'O', 2, 2, 1, 1, 0, 0, 0, 9, 8, 7};
+  const int view = b.addView(draco);
+  OJson& primitive = b.json["meshes"][0]["primitives"][0];
+  primitive["extensions"] = {{"KHR_draco_mesh_compression", {{"bufferView", view}, {"attributes", {{"POSITION", 0}}}}}};
+  b.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  b.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  EXPECT_TRUE(in->warnings().empty());
+  for (const FileFormat format : {FileFormat::kGlb, FileFormat::kGltf}) {
+    TempDir dir;
+    // Drop the middle keys of the translation sampler: its old accessors go, indices move.
+    Result<Document> out = saveAndReload(in.value(), {{0, 0, {0, 4}, Interpolation::kLinear}}, format, dir);
+    ASSERT_LOADS(out);
+    const Json& json = out->impl().json;
+    const Json& extension = json["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+    EXPECT_EQ(extension["attributes"], OJson({{"POSITION", 0}}));
+    EXPECT_EQ(viewBytes(out.value(), extension["bufferView"].get<size_t>()), draco);
+    EXPECT_EQ(json["extensionsRequired"], OJson::array({"KHR_draco_mesh_compression"}));
+    EXPECT_EQ(out->animations()[0].samplers[0].curve.keyCount(), 2u);
+  }
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
