@@ -253,8 +253,9 @@ TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
     keys_after += a["keys_after"].get<uint64_t>();
     for (const auto& c : a["channel_reports"]) {
       EXPECT_LE(c["max_error"].get<double>(), c["tolerance"].get<double>());
-      if (c["path"] == "rotation" && c["interpolation_after"] == "LINEAR")
+      if (c["path"] == "rotation" && c["interpolation_after"] == "LINEAR") {
         EXPECT_EQ(c["bytes_after"].get<uint64_t>(), c["keys_after"].get<uint64_t>() * (4 + 16));
+      }
     }
   }
   EXPECT_EQ(before, j["input"]["animation_bytes"].get<uint64_t>());
