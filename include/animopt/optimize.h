@@ -17,7 +17,22 @@ struct Tolerance {
   bool percent = false;  // value is % of gltf::Document::referenceSize()
 };
 
+// A bound for the nodes whose name matches a glob (* and ?), e.g. "Hand*".
+struct JointBound {
+  std::string pattern;
+  Tolerance max_error;
+};
+
 struct OptimizeOptions {
+  // World-space bound (the default): at every original key time and 3 points between
+  // consecutive keys, the world position of every node an animation moves, and of
+  // the points at shell_distance along its local X, Y and Z axes, moves by at most
+  // max_error; morph weights count as the vertex displacement they cause.
+  // false: per-channel tolerances (the options below max_error).
+  bool world_bound = true;
+  Tolerance max_error{0.1, true};       // model units or % of the reference size; default 0.1%
+  Tolerance shell_distance{1.0, true};  // model units or % of the reference size; default 1%
+  std::vector<JointBound> joint_bounds; // first match wins
   // Largest rotation error at every original key time, degrees. Defaults to 0.05.
   double rotation_tolerance_deg = 0.05;
   // Largest translation error, model units or % of the reference size. Defaults to 0.01%.
@@ -56,6 +71,18 @@ struct ChannelReport {
   double max_error_time = 0.0;  // seconds
 };
 
+// The world-space error of one animation, between input and output.
+struct WorldErrorReport {
+  bool present = false;
+  double max_error = 0.0;  // model units
+  double rms_error = 0.0;
+  double p99_error = 0.0;
+  int node = -1;           // where max_error is
+  std::string node_name;
+  int axis = -1;           // -1 node origin, 0..2 shell point on local X/Y/Z, 3 morph weights
+  double time = 0.0;       // seconds
+};
+
 struct AnimationReport {
   uint32_t index = 0;
   std::string name;
@@ -64,6 +91,8 @@ struct AnimationReport {
   uint64_t keys_after = 0;
   uint64_t bytes_before = 0;  // of the accessors its samplers use, each counted once
   uint64_t bytes_after = 0;   // filled by applySaveStats
+  WorldErrorReport world;     // world_bound mode only
+  int verify_passes = 0;      // world_bound mode: forward-kinematics verifications run
 };
 
 // The worst error of one path over the whole document and where it is.
@@ -85,6 +114,10 @@ struct OptimizeReport {
   uint64_t animation_bytes_before = 0, animation_bytes_after = 0;
   uint64_t keys_before = 0, keys_after = 0;
   PathErrorReport paths[4];  // indexed by Path
+  bool world_bound = false;
+  double max_error = 0.0;       // world bound asked, model units
+  double shell_distance = 0.0;  // model units
+  WorldErrorReport world;       // the worst over all animations
   std::vector<AnimationReport> animations;
   std::vector<ChannelReport> channels;
   std::vector<std::string> warnings;
@@ -99,7 +132,42 @@ struct OptimizeResult {
 
 // Simplifies every simplifiable sampler of doc. A sampler shared by several
 // channels gets the tightest of their tolerances. Lossy within the tolerances.
+// World-bound mode derives a tolerance per channel from the hierarchy (lever arm
+// below the joint, parent's world scale, animated channels along the chain),
+// simplifies, and verifies the bound by forward kinematics over every animation;
+// where it does not hold, the channels above the failing nodes are tightened and
+// simplified again, until it holds (at worst with every key kept). Where it holds
+// with room to spare, all tolerances are loosened together while it still holds.
 OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions& options);
+
+// The world-space comparison of two documents (animopt compare): animations
+// matched by index, nodes by name, then by skin joint order, then by index.
+struct CompareOptions {
+  Tolerance max_error{0.1, true};       // of the first document's reference size
+  Tolerance shell_distance{1.0, true};
+};
+
+struct CompareAnimation {
+  uint32_t index = 0;
+  std::string name;
+  WorldErrorReport world;
+  std::vector<std::string> missing_channels;  // "node 'Hips' rotation" present in the first only
+};
+
+struct CompareReport {
+  std::string first, second;
+  double reference_size = 1.0;
+  double max_error = 0.0;       // asked, model units
+  double shell_distance = 0.0;  // model units
+  bool within = true;           // every animation within max_error and no channel missing
+  std::vector<CompareAnimation> animations;
+  std::vector<std::string> unmatched_nodes;  // moved nodes of the first with no match in the second
+};
+
+CompareReport compareDocuments(const gltf::Document& first, const gltf::Document& second,
+                               const CompareOptions& options);
+std::string compareText(const CompareReport& report);
+std::string compareJson(const CompareReport& report);
 
 // Copies the output sizes of a save into the report.
 void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);

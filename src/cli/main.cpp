@@ -1,6 +1,7 @@
 // animopt: the command-line tool. Parses options into one struct per command,
 // calls the library, prints the report and maps statuses to exit codes
-// (0 done, 1 usage, 2 unreadable or invalid input, 3 unsupported input, 4 output failure).
+// (0 done, 1 usage, 2 unreadable or invalid input, 3 unsupported input, 4 output failure,
+// 5 compare: above the bound).
 #include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
@@ -20,8 +21,13 @@ using animopt::Status;
 using animopt::StatusCode;
 
 constexpr const char* kVersion = "0.1.0";
+constexpr int kExitAboveBound = 5;  // compare: the second file is not within the bound
 
 struct OptimizeCli {
+  std::string max_error;
+  std::string shell_distance;
+  std::string preset;
+  std::vector<std::string> joint_errors;
   std::string input;
   std::string output;
   bool in_place = false;
@@ -39,6 +45,14 @@ struct OptimizeCli {
 struct CopyCli {
   std::string input;
   std::string output;
+};
+
+struct CompareCli {
+  std::string first;
+  std::string second;
+  std::string max_error = "0.1%";
+  std::string shell_distance = "1%";
+  bool json = false;
 };
 
 struct InspectCli {
@@ -92,7 +106,36 @@ Status writeText(const std::string& path, const std::string& text) {
   return Status();
 }
 
-int runOptimize(const OptimizeCli& cli) {
+// The world bound (default) or per-channel tolerances, never both.
+Status worldOptions(const OptimizeCli& cli, bool per_channel_given, animopt::OptimizeOptions* options) {
+  const bool world_given = !cli.max_error.empty() || !cli.preset.empty() || !cli.shell_distance.empty() ||
+                           !cli.joint_errors.empty();
+  if (world_given && per_channel_given)
+    return animopt::usageError("--max-error, --preset, --shell-distance and --joint-error (the world-space bound) "
+                               "cannot be combined with the per-channel options (--criterion, --*-tolerance)");
+  options->world_bound = !per_channel_given;
+  if (!cli.preset.empty() && !cli.max_error.empty())
+    return animopt::usageError("--preset and --max-error both set the bound; give one");
+  std::string bound = cli.max_error.empty() ? "0.1%" : cli.max_error;
+  if (cli.preset == "film") bound = "0.01%";
+  else if (cli.preset == "game") bound = "0.1%";
+  else if (cli.preset == "web") bound = "0.5%";
+  ANIMOPT_RETURN_IF_ERROR(parseTolerance(bound, "--max-error", &options->max_error));
+  ANIMOPT_RETURN_IF_ERROR(parseTolerance(cli.shell_distance.empty() ? std::string("1%") : cli.shell_distance,
+                                         "--shell-distance", &options->shell_distance));
+  for (const std::string& joint : cli.joint_errors) {
+    const auto equals = joint.rfind('=');
+    if (equals == std::string::npos || equals == 0)
+      return animopt::usageError("--joint-error: '" + joint + "' is not PATTERN=BOUND (e.g. 'Hand*=0.05%')");
+    animopt::JointBound bound_of_joint;
+    bound_of_joint.pattern = joint.substr(0, equals);
+    ANIMOPT_RETURN_IF_ERROR(parseTolerance(joint.substr(equals + 1), "--joint-error", &bound_of_joint.max_error));
+    options->joint_bounds.push_back(std::move(bound_of_joint));
+  }
+  return Status();
+}
+
+int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   animopt::OptimizeOptions options;
   options.rotation_tolerance_deg = cli.rotation_deg;
   options.weights_tolerance = cli.weights;
@@ -100,6 +143,7 @@ int runOptimize(const OptimizeCli& cli) {
   options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
+  if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
   if (status.ok()) status = animopt::validateOptions(options);
   if (!status.ok()) return fail(status);
   std::string output = cli.output;
@@ -145,6 +189,20 @@ int runCopy(const CopyCli& cli) {
   return 0;
 }
 
+int runCompare(const CompareCli& cli) {
+  animopt::CompareOptions options;
+  Status status = parseTolerance(cli.max_error, "--max-error", &options.max_error);
+  if (status.ok()) status = parseTolerance(cli.shell_distance, "--shell-distance", &options.shell_distance);
+  if (!status.ok()) return fail(status);
+  auto first = load(cli.first);
+  if (!first.ok()) return fail(first.status());
+  auto second = load(cli.second);
+  if (!second.ok()) return fail(second.status());
+  const animopt::CompareReport report = animopt::compareDocuments(first.value(), second.value(), options);
+  std::fputs((cli.json ? animopt::compareJson(report) : animopt::compareText(report)).c_str(), stdout);
+  return report.within ? 0 : kExitAboveBound;
+}
+
 int runInspect(const InspectCli& cli) {
   auto doc = load(cli.input);
   if (!doc.ok()) return fail(doc.status());
@@ -164,24 +222,33 @@ int main(int argc, char** argv) {
   optimize_cmd->add_option("input", optimize.input, "Input .gltf or .glb")->required();
   optimize_cmd->add_option("-o,--output", optimize.output, "Output .gltf (with a .bin beside it) or .glb");
   optimize_cmd->add_flag("--in-place", optimize.in_place, "Allow writing over the input (without -o: write to it)");
-  optimize_cmd->add_option("--criterion", optimize.criterion,
+  optimize_cmd->add_option("--max-error", optimize.max_error,
+                           "World-space bound (default 0.1%): largest displacement of any moved node or shell "
+                           "point, model units or N% of the reference size");
+  optimize_cmd->add_option("--shell-distance", optimize.shell_distance,
+                           "Distance of the shell points along each node's local axes (default 1%)");
+  optimize_cmd->add_option("--preset", optimize.preset, "film (0.01%), game (0.1%) or web (0.5%)")
+      ->check(CLI::IsMember({"film", "game", "web"}));
+  optimize_cmd->add_option("--joint-error", optimize.joint_errors,
+                           "PATTERN=BOUND: bound for nodes whose name matches (* and ?), e.g. 'Hand*=0.05%'; repeatable");
+  CLI::Option* criterion_opt = optimize_cmd->add_option("--criterion", optimize.criterion,
                            "absolute: deviation at each key's own time (default); lowe: the paper's "
                            "perpendicular deviation / segment length, with the tolerances still holding")
       ->check(CLI::IsMember({"absolute", "lowe"}))
       ->capture_default_str();
-  optimize_cmd->add_option("--lowe-threshold", optimize.lowe_threshold,
+  CLI::Option* lowe_opt = optimize_cmd->add_option("--lowe-threshold", optimize.lowe_threshold,
                            "lowe criterion: deviation / segment length in normalized space, > 0")
       ->capture_default_str();
-  optimize_cmd->add_option("--rotation-tolerance", optimize.rotation_deg,
+  CLI::Option* rotation_opt = optimize_cmd->add_option("--rotation-tolerance", optimize.rotation_deg,
                            "Largest rotation error, degrees, 0 <= DEG < 180")
       ->capture_default_str();
-  optimize_cmd->add_option("--translation-tolerance", optimize.translation,
+  CLI::Option* translation_opt = optimize_cmd->add_option("--translation-tolerance", optimize.translation,
                            "Largest translation error: model units, or N% of the reference size")
       ->capture_default_str();
-  optimize_cmd->add_option("--scale-tolerance", optimize.scale,
+  CLI::Option* scale_opt = optimize_cmd->add_option("--scale-tolerance", optimize.scale,
                            "Largest scale error as a displacement at the reference size: model units, or N%")
       ->capture_default_str();
-  optimize_cmd->add_option("--weights-tolerance", optimize.weights, "Largest morph-weight error, >= 0")
+  CLI::Option* weights_opt = optimize_cmd->add_option("--weights-tolerance", optimize.weights, "Largest morph-weight error, >= 0")
       ->capture_default_str();
   optimize_cmd->add_option("--report", optimize.report_path, "Write a JSON report (schema animopt-report v1)");
   optimize_cmd->add_flag("-v,--verbose", optimize.verbose, "Print a table per animation and path");
@@ -191,6 +258,17 @@ int main(int argc, char** argv) {
   CLI::App* copy_cmd = app.add_subcommand("copy", "Write the document without any change (also .gltf <-> .glb)");
   copy_cmd->add_option("input", copy.input, "Input .gltf or .glb")->required();
   copy_cmd->add_option("output", copy.output, "Output .gltf or .glb")->required();
+
+  CompareCli compare;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "World-space error between two files (any tool); exit 0 within the bound, 5 above");
+  compare_cmd->add_option("original", compare.first, "The original .gltf or .glb")->required();
+  compare_cmd->add_option("optimized", compare.second, "The file to check against it")->required();
+  compare_cmd->add_option("--max-error", compare.max_error, "Bound: model units or N% of the original's reference size")
+      ->capture_default_str();
+  compare_cmd->add_option("--shell-distance", compare.shell_distance, "Shell points along each node's local axes")
+      ->capture_default_str();
+  compare_cmd->add_flag("--json", compare.json, "Print JSON (schema animopt-compare v1)");
 
   InspectCli inspect;
   CLI::App* inspect_cmd = app.add_subcommand("inspect", "List animations, channels, samplers, keys, durations, bytes");
@@ -213,7 +291,13 @@ int main(int argc, char** argv) {
     return int(StatusCode::kUsage);
   }
   try {
-    if (*optimize_cmd) return runOptimize(optimize);
+    if (*optimize_cmd) {
+      bool per_channel = false;
+      for (const CLI::Option* option : {criterion_opt, lowe_opt, rotation_opt, translation_opt, scale_opt, weights_opt})
+        per_channel = per_channel || option->count() > 0;
+      return runOptimize(optimize, per_channel);
+    }
+    if (*compare_cmd) return runCompare(compare);
     if (*copy_cmd) return runCopy(copy);
     if (*inspect_cmd) return runInspect(inspect);
   } catch (const std::exception& e) {

@@ -201,4 +201,65 @@ void computeWorldAndReference(Document::Impl& doc) {
   doc.reference_basis = "unit (no extent)";
 }
 
+Skeleton skeletonOf(const Document& document) {
+  const Document::Impl& doc = document.impl();
+  Skeleton skeleton;
+  const size_t count = doc.nodes.size();
+  skeleton.parent.resize(count);
+  skeleton.has_matrix.resize(count);
+  skeleton.morph_displacement.resize(count);
+  for (size_t n = 0; n < count; ++n) {
+    const Node& node = doc.nodes[n];
+    skeleton.parent[n] = node.parent;
+    skeleton.rest_translation.insert(skeleton.rest_translation.end(), node.translation, node.translation + 3);
+    skeleton.rest_rotation.insert(skeleton.rest_rotation.end(), node.rotation, node.rotation + 4);
+    skeleton.rest_scale.insert(skeleton.rest_scale.end(), node.scale, node.scale + 3);
+    skeleton.rest_matrix.insert(skeleton.rest_matrix.end(), node.matrix, node.matrix + 16);
+    skeleton.has_matrix[n] = node.has_matrix;
+  }
+  for (size_t n = 0; n < count; ++n)
+    if (doc.nodes[n].parent < 0) skeleton.order.push_back(int(n));
+  for (size_t i = 0; i < skeleton.order.size(); ++i)
+    for (int child : doc.nodes[size_t(skeleton.order[i])].children) skeleton.order.push_back(child);
+
+  // Morph targets: the largest displacement of each target over all primitives.
+  const Json& accessors = rootArray(doc.json, "accessors");
+  const Json& meshes = rootArray(doc.json, "meshes");
+  for (size_t n = 0; n < count; ++n) {
+    const int mesh = doc.nodes[n].mesh;
+    if (mesh < 0 || doc.nodes[n].morph_target_count == 0) continue;
+    std::vector<double>& displacement = skeleton.morph_displacement[n];
+    displacement.assign(doc.nodes[n].morph_target_count, 0.0);
+    const Json& primitives = meshes[size_t(mesh)].value("primitives", Json::array());
+    for (const Json& primitive : primitives) {
+      if (!primitive.is_object() || !primitive.contains("targets") || !primitive["targets"].is_array()) continue;
+      const Json& targets = primitive["targets"];
+      for (size_t t = 0; t < targets.size() && t < displacement.size(); ++t) {
+        if (!targets[t].is_object()) continue;
+        auto it = targets[t].find("POSITION");
+        if (it == targets[t].end() || !it->is_number_unsigned() || it->get<uint64_t>() >= accessors.size()) continue;
+        const Json& accessor = accessors[size_t(it->get<uint64_t>())];
+        auto lo = accessor.find("min"), hi = accessor.find("max");
+        if (lo == accessor.end() || hi == accessor.end() || !lo->is_array() || !hi->is_array()) continue;
+        double sum = 0;
+        for (size_t k = 0; k < 3 && k < lo->size() && k < hi->size(); ++k) {
+          if (!(*lo)[k].is_number() || !(*hi)[k].is_number()) continue;
+          const double m = std::max(std::fabs((*lo)[k].get<double>()), std::fabs((*hi)[k].get<double>()));
+          sum += m * m;
+        }
+        displacement[t] = std::max(displacement[t], std::sqrt(sum));
+      }
+    }
+  }
+  return skeleton;
+}
+
+std::vector<ChannelRef> channelsOf(const Document& doc, size_t animation) {
+  std::vector<ChannelRef> channels;
+  const Animation& a = doc.animations()[animation];
+  for (const Channel& channel : a.channels)
+    if (channel.core_path) channels.push_back(ChannelRef{channel.node, channel.path, &a.samplers[channel.sampler].curve});
+  return channels;
+}
+
 }  // namespace animopt::gltf

@@ -2,6 +2,8 @@
 // tolerance a sampler gets); the algorithms live in src/core.
 #include "animopt/optimize.h"
 
+#include "animopt/world.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,8 +40,202 @@ Status validateOptions(const OptimizeOptions& options) {
   ANIMOPT_RETURN_IF_ERROR(check(options.weights_tolerance, "--weights-tolerance"));
   if (!std::isfinite(options.lowe_threshold) || options.lowe_threshold <= 0)
     return usageError("--lowe-threshold: must be a finite number > 0");
+  ANIMOPT_RETURN_IF_ERROR(check(options.max_error.value, "--max-error"));
+  ANIMOPT_RETURN_IF_ERROR(check(options.shell_distance.value, "--shell-distance"));
+  for (const JointBound& joint : options.joint_bounds) {
+    ANIMOPT_RETURN_IF_ERROR(check(joint.max_error.value, "--joint-error"));
+    if (joint.pattern.empty()) return usageError("--joint-error: the name pattern is empty");
+  }
   return Status();
 }
+
+namespace {
+
+double toModelUnits(const Tolerance& tolerance, double reference_size) {
+  return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
+}
+
+// Glob with * and ?, iterative (no recursion), whole-string.
+bool globMatch(const std::string& pattern, const std::string& text) {
+  size_t p = 0, t = 0, star = std::string::npos, mark = 0;
+  while (t < text.size()) {
+    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == text[t])) { ++p; ++t; }
+    else if (p < pattern.size() && pattern[p] == '*') { star = p++; mark = t; }
+    else if (star != std::string::npos) { p = star + 1; t = ++mark; }
+    else return false;
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+SimplifyResult simplifySampler(const gltf::Sampler& sampler, double tolerance, const OptimizeOptions& options) {
+  SimplifyOptions simplify_options;
+  simplify_options.tolerance = tolerance;
+  simplify_options.criterion = options.criterion;
+  simplify_options.lowe_threshold = options.lowe_threshold;
+  return simplifyCurve(sampler.curve, simplify_options);
+}
+
+// World-bound mode for one animation: base tolerances from the hierarchy, a global
+// factor searched upwards while the verified bound holds, and tightening where it
+// does not. Fills tolerance and simplified per sampler; returns the final measure.
+struct WorldPlan {
+  std::vector<double> tolerance;
+  std::vector<SimplifyResult> simplified;
+  WorldError error;
+  int passes = 0;
+};
+
+WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_t a, const OptimizeOptions& options,
+                    const std::vector<double>& node_bound, double shell, const std::vector<double>& levers,
+                    const std::vector<double>& parent_scales) {
+  constexpr double kPi = 3.14159265358979323846;
+  const gltf::Animation& animation = doc.animations()[a];
+  const size_t nodes = doc.nodes().size();
+  const size_t samplers = animation.samplers.size();
+
+  // Animated (non-weights) channels on the path from the root to each node, and the
+  // largest such count and the smallest bound below each node: a joint's error
+  // budget is its share of the tightest chain it can move.
+  std::vector<int> own(nodes, 0);
+  for (const gltf::Channel& channel : animation.channels)
+    if (channel.core_path && channel.path != Path::kWeights) ++own[size_t(channel.node)];
+  std::vector<int> depth(nodes, 0), deepest(nodes, 0);
+  std::vector<double> tightest = node_bound;
+  for (int node : skeleton.order) {
+    const int parent = skeleton.parent[size_t(node)];
+    depth[size_t(node)] = own[size_t(node)] + (parent >= 0 ? depth[size_t(parent)] : 0);
+  }
+  for (size_t n = 0; n < nodes; ++n) deepest[n] = depth[n];
+  for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
+    const int parent = skeleton.parent[size_t(*it)];
+    if (parent < 0) continue;
+    deepest[size_t(parent)] = std::max(deepest[size_t(parent)], deepest[size_t(*it)]);
+    tightest[size_t(parent)] = std::min(tightest[size_t(parent)], tightest[size_t(*it)]);
+  }
+
+  WorldPlan plan;
+  std::vector<double> base(samplers, -1.0);
+  for (const gltf::Channel& channel : animation.channels) {
+    if (!channel.core_path) continue;
+    const size_t n = size_t(channel.node);
+    const double share = tightest[n] / std::max(1, deepest[n]);
+    double t = 0;
+    switch (channel.path) {
+      case Path::kRotation: t = levers[n] > 0 ? std::min(share / levers[n], kPi / 4) : kPi / 4; break;
+      case Path::kTranslation: t = share / std::max(parent_scales[n], 1e-30); break;
+      case Path::kScale: t = levers[n] > 0 ? std::min(share / levers[n], 1.0) : 1.0; break;
+      case Path::kWeights: {
+        double sum = 0;
+        if (n < skeleton.morph_displacement.size())
+          for (double d : skeleton.morph_displacement[n]) sum += d;
+        t = sum > 0 ? tightest[n] / sum : options.weights_tolerance;
+        break;
+      }
+    }
+    double& slot = base[channel.sampler];
+    slot = slot < 0 ? t : std::min(slot, t);
+  }
+
+  const Skeleton& sk = skeleton;
+  std::vector<int> identity(nodes);
+  for (size_t n = 0; n < nodes; ++n) identity[n] = int(n);
+  const std::vector<ChannelRef> original = gltf::channelsOf(doc, a);
+  WorldErrorOptions world_options;
+  world_options.shell_distance = shell;
+  std::vector<Curve> reduced(samplers);
+  auto verify = [&](const std::vector<SimplifyResult>& results) {
+    for (size_t s = 0; s < samplers; ++s)
+      if (base[s] >= 0) reduced[s] = selectKeys(animation.samplers[s].curve, results[s].kept, results[s].interpolation);
+    std::vector<ChannelRef> candidate;
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.core_path) candidate.push_back(ChannelRef{channel.node, channel.path, &reduced[channel.sampler]});
+    ++plan.passes;
+    return measureWorldError(sk, original, sk, candidate, identity, world_options);
+  };
+  auto failingNodes = [&](const WorldError& error) {
+    std::vector<size_t> failing;
+    for (size_t n = 0; n < nodes; ++n)
+      if (error.node_max_error[n] > node_bound[n]) failing.push_back(n);
+    return failing;
+  };
+  auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
+    out->assign(samplers, SimplifyResult());
+    for (size_t s = 0; s < samplers; ++s)
+      if (base[s] >= 0) (*out)[s] = simplifySampler(animation.samplers[s], tolerance[s], options);
+  };
+
+  // 1. The largest global factor on the derived tolerances that verifies.
+  std::vector<double> tolerance(samplers);
+  std::vector<SimplifyResult> results, best_results;
+  std::vector<double> best_tolerance;
+  WorldError best_error;
+  bool found = false;
+  for (double factor : {1.0, 1.5, 2.25, 3.4, 5.0, 7.6, 11.4, 17.0}) {
+    for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
+    run(tolerance, &results);
+    WorldError error = verify(results);
+    if (!failingNodes(error).empty()) break;
+    found = true;
+    best_results = results;
+    best_tolerance = tolerance;
+    best_error = error;
+  }
+  // 2. Factor 1 failed: tighten the channels above the failing nodes until it holds.
+  if (!found) {
+    for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s];
+    WorldError error = verify(results);  // results are those of factor 1
+    for (int round = 0; round < 24; ++round) {
+      const std::vector<size_t> failing = failingNodes(error);
+      if (failing.empty()) { found = true; break; }
+      std::vector<uint8_t> above(nodes, 0);
+      for (size_t n : failing)
+        for (int m = int(n); m >= 0; m = skeleton.parent[size_t(m)]) above[size_t(m)] = 1;
+      for (const gltf::Channel& channel : animation.channels)
+        if (channel.core_path && above[size_t(channel.node)]) tolerance[channel.sampler] *= round < 12 ? 0.5 : 0.0;
+      run(tolerance, &results);
+      error = verify(results);
+    }
+    if (!found && failingNodes(error).empty()) found = true;
+    if (!found) {
+      // Last resort: every key of every channel (the original itself: error 0).
+      for (size_t s = 0; s < samplers; ++s) {
+        if (base[s] < 0) continue;
+        const Curve& curve = animation.samplers[s].curve;
+        results[s] = SimplifyResult();
+        results[s].interpolation = curve.interpolation;
+        for (uint32_t k = 0; k < curve.keyCount(); ++k) results[s].kept.push_back(k);
+        tolerance[s] = 0;
+      }
+      error = verify(results);
+    }
+    best_results = results;
+    best_tolerance = tolerance;
+    best_error = error;
+  }
+  for (size_t s = 0; s < samplers; ++s)
+    if (base[s] < 0) best_tolerance[s] = -1.0;
+  plan.tolerance = best_tolerance;
+  plan.simplified = best_results;
+  plan.error = best_error;
+  return plan;
+}
+
+WorldErrorReport worldReport(const gltf::Document& doc, const WorldError& error) {
+  WorldErrorReport report;
+  report.present = true;
+  report.max_error = error.max_error;
+  report.rms_error = error.rms_error;
+  report.p99_error = error.p99_error;
+  report.node = error.worst.node;
+  if (error.worst.node >= 0 && size_t(error.worst.node) < doc.nodes().size())
+    report.node_name = doc.nodes()[size_t(error.worst.node)].name;
+  report.axis = error.worst.axis;
+  report.time = error.worst.time;
+  return report;
+}
+
+}  // namespace
 
 OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -52,30 +248,59 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
   report.file_bytes_before = doc.fileBytes();
   report.animation_bytes_before = doc.animationBytes();
   report.warnings = doc.warnings();
-  for (int p = 0; p < 4; ++p) report.paths[p].tolerance = pathTolerance(Path(p), options, doc.referenceSize());
+  report.world_bound = options.world_bound;
+  for (int p = 0; p < 4; ++p)
+    report.paths[p].tolerance = options.world_bound ? 0.0 : pathTolerance(Path(p), options, doc.referenceSize());
+
+  // World-bound mode: the skeleton, every node's bound, lever arms, parent scales.
+  Skeleton skeleton;
+  std::vector<double> node_bound, levers, parent_scales;
+  double shell = 0;
+  if (options.world_bound) {
+    skeleton = gltf::skeletonOf(doc);
+    report.max_error = toModelUnits(options.max_error, doc.referenceSize());
+    shell = report.shell_distance = toModelUnits(options.shell_distance, doc.referenceSize());
+    node_bound.assign(doc.nodes().size(), report.max_error);
+    for (size_t n = 0; n < doc.nodes().size(); ++n)
+      for (const JointBound& joint : options.joint_bounds)
+        if (globMatch(joint.pattern, doc.nodes()[n].name)) {
+          node_bound[n] = toModelUnits(joint.max_error, doc.referenceSize());
+          break;
+        }
+    levers = restLeverArms(skeleton, shell);
+    parent_scales = parentWorldScales(skeleton);
+  }
 
   const std::vector<gltf::Animation>& animations = doc.animations();
   for (uint32_t a = 0; a < animations.size(); ++a) {
     const gltf::Animation& animation = animations[a];
-    // The tightest tolerance over the channels that share each sampler.
     std::vector<double> tolerance(animation.samplers.size(), -1.0);
-    for (const gltf::Channel& channel : animation.channels) {
-      if (!channel.core_path) continue;
-      const double t = pathTolerance(channel.path, options, doc.referenceSize());
-      double& slot = tolerance[channel.sampler];
-      slot = slot < 0 ? t : std::min(slot, t);
-    }
     std::vector<SimplifyResult> simplified(animation.samplers.size());
+    AnimationReport animation_report;
+    if (options.world_bound) {
+      WorldPlan plan = planWorld(doc, skeleton, a, options, node_bound, shell, levers, parent_scales);
+      tolerance = std::move(plan.tolerance);
+      simplified = std::move(plan.simplified);
+      animation_report.world = worldReport(doc, plan.error);
+      animation_report.verify_passes = plan.passes;
+      if (!report.world.present || animation_report.world.max_error > report.world.max_error)
+        report.world = animation_report.world;
+    } else {
+      // The tightest tolerance over the channels that share each sampler.
+      for (const gltf::Channel& channel : animation.channels) {
+        if (!channel.core_path) continue;
+        const double t = pathTolerance(channel.path, options, doc.referenceSize());
+        double& slot = tolerance[channel.sampler];
+        slot = slot < 0 ? t : std::min(slot, t);
+      }
+      for (uint32_t s = 0; s < animation.samplers.size(); ++s)
+        if (animation.samplers[s].simplifiable) simplified[s] = simplifySampler(animation.samplers[s], tolerance[s], options);
+    }
     const size_t first_edit = result.edits.size();
     bool any_change = false;
     for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
       const gltf::Sampler& sampler = animation.samplers[s];
       if (!sampler.simplifiable) continue;
-      SimplifyOptions simplify_options;
-      simplify_options.tolerance = tolerance[s];
-      simplify_options.criterion = options.criterion;
-      simplify_options.lowe_threshold = options.lowe_threshold;
-      simplified[s] = simplifyCurve(sampler.curve, simplify_options);
       gltf::SamplerEdit edit;
       edit.animation = a;
       edit.sampler = s;
@@ -87,7 +312,6 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     }
     // An animation that nothing could reduce keeps its layout as it is.
     if (!any_change) result.edits.resize(first_edit);
-    AnimationReport animation_report;
     animation_report.index = a;
     animation_report.name = animation.name;
     animation_report.channels = animation.channels.size();
@@ -122,6 +346,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
           worst.channel = c;
           worst.time = r.max_error_time;
         }
+        if (options.world_bound) worst.tolerance = std::max(worst.tolerance, row.tolerance);
         worst.present = true;
       }
       animation_report.keys_before += row.keys_before;

@@ -45,6 +45,22 @@ const char* displayUnit(Path path) {
   return "";
 }
 
+const char* pointName(int axis) {
+  switch (axis) {
+    case -1: return "origin";
+    case 0: return "X shell point";
+    case 1: return "Y shell point";
+    case 2: return "Z shell point";
+    case 3: return "morph weights";
+  }
+  return "-";
+}
+
+Json worldJson(const WorldErrorReport& w) {
+  return {{"max_error", w.max_error}, {"rms_error", w.rms_error}, {"p99_error", w.p99_error},
+          {"node", w.node}, {"node_name", w.node_name}, {"point", pointName(w.axis)}, {"time", w.time}};
+}
+
 std::string animationLabel(uint32_t index, const std::string& name) {
   return name.empty() ? format("animation %u", index) : format("animation %u '%s'", index, name.c_str());
 }
@@ -67,12 +83,22 @@ std::string reportSummary(const OptimizeReport& r) {
     any = true;
   }
   if (!any) line += " -";
+  if (r.world_bound)
+    line += format("; world error %.3g (%.3g%% of %.4g) within %.3g", r.world.max_error,
+                   100.0 * r.world.max_error / r.reference_size, r.reference_size, r.max_error);
   line += format(", %.0f ms", r.seconds * 1000.0);
   return line;
 }
 
 std::string reportTable(const OptimizeReport& r) {
   std::string out = format("  reference size %.6g (%s)\n", r.reference_size, r.reference_basis.c_str());
+  if (r.world_bound) {
+    out += format("  world bound %.6g, shell distance %.6g\n", r.max_error, r.shell_distance);
+    for (const AnimationReport& a : r.animations)
+      out += format("  %s: world error max %.4g, rms %.4g, p99 %.4g at node %d '%s' (%s), t=%.4f s; %d verifications\n",
+                    animationLabel(a.index, a.name).c_str(), a.world.max_error, a.world.rms_error, a.world.p99_error,
+                    a.world.node, a.world.node_name.c_str(), pointName(a.world.axis), a.world.time, a.verify_passes);
+  }
   out += "  animation                         path         channels   keys before    keys after   max error (tolerance)\n";
   for (const AnimationReport& a : r.animations) {
     for (int p = 0; p < 4; ++p) {
@@ -124,6 +150,19 @@ std::string reportJson(const OptimizeReport& r) {
                                  {"animation", e.animation}, {"channel", e.channel}, {"time", e.time}};
   }
   j["max_error"] = errors;
+  if (r.world_bound) {
+    Json bound = {{"mode", "world"}, {"max_error_asked", r.max_error}, {"shell_distance", r.shell_distance},
+                  {"max_error_reached", r.world.max_error}};
+    bound["where"] = worldJson(r.world);
+    for (const AnimationReport& a : r.animations)
+      if (a.world.present && a.world.max_error == r.world.max_error) {
+        bound["where"]["animation"] = a.index;
+        break;
+      }
+    j["bound"] = std::move(bound);
+  } else {
+    j["bound"] = {{"mode", "per-channel"}};
+  }
   Json animations = Json::array();
   for (const AnimationReport& a : r.animations) {
     Json channels = Json::array();
@@ -141,6 +180,7 @@ std::string reportJson(const OptimizeReport& r) {
     animations.push_back({{"index", a.index}, {"name", a.name}, {"channels", a.channels},
                           {"keys_before", a.keys_before}, {"keys_after", a.keys_after},
                           {"bytes_before", a.bytes_before}, {"bytes_after", a.bytes_after},
+                          {"world_error", a.world.present ? worldJson(a.world) : Json()},
                           {"channel_reports", std::move(channels)}});
   }
   j["animations"] = std::move(animations);

@@ -50,9 +50,23 @@ add_test(NAME cli.copy_external_image
   COMMAND sh -c "rm -rf '${WORK}/images_out/tex' && '${TOOL}' copy '${WORK}/images/with_image.gltf' '${WORK}/images_out/copy.gltf' && cmp '${WORK}/images/tex/a%20b.png' '${WORK}/images_out/tex/a%20b.png'")
 # --in-place writes over the input, atomically; through a symlink without it, refused.
 add_test(NAME cli.in_place
-  COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/inplace.gltf' && '${TOOL}' optimize '${WORK}/inplace.gltf' --in-place -q && '${TOOL}' inspect '${WORK}/inplace.gltf' | grep -q '176 keys' && ! ls '${WORK}' | grep -q animopt-")
+  COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/inplace.gltf' && '${TOOL}' optimize '${WORK}/inplace.gltf' --in-place -q && '${TOOL}' compare '${SAMPLES}/rigid.gltf' '${WORK}/inplace.gltf' && ! cmp -s '${SAMPLES}/rigid.gltf' '${WORK}/inplace.gltf' && ! ls '${WORK}' | grep -q animopt-")
 add_test(NAME cli.symlink_to_input
   COMMAND sh -c "cp '${SAMPLES}/rigid.gltf' '${WORK}/linked.gltf' && ln -sf '${WORK}/linked.gltf' '${WORK}/link.gltf' && '${TOOL}' optimize '${WORK}/linked.gltf' -o '${WORK}/link.gltf'; test $? -eq 1 && cmp '${SAMPLES}/rigid.gltf' '${WORK}/linked.gltf'")
 
 add_test(NAME cli.shared_data COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shared_data.sh ${TOOL} ${ANIMOPT_SHARED_DATA_DIR} ${WORK}/shared)
 set_tests_properties(cli.shared_data PROPERTIES SKIP_RETURN_CODE 77)
+
+# The world-space bound: compare is the gate (0 within, 5 above).
+cli_test(mixed_bounds 1 "^error: --max-error.*cannot be combined" --absent ${WORK}/mb.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/mb.glb --max-error 0.1% --rotation-tolerance 1)
+cli_test(preset_and_bound 1 "^error: --preset and --max-error" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/pb.glb --max-error 0.1% --preset web)
+cli_test(bad_joint_error 1 "^error: --joint-error: 'Hand' is not PATTERN=BOUND" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bj.glb --joint-error Hand)
+cli_test(bad_preset 1 "^error: .*preset" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bp.glb --preset cinema)
+cli_test(optimize_world 0 "world error .* within 0.00161" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/world.glb)
+add_test(NAME cli.compare_within COMMAND ${EXPECT} 0 "vs .*world.glb: reference size 1.609.*: within" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/world.glb)
+set_tests_properties(cli.compare_within PROPERTIES DEPENDS cli.optimize_world)
+add_test(NAME cli.compare_above COMMAND ${EXPECT} 5 "ABOVE" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/web.glb --max-error 0.01%)
+add_test(NAME cli.compare_prepare_web COMMAND ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/web.glb --preset web -q)
+set_tests_properties(cli.compare_above PROPERTIES DEPENDS cli.compare_prepare_web)
+cli_test(compare_json 0 "\"schema\": \"animopt-compare\"" -- ${TOOL} compare --json ${SAMPLES}/rigid.gltf ${SAMPLES}/rigid.gltf)
+cli_test(compare_missing 2 "^error: .*nothing.glb: cannot open" -- ${TOOL} compare ${SAMPLES}/rigid.gltf ${WORK}/nothing.glb)

@@ -14,7 +14,7 @@ echo "$out"
 if [[ "$code" != "$want" ]]; then echo "FAIL: exit code $code, expected $want"; exit 1; fi
 if ! grep -E -q -- "$regex" <<<"$out"; then echo "FAIL: output does not match /$regex/"; exit 1; fi
 if [[ -n "$absent" && -e "$absent" ]]; then echo "FAIL: $absent was written"; exit 1; fi
-if [[ "$want" != 0 ]]; then
+if [[ "$want" != 0 && "$want" != 5 ]]; then
   lines=$(grep -c . <<<"$out")
   if [[ "$lines" != 1 ]]; then echo "FAIL: $lines lines of output, expected one error line"; exit 1; fi
 fi

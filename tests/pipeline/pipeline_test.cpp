@@ -133,6 +133,7 @@ TEST(Pipeline, LooserTolerancesKeepFewerKeys) {
   uint64_t previous = UINT64_MAX;
   for (double degrees : {0.01, 0.05, 0.2, 1.0}) {
     animopt::OptimizeOptions options;
+    options.world_bound = false;
     options.rotation_tolerance_deg = degrees;
     uint64_t before = 0, after = 0;
     checkBound(file, options, &before, &after);
@@ -143,6 +144,7 @@ TEST(Pipeline, LooserTolerancesKeepFewerKeys) {
 
 TEST(Pipeline, LoweCriterionHoldsTheBound) {
   animopt::OptimizeOptions options;
+  options.world_bound = false;
   options.criterion = animopt::Criterion::kLowe;
   for (const std::string& file : assets(ANIMOPT_SAMPLES_DIR)) {
     uint64_t before = 0, after = 0;
@@ -154,8 +156,14 @@ TEST(Pipeline, LoweCriterionHoldsTheBound) {
 TEST(Pipeline, SharedDataHoldsTheBound) {
   const std::vector<std::string> files = sharedAssets();
   if (files.empty()) GTEST_SKIP() << "no ../shared/data";
+  animopt::OptimizeOptions per_channel;
+  per_channel.world_bound = false;
   for (const std::string& file : files) {
     uint64_t before = 0, after = 0;
+    checkBound(file, per_channel, &before, &after);
+    if (anyChannelWithTenKeys(file)) EXPECT_LT(after, before) << file;
+    else EXPECT_LE(after, before) << file;
+    // The default (world bound) too: per channel, within the tolerance it derived.
     checkBound(file, {}, &before, &after);
     if (anyChannelWithTenKeys(file)) EXPECT_LT(after, before) << file;
     else EXPECT_LE(after, before) << file;

@@ -15,6 +15,7 @@
 
 #include "animopt/curve.h"
 #include "animopt/status.h"
+#include "animopt/world.h"
 
 namespace animopt::gltf {
 
@@ -111,6 +112,14 @@ class Document {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+// The node hierarchy and rest pose of doc for world-space measurement, with the
+// largest displacement of each morph target (from its POSITION accessor bounds).
+Skeleton skeletonOf(const Document& doc);
+
+// The channels of animation `animation` that target a node with a core path, each
+// pointing at its sampler's curve in doc (valid while doc lives).
+std::vector<ChannelRef> channelsOf(const Document& doc, size_t animation);
 
 struct LoadOptions {
   // Refuse files (main file or any external buffer) larger than this, bytes.

@@ -1,0 +1,84 @@
+// World-space error of animations: forward kinematics over a node hierarchy.
+//
+// The measure behind `optimize --max-error` and `animopt compare`: for every sample
+// time, the world position of every node an animation moves, and of points at the
+// shell distance along each such node's local X, Y and Z axes, in the first and the
+// second version of the animation. Units: model units and seconds.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "animopt/curve.h"
+
+namespace animopt {
+
+// A node hierarchy with its rest pose. Nodes are listed parents first is NOT
+// required; `order` gives such an order.
+struct Skeleton {
+  std::vector<int> parent;               // per node; -1 for a root
+  std::vector<int> order;                // every node once, parents before children
+  std::vector<float> rest_translation;   // 3 per node
+  std::vector<float> rest_rotation;      // 4 per node, x y z w
+  std::vector<float> rest_scale;         // 3 per node
+  std::vector<double> rest_matrix;       // 16 per node (column-major): used where has_matrix
+  std::vector<uint8_t> has_matrix;       // per node
+  // Per node: the largest vertex displacement of each morph target (model units,
+  // in the node's local space); empty for nodes without morph targets.
+  std::vector<std::vector<double>> morph_displacement;
+
+  size_t nodeCount() const { return parent.size(); }
+};
+
+// One animated property of one node.
+struct ChannelRef {
+  int node = -1;
+  Path path = Path::kTranslation;
+  const Curve* curve = nullptr;  // not owned
+};
+
+struct WorldErrorOptions {
+  double shell_distance = 0.0;  // model units (world space), >= 0; 0: joint positions only
+  int subsamples = 3;           // evaluated points strictly between consecutive sample keys
+};
+
+// Where the error is measured: a node's origin (axis -1) or its shell point along
+// local axis 0, 1 or 2 (X, Y, Z), or its morph weights (axis 3).
+struct ErrorSite {
+  int node = -1;
+  int axis = -1;
+  double time = 0.0;
+  double error = 0.0;  // model units
+};
+
+struct WorldError {
+  double max_error = 0.0;   // model units
+  double rms_error = 0.0;   // over every measured point and time
+  double p99_error = 0.0;   // 99th percentile over every measured point and time
+  ErrorSite worst;
+  std::vector<double> node_max_error;  // per node of the first skeleton: largest error of its points
+  size_t sample_count = 0;             // times
+  size_t point_count = 0;              // points per time
+};
+
+// Compares animation `a` on skeleton `sa` with animation `b` on skeleton `sb`.
+// node_map[n] is the node of `sb` that matches node n of `sa` (-1: none; such a
+// node is measured against its position in `a` itself, i.e. not at all).
+// The points measured: every node of `sa` that `a` moves, with its descendants.
+// Sample times: every key time of every channel of `a` and `b`, plus
+// options.subsamples points between consecutive ones. A node whose channel a
+// version lacks stays at its rest value there. Lossless for identical inputs (0).
+WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                             const WorldErrorOptions& options);
+
+// Rest-pose lever arms: per node, the largest distance from its world origin to
+// the world origin of itself or any descendant, plus `shell_distance` (model units).
+std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance);
+
+// Per node, the largest column norm of its parent's rest world matrix (1 for roots):
+// how much a local translation error of the node is magnified in world space.
+std::vector<double> parentWorldScales(const Skeleton& skeleton);
+
+}  // namespace animopt

@@ -1,0 +1,276 @@
+// World-space error by forward kinematics (glTF 2.0 section 3.5: T * R * S local
+// transforms, world = parent world * local).
+#include "animopt/world.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "animopt/sample.h"
+
+namespace animopt {
+namespace {
+
+// Column-major 4x4 from TRS in double precision.
+void composeTrs(const double* t, const double* q, const double* s, double* m) {
+  double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double n = std::sqrt(x * x + y * y + z * z + w * w);
+  if (n > 0) { x /= n; y /= n; z /= n; w /= n; } else { w = 1; }
+  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),
+                       2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
+                       2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y)};
+  for (int c = 0; c < 3; ++c) {
+    for (int row = 0; row < 3; ++row) m[c * 4 + row] = r[c * 3 + row] * s[c];
+    m[c * 4 + 3] = 0;
+  }
+  m[12] = t[0];
+  m[13] = t[1];
+  m[14] = t[2];
+  m[15] = 1;
+}
+
+// out = a * b for affine column-major matrices (last row 0 0 0 1).
+void multiplyAffine(const double* a, const double* b, double* out) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 3; ++r)
+      out[c * 4 + r] = a[r] * b[c * 4] + a[4 + r] * b[c * 4 + 1] + a[8 + r] * b[c * 4 + 2] + (c == 3 ? a[12 + r] : 0.0);
+  out[3] = out[7] = out[11] = 0;
+  out[15] = 1;
+}
+
+std::vector<double> restWorld(const Skeleton& skeleton) {
+  const size_t n = skeleton.nodeCount();
+  std::vector<double> world(n * 16, 0.0);
+  double local[16];
+  for (int node : skeleton.order) {
+    const size_t i = size_t(node);
+    if (skeleton.has_matrix[i]) {
+      std::copy(&skeleton.rest_matrix[i * 16], &skeleton.rest_matrix[i * 16] + 16, local);
+    } else {
+      const double t[3] = {skeleton.rest_translation[i * 3], skeleton.rest_translation[i * 3 + 1],
+                           skeleton.rest_translation[i * 3 + 2]};
+      const double q[4] = {skeleton.rest_rotation[i * 4], skeleton.rest_rotation[i * 4 + 1],
+                           skeleton.rest_rotation[i * 4 + 2], skeleton.rest_rotation[i * 4 + 3]};
+      const double s[3] = {skeleton.rest_scale[i * 3], skeleton.rest_scale[i * 3 + 1], skeleton.rest_scale[i * 3 + 2]};
+      composeTrs(t, q, s, local);
+    }
+    const int parent = skeleton.parent[i];
+    if (parent < 0) std::copy(local, local + 16, &world[i * 16]);
+    else multiplyAffine(&world[size_t(parent) * 16], local, &world[i * 16]);
+  }
+  return world;
+}
+
+double distance3(const double* a, const double* b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// One version of an animation on its skeleton, posed at increasing times.
+class Poser {
+ public:
+  Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels)
+      : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0),
+        trs_(skeleton.nodeCount() * 10), world_(skeleton.nodeCount() * 16), weights_(skeleton.nodeCount()) {
+    animated_.assign(skeleton.nodeCount(), 0);
+    for (const ChannelRef& c : channels)
+      if (c.node >= 0 && size_t(c.node) < skeleton.nodeCount() && c.curve && c.curve->keyCount() > 0)
+        animated_[size_t(c.node)] = 1;
+    size_t widest = 4;
+    for (const ChannelRef& c : channels)
+      if (c.curve) widest = std::max<size_t>(widest, c.curve->dimension);
+    value_.resize(widest);
+  }
+
+  // Poses at time t (t never decreases between calls).
+  void pose(double t) {
+    const size_t n = skeleton_.nodeCount();
+    for (size_t i = 0; i < n; ++i) {
+      double* p = &trs_[i * 10];
+      for (int k = 0; k < 3; ++k) p[k] = skeleton_.rest_translation[i * 3 + k];
+      for (int k = 0; k < 4; ++k) p[3 + k] = skeleton_.rest_rotation[i * 4 + k];
+      for (int k = 0; k < 3; ++k) p[7 + k] = skeleton_.rest_scale[i * 3 + k];
+    }
+    for (auto& w : weights_) w.clear();
+    for (size_t c = 0; c < channels_.size(); ++c) {
+      const ChannelRef& channel = channels_[c];
+      if (!animated(channel)) continue;
+      const Curve& curve = *channel.curve;
+      size_t& k = cursor_[c];
+      while (k + 2 < curve.keyCount() && curve.times[k + 1] <= t) ++k;
+      evaluateCurveInInterval(curve, k, t, value_.data());
+      double* p = &trs_[size_t(channel.node) * 10];
+      switch (channel.path) {
+        case Path::kTranslation: std::copy(value_.begin(), value_.begin() + 3, p); break;
+        case Path::kRotation: std::copy(value_.begin(), value_.begin() + 4, p + 3); break;
+        case Path::kScale: std::copy(value_.begin(), value_.begin() + 3, p + 7); break;
+        case Path::kWeights:
+          weights_[size_t(channel.node)].assign(value_.begin(), value_.begin() + curve.dimension);
+          break;
+      }
+    }
+    double local[16];
+    for (int node : skeleton_.order) {
+      const size_t i = size_t(node);
+      if (skeleton_.has_matrix[i] && !animated_[i]) {
+        std::copy(&skeleton_.rest_matrix[i * 16], &skeleton_.rest_matrix[i * 16] + 16, local);
+      } else {
+        const double* p = &trs_[i * 10];
+        composeTrs(p, p + 3, p + 7, local);
+      }
+      const int parent = skeleton_.parent[i];
+      if (parent < 0) std::copy(local, local + 16, &world_[i * 16]);
+      else multiplyAffine(&world_[size_t(parent) * 16], local, &world_[i * 16]);
+    }
+  }
+
+  // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z) of node i, world space.
+  void point(size_t i, int axis, double shell, double* out) const {
+    const double* m = &world_[i * 16];
+    out[0] = m[12];
+    out[1] = m[13];
+    out[2] = m[14];
+    if (axis < 0) return;
+    const double* column = m + axis * 4;
+    const double length = std::sqrt(column[0] * column[0] + column[1] * column[1] + column[2] * column[2]);
+    if (length <= 0) return;
+    for (int k = 0; k < 3; ++k) out[k] += shell * column[k] / length;
+  }
+
+  const std::vector<double>& weights(size_t i) const { return weights_[i]; }
+
+ private:
+  bool animated(const ChannelRef& c) const {
+    return c.node >= 0 && size_t(c.node) < skeleton_.nodeCount() && c.curve && c.curve->keyCount() > 0;
+  }
+
+  const Skeleton& skeleton_;
+  const std::vector<ChannelRef>& channels_;
+  std::vector<size_t> cursor_;
+  std::vector<double> trs_;    // 10 per node: t, q, s
+  std::vector<double> world_;  // 16 per node
+  std::vector<std::vector<double>> weights_;
+  std::vector<uint8_t> animated_;
+  std::vector<double> value_;
+};
+
+}  // namespace
+
+std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance) {
+  const size_t n = skeleton.nodeCount();
+  const std::vector<double> world = restWorld(skeleton);
+  // reach[i]: an upper bound of the distance from node i to any descendant
+  // (triangle inequality through each child), in O(n) even for deep chains.
+  std::vector<double> reach(n, 0.0);
+  for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
+    const size_t i = size_t(*it);
+    const int parent = skeleton.parent[i];
+    if (parent < 0) continue;
+    const size_t p = size_t(parent);
+    reach[p] = std::max(reach[p], distance3(&world[p * 16 + 12], &world[i * 16 + 12]) + reach[i]);
+  }
+  for (double& r : reach) r += shell_distance;
+  return reach;
+}
+
+std::vector<double> parentWorldScales(const Skeleton& skeleton) {
+  const size_t n = skeleton.nodeCount();
+  const std::vector<double> world = restWorld(skeleton);
+  std::vector<double> scales(n, 1.0);
+  for (size_t i = 0; i < n; ++i) {
+    const int parent = skeleton.parent[i];
+    if (parent < 0) continue;
+    const double* m = &world[size_t(parent) * 16];
+    double largest = 0;
+    for (int c = 0; c < 3; ++c)
+      largest = std::max(largest, std::sqrt(m[c * 4] * m[c * 4] + m[c * 4 + 1] * m[c * 4 + 1] + m[c * 4 + 2] * m[c * 4 + 2]));
+    scales[i] = largest;
+  }
+  return scales;
+}
+
+WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                             const WorldErrorOptions& options) {
+  WorldError result;
+  const size_t n = sa.nodeCount();
+  result.node_max_error.assign(n, 0.0);
+
+  // The nodes `a` moves, and their descendants (parents come first in `order`).
+  std::vector<uint8_t> moved(n, 0);
+  for (const ChannelRef& c : a)
+    if (c.node >= 0 && size_t(c.node) < n && c.path != Path::kWeights) moved[size_t(c.node)] = 1;
+  for (int node : sa.order)
+    if (sa.parent[size_t(node)] >= 0 && moved[size_t(sa.parent[size_t(node)])]) moved[size_t(node)] = 1;
+  std::vector<size_t> measured;
+  for (size_t i = 0; i < n; ++i)
+    if (moved[i] && i < node_map.size() && node_map[i] >= 0) measured.push_back(i);
+  std::vector<size_t> weighted;  // nodes with a weights channel in `a`
+  for (const ChannelRef& c : a)
+    if (c.node >= 0 && size_t(c.node) < n && c.path == Path::kWeights && size_t(c.node) < node_map.size() &&
+        node_map[size_t(c.node)] >= 0)
+      weighted.push_back(size_t(c.node));
+
+  std::vector<double> keys;
+  for (const auto* channels : {&a, &b})
+    for (const ChannelRef& c : *channels)
+      if (c.curve) keys.insert(keys.end(), c.curve->times.begin(), c.curve->times.end());
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys.empty()) keys.push_back(0.0);
+  std::vector<double> times;
+  times.reserve(keys.size() * size_t(1 + std::max(0, options.subsamples)));
+  for (size_t k = 0; k < keys.size(); ++k) {
+    times.push_back(keys[k]);
+    if (k + 1 == keys.size()) break;
+    for (int s = 1; s <= options.subsamples; ++s)
+      times.push_back(keys[k] + (keys[k + 1] - keys[k]) * double(s) / double(options.subsamples + 1));
+  }
+
+  Poser pa(sa, a), pb(sb, b);
+  std::vector<float> all;  // every measured error, for the percentile
+  all.reserve(std::min<size_t>(times.size() * (measured.size() * 4 + weighted.size()), size_t(1) << 26));
+  double sum_squares = 0;
+  size_t count = 0;
+  auto record = [&](size_t node, int axis, double t, double error) {
+    sum_squares += error * error;
+    ++count;
+    if (all.size() < all.capacity()) all.push_back(float(error));
+    result.node_max_error[node] = std::max(result.node_max_error[node], error);
+    if (error > result.worst.error || result.worst.node < 0) result.worst = ErrorSite{int(node), axis, t, error};
+  };
+  for (double t : times) {
+    pa.pose(t);
+    pb.pose(t);
+    for (size_t i : measured) {
+      const size_t j = size_t(node_map[i]);
+      for (int axis = -1; axis < 3; ++axis) {
+        if (axis >= 0 && options.shell_distance <= 0) break;
+        double p[3], q[3];
+        pa.point(i, axis, options.shell_distance, p);
+        pb.point(j, axis, options.shell_distance, q);
+        record(i, axis, t, distance3(p, q));
+      }
+    }
+    for (size_t i : weighted) {
+      const std::vector<double>& wa = pa.weights(i);
+      const std::vector<double>& wb = pb.weights(size_t(node_map[i]));
+      const std::vector<double>& d = sa.morph_displacement.size() > i ? sa.morph_displacement[i] : std::vector<double>();
+      double error = 0;
+      for (size_t k = 0; k < wa.size(); ++k)
+        error += std::fabs(wa[k] - (k < wb.size() ? wb[k] : 0.0)) * (k < d.size() ? d[k] : 0.0);
+      record(i, 3, t, error);
+    }
+  }
+  result.sample_count = times.size();
+  result.point_count = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();
+  result.max_error = result.worst.node >= 0 ? result.worst.error : 0.0;
+  result.rms_error = count ? std::sqrt(sum_squares / double(count)) : 0.0;
+  if (!all.empty()) {
+    const size_t rank = std::min(all.size() - 1, size_t(std::ceil(0.99 * double(all.size()))) - 1);
+    std::nth_element(all.begin(), all.begin() + ptrdiff_t(rank), all.end());
+    result.p99_error = all[rank];
+  }
+  return result;
+}
+
+}  // namespace animopt
