@@ -181,7 +181,49 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     best_tolerance = tolerance;
     best_error = error;
   }
-  // 2. Factor 1 failed: tighten the channels above the failing nodes until it holds.
+  // 2. Local refinement: channels whose whole subtree still has room are loosened by
+  // that room; a round that breaks the bound is undone for the channels above the
+  // failing nodes only, and kept for the rest when that verifies.
+  if (found) {
+    std::vector<int> sampler_node(samplers, -1);
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.core_path) sampler_node[channel.sampler] = channel.node;  // shared samplers: any user
+    for (int round = 0; round < 6; ++round) {
+      std::vector<double> room(nodes);
+      for (size_t n = 0; n < nodes; ++n) room[n] = node_bound[n] / std::max(best_error.node_max_error[n], 1e-300);
+      for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
+        const int parent = skeleton.parent[size_t(*it)];
+        if (parent >= 0) room[size_t(parent)] = std::min(room[size_t(parent)], room[size_t(*it)]);
+      }
+      std::vector<double> trial = best_tolerance;
+      bool any = false;
+      for (size_t s = 0; s < samplers; ++s) {
+        if (base[s] < 0 || sampler_node[s] < 0) continue;
+        const double r = room[size_t(sampler_node[s])];
+        if (r < 1.25) continue;
+        trial[s] = best_tolerance[s] * std::min(std::pow(r, 0.75), 4.0);
+        any = true;
+      }
+      if (!any) break;
+      run(trial, &results);
+      WorldError error = verify(results);
+      std::vector<size_t> failing = failingNodes(error);
+      if (!failing.empty()) {
+        std::vector<uint8_t> above(nodes, 0);
+        for (size_t n : failing)
+          for (int m = int(n); m >= 0; m = skeleton.parent[size_t(m)]) above[size_t(m)] = 1;
+        for (size_t s = 0; s < samplers; ++s)
+          if (sampler_node[s] >= 0 && above[size_t(sampler_node[s])]) trial[s] = best_tolerance[s];
+        run(trial, &results);
+        error = verify(results);
+        if (!failingNodes(error).empty()) break;
+      }
+      best_results = results;
+      best_tolerance = trial;
+      best_error = error;
+    }
+  }
+  // 3. Factor 1 failed: tighten the channels above the failing nodes until it holds.
   if (!found) {
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s];
     WorldError error = verify(results);  // results are those of factor 1
