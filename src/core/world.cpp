@@ -268,7 +268,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   if (!all.empty()) {
     const size_t rank = std::min(all.size() - 1, size_t(std::ceil(0.99 * double(all.size()))) - 1);
     std::nth_element(all.begin(), all.begin() + ptrdiff_t(rank), all.end());
-    result.p99_error = all[rank];
+    result.p99_error = std::min(double(all[rank]), result.max_error);  // stored as float
   }
   return result;
 }

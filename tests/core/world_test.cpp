@@ -1,0 +1,95 @@
+// Forward kinematics and the world-space error on tiny hand-made skeletons.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "animopt/world.h"
+
+namespace animopt {
+namespace {
+
+// root -> a (at x = 2, scale 3) -> b (at local x = 1, so world x = 2 + 3 = 5)
+Skeleton smallChain() {
+  Skeleton s;
+  s.parent = {-1, 0, 1};
+  s.order = {0, 1, 2};
+  s.rest_translation = {0, 0, 0, 2, 0, 0, 1, 0, 0};
+  s.rest_rotation = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  s.rest_scale = {1, 1, 1, 3, 3, 3, 1, 1, 1};
+  s.rest_matrix.assign(48, 0.0);
+  s.has_matrix = {0, 0, 0};
+  s.morph_displacement.resize(3);
+  return s;
+}
+
+Curve rotationCurve(const std::vector<float>& times, const std::vector<float>& angles_about_z) {
+  Curve c;
+  c.path = Path::kRotation;
+  c.dimension = 4;
+  c.times = times;
+  for (float a : angles_about_z) {
+    c.values.insert(c.values.end(), {0.0f, 0.0f, std::sin(a / 2), std::cos(a / 2)});
+  }
+  return c;
+}
+
+TEST(World, LeverArmsAndParentScales) {
+  const Skeleton s = smallChain();
+  const std::vector<double> levers = restLeverArms(s, 0.5);
+  EXPECT_NEAR(levers[0], 5.5, 1e-12);  // root to b: 5, plus the shell
+  EXPECT_NEAR(levers[1], 3.5, 1e-12);  // a to b: 3
+  EXPECT_NEAR(levers[2], 0.5, 1e-12);  // a leaf: the shell alone
+  const std::vector<double> scales = parentWorldScales(s);
+  EXPECT_DOUBLE_EQ(scales[0], 1.0);
+  EXPECT_DOUBLE_EQ(scales[1], 1.0);
+  EXPECT_DOUBLE_EQ(scales[2], 3.0);
+}
+
+TEST(World, RootRotationErrorMovesTheTipByLeverTimesAngle) {
+  const Skeleton s = smallChain();
+  // Root turns 0 -> 0.2 rad about z (a), versus staying at 0 -> 0.1 (b): at t = 1 the tip
+  // (5 units out) differs by a chord of 2 * 5 * sin(0.05).
+  const Curve a = rotationCurve({0, 1}, {0, 0.2f});
+  const Curve b = rotationCurve({0, 1}, {0, 0.1f});
+  const std::vector<int> identity = {0, 1, 2};
+  WorldErrorOptions options;
+  const WorldError error = measureWorldError(s, {{0, Path::kRotation, &a}}, s, {{0, Path::kRotation, &b}}, identity, options);
+  EXPECT_NEAR(error.max_error, 2 * 5 * std::sin(0.05), 1e-5);
+  EXPECT_EQ(error.worst.node, 2);
+  EXPECT_DOUBLE_EQ(error.worst.time, 1.0);
+  EXPECT_NEAR(error.node_max_error[1], 2 * 2 * std::sin(0.05), 1e-5);
+  EXPECT_EQ(error.sample_count, 5u);  // 2 keys + 3 between
+  EXPECT_EQ(error.point_count, 3u);
+  EXPECT_GT(error.rms_error, 0.0);
+  EXPECT_LE(error.p99_error, error.max_error);
+  // The same animation on both sides: exactly 0.
+  EXPECT_EQ(measureWorldError(s, {{0, Path::kRotation, &a}}, s, {{0, Path::kRotation, &a}}, identity, options).max_error, 0.0);
+}
+
+TEST(World, ShellPointsSeeALeafTurn) {
+  const Skeleton s = smallChain();
+  const Curve turn = rotationCurve({0, 1}, {0, 0.5f});
+  const Curve still = rotationCurve({0, 1}, {0, 0});
+  const std::vector<int> identity = {0, 1, 2};
+  WorldErrorOptions options;
+  EXPECT_EQ(measureWorldError(s, {{2, Path::kRotation, &turn}}, s, {{2, Path::kRotation, &still}}, identity, options).max_error, 0.0);
+  options.shell_distance = 0.1;
+  const WorldError error =
+      measureWorldError(s, {{2, Path::kRotation, &turn}}, s, {{2, Path::kRotation, &still}}, identity, options);
+  EXPECT_NEAR(error.max_error, 2 * 0.1 * std::sin(0.25), 1e-6);  // shell distance is world space
+  EXPECT_GE(error.worst.axis, 0);
+}
+
+TEST(World, UnmatchedNodesAreNotMeasuredAndMissingChannelsFallBackToRest) {
+  const Skeleton s = smallChain();
+  const Curve a = rotationCurve({0, 1}, {0, 0.2f});
+  WorldErrorOptions options;
+  // b lacks the channel: the root stays at rest (angle 0); the tip moves 2 * 5 * sin(0.1).
+  EXPECT_NEAR(measureWorldError(s, {{0, Path::kRotation, &a}}, s, {}, {0, 1, 2}, options).max_error,
+              2 * 5 * std::sin(0.1), 1e-5);
+  // No counterpart for any node: nothing measured.
+  EXPECT_EQ(measureWorldError(s, {{0, Path::kRotation, &a}}, s, {}, {-1, -1, -1}, options).max_error, 0.0);
+}
+
+}  // namespace
+}  // namespace animopt
