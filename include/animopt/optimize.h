@@ -45,6 +45,11 @@ struct OptimizeOptions {
   double weights_tolerance = 0.001;
   Criterion criterion = Criterion::kAbsolute;
   double lowe_threshold = 0.005;  // kLowe only; dimensionless
+  // Remove a translation, rotation or scale channel whose every key equals the
+  // node's rest value within its tolerance (the node then plays its rest value);
+  // under the world bound the removal is verified like any other change. Off by
+  // default. An animation always keeps at least one channel.
+  bool drop_rest_channels = false;
 };
 
 // Checks ranges; names the option. kUsage on failure.
@@ -58,6 +63,7 @@ struct ChannelReport {
   std::string node_name;
   Path path = Path::kTranslation;
   bool simplified = false;  // false: passed through unchanged (e.g. KHR_animation_pointer)
+  bool dropped = false;     // removed: equal to the node's rest value (drop_rest_channels)
   Interpolation interpolation_before = Interpolation::kLinear;
   Interpolation interpolation_after = Interpolation::kLinear;
   uint64_t keys_before = 0;
@@ -113,6 +119,7 @@ struct OptimizeReport {
   uint64_t file_bytes_before = 0, file_bytes_after = 0;
   uint64_t animation_bytes_before = 0, animation_bytes_after = 0;
   uint64_t keys_before = 0, keys_after = 0;
+  uint64_t channels_dropped = 0;
   PathErrorReport paths[4];  // indexed by Path
   bool world_bound = false;
   double max_error = 0.0;       // world bound asked, model units

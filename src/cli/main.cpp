@@ -31,6 +31,7 @@ struct OptimizeCli {
   std::string input;
   std::string output;
   bool in_place = false;
+  bool drop_rest_channels = false;
   std::string criterion = "absolute";
   double lowe_threshold = 0.005;
   double rotation_deg = 0.05;
@@ -141,6 +142,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.weights_tolerance = cli.weights;
   options.lowe_threshold = cli.lowe_threshold;
   options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
+  options.drop_rest_channels = cli.drop_rest_channels;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
@@ -222,6 +224,9 @@ int main(int argc, char** argv) {
   optimize_cmd->add_option("input", optimize.input, "Input .gltf or .glb")->required();
   optimize_cmd->add_option("-o,--output", optimize.output, "Output .gltf (with a .bin beside it) or .glb");
   optimize_cmd->add_flag("--in-place", optimize.in_place, "Allow writing over the input (without -o: write to it)");
+  optimize_cmd->add_flag("--drop-rest-channels", optimize.drop_rest_channels,
+                         "Remove translation/rotation/scale channels equal to the node's rest value within the "
+                         "bound (verified); the report lists them");
   optimize_cmd->add_option("--max-error", optimize.max_error,
                            "World-space bound (default 0.1%): largest displacement of any moved node or shell "
                            "point, model units or N% of the reference size");

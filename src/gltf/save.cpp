@@ -26,6 +26,7 @@ namespace animopt::gltf {
 namespace {
 
 constexpr int kFloatCode = 5126;
+constexpr int kDropped = -2;  // a sampler removed with its channels
 
 int componentCode(ComponentType type) {
   switch (type) {
@@ -179,6 +180,10 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     const Sampler& sampler = doc.animations[edit.animation].samplers[edit.sampler];
     if (!sampler.simplifiable) return outputFailure("edit for a sampler that cannot be simplified");
     const size_t keys = sampler.curve.keyCount();
+    if (edit.drop) {
+      edit_of[{edit.animation, edit.sampler}] = &edit;
+      continue;
+    }
     if (edit.kept.empty() || edit.kept.back() >= keys ||
         !std::is_sorted(edit.kept.begin(), edit.kept.end(), [](uint32_t a, uint32_t b) { return a <= b; }))
       return outputFailure("edit with kept keys that are not ascending indices of the sampler");
@@ -212,6 +217,10 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       std::vector<uint32_t> all;
       const std::vector<uint32_t>* kept = nullptr;
       Interpolation interpolation = curve.interpolation;
+      if (it != edit_of.end() && it->second->drop) {
+        rewritten[a][s] = {kDropped, kDropped};
+        continue;
+      }
       if (it != edit_of.end()) {
         kept = &it->second->kept;
         interpolation = it->second->interpolation;
@@ -260,7 +269,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     for (size_t s = 0; s < doc.animations[a].samplers.size(); ++s) {
       const Sampler& sampler = doc.animations[a].samplers[s];
       used_by_old[sampler.input_accessor] = used_by_old[sampler.output_accessor] = 1;
-      if (rewritten[a][s].first < 0) used_by_new[sampler.input_accessor] = used_by_new[sampler.output_accessor] = 1;
+      if (rewritten[a][s].first == -1) used_by_new[sampler.input_accessor] = used_by_new[sampler.output_accessor] = 1;
     }
   std::vector<int> accessor_map(accessor_count, -1);
   int next_accessor = 0;
@@ -386,9 +395,27 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   if (auto animations = root.find("animations"); animations != root.end() && animations->is_array()) {
     for (size_t a = 0; a < animations->size() && a < doc.animations.size(); ++a) {
       Json& samplers = (*animations)[a]["samplers"];
+      // Dropped samplers go with their channels; the others are renumbered.
+      std::vector<int> sampler_map(samplers.size(), -1);
+      int next_sampler = 0;
+      for (size_t s = 0; s < samplers.size(); ++s)
+        if (rewritten[a][s].first != kDropped) sampler_map[s] = next_sampler++;
+      if (next_sampler < int(samplers.size())) {
+        Json kept_channels = Json::array();
+        for (Json& channel : (*animations)[a]["channels"]) {
+          const int old_sampler = asIndex(channel.value("sampler", Json()));
+          if (old_sampler < 0 || size_t(old_sampler) >= sampler_map.size() || sampler_map[size_t(old_sampler)] < 0)
+            continue;
+          channel["sampler"] = sampler_map[size_t(old_sampler)];
+          kept_channels.push_back(std::move(channel));
+        }
+        if (kept_channels.empty()) return outputFailure("an edit would remove every channel of animation " + std::to_string(a));
+        (*animations)[a]["channels"] = std::move(kept_channels);
+      }
       for (size_t s = 0; s < samplers.size(); ++s) {
         Json& sampler = samplers[s];
         const auto [input, output] = rewritten[a][s];
+        if (input == kDropped) continue;
         if (input >= 0) {
           sampler["input"] = first_new_accessor + input;
           sampler["output"] = first_new_accessor + output;
@@ -399,6 +426,12 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
           remapIndex(sampler["input"], accessor_map);
           remapIndex(sampler["output"], accessor_map);
         }
+      }
+      if (next_sampler < int(samplers.size())) {
+        Json kept_samplers = Json::array();
+        for (size_t s = 0; s < samplers.size(); ++s)
+          if (sampler_map[s] >= 0) kept_samplers.push_back(std::move(samplers[s]));
+        samplers = std::move(kept_samplers);
       }
     }
   }

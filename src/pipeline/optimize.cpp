@@ -2,6 +2,7 @@
 // tolerance a sampler gets); the algorithms live in src/core.
 #include "animopt/optimize.h"
 
+#include "animopt/sample.h"
 #include "animopt/world.h"
 
 #include <algorithm>
@@ -68,12 +69,75 @@ bool globMatch(const std::string& pattern, const std::string& text) {
   return p == pattern.size();
 }
 
+// The largest deviation of a LINEAR or STEP sampler's keys from the node's rest
+// value, in the path's error units; infinity where that does not apply.
+double restDeviation(const gltf::Sampler& sampler, const gltf::Node& node, Path path) {
+  const Curve& curve = sampler.curve;
+  if (curve.interpolation == Interpolation::kCubicSpline || path == Path::kWeights) return HUGE_VAL;
+  const float* rest = path == Path::kRotation ? node.rotation : path == Path::kScale ? node.scale : node.translation;
+  double rest_value[4];
+  for (uint32_t i = 0; i < curve.dimension && i < 4; ++i) rest_value[i] = rest[i];
+  double value[4], worst = 0;
+  for (size_t k = 0; k < curve.keyCount(); ++k) {
+    for (uint32_t i = 0; i < curve.dimension && i < 4; ++i) value[i] = curve.keyValue(k)[i];
+    worst = std::max(worst, valueError(path, curve.dimension, value, rest_value));
+  }
+  return worst;
+}
+
+// A dropped sampler is a result with no kept keys.
+SimplifyResult droppedResult(double deviation) {
+  SimplifyResult result;
+  result.max_error = deviation;
+  return result;
+}
+
 SimplifyResult simplifySampler(const gltf::Sampler& sampler, double tolerance, const OptimizeOptions& options) {
   SimplifyOptions simplify_options;
   simplify_options.tolerance = tolerance;
   simplify_options.criterion = options.criterion;
   simplify_options.lowe_threshold = options.lowe_threshold;
   return simplifyCurve(sampler.curve, simplify_options);
+}
+
+// Per sampler of animation a: the node whose rest value it may be dropped to, or -1
+// (option off, shared by several channels, weights, passed through).
+std::vector<int> droppableSamplers(const gltf::Document& doc, uint32_t a, const OptimizeOptions& options) {
+  const gltf::Animation& animation = doc.animations()[a];
+  std::vector<int> node(animation.samplers.size(), -1), users(animation.samplers.size(), 0);
+  for (const gltf::Channel& channel : animation.channels) {
+    ++users[channel.sampler];
+    if (options.drop_rest_channels && channel.core_path && channel.path != Path::kWeights) node[channel.sampler] = channel.node;
+  }
+  for (size_t s = 0; s < node.size(); ++s)
+    if (users[s] != 1 || !animation.samplers[s].simplifiable) node[s] = -1;
+  return node;
+}
+
+SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, const std::vector<int>& rest_node,
+                             double tolerance, const OptimizeOptions& options) {
+  const gltf::Animation& animation = doc.animations()[a];
+  if (rest_node[s] >= 0) {
+    Path path = Path::kTranslation;
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.sampler == s) path = channel.path;
+    const double deviation = restDeviation(animation.samplers[s], doc.nodes()[size_t(rest_node[s])], path);
+    if (deviation <= tolerance) return droppedResult(deviation);
+  }
+  return simplifySampler(animation.samplers[s], tolerance, options);
+}
+
+// An animation keeps at least one channel: when every sampler was dropped, the
+// first is simplified instead.
+void keepOneChannel(const gltf::Document& doc, uint32_t a, const std::vector<int>& rest_node,
+                    const std::vector<double>& tolerance, const OptimizeOptions& options,
+                    std::vector<SimplifyResult>* results) {
+  const gltf::Animation& animation = doc.animations()[a];
+  for (const gltf::Channel& channel : animation.channels)
+    if (!channel.core_path || !(*results)[channel.sampler].kept.empty()) return;
+  if (animation.channels.empty()) return;
+  const uint32_t s = animation.channels[0].sampler;
+  (*results)[s] = simplifySampler(animation.samplers[s], std::max(tolerance[s], 0.0), options);
 }
 
 // World-bound mode for one animation: base tolerances from the hierarchy, a global
@@ -115,6 +179,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   }
 
   WorldPlan plan;
+  const std::vector<int> rest_node = droppableSamplers(doc, a, options);
   std::vector<double> base(samplers, -1.0);
   for (const gltf::Channel& channel : animation.channels) {
     if (!channel.core_path) continue;
@@ -146,10 +211,12 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   std::vector<Curve> reduced(samplers);
   auto verify = [&](const std::vector<SimplifyResult>& results) {
     for (size_t s = 0; s < samplers; ++s)
-      if (base[s] >= 0) reduced[s] = selectKeys(animation.samplers[s].curve, results[s].kept, results[s].interpolation);
+      if (base[s] >= 0 && !results[s].kept.empty())
+        reduced[s] = selectKeys(animation.samplers[s].curve, results[s].kept, results[s].interpolation);
     std::vector<ChannelRef> candidate;
     for (const gltf::Channel& channel : animation.channels)
-      if (channel.core_path) candidate.push_back(ChannelRef{channel.node, channel.path, &reduced[channel.sampler]});
+      if (channel.core_path && !results[channel.sampler].kept.empty())
+        candidate.push_back(ChannelRef{channel.node, channel.path, &reduced[channel.sampler]});
     ++plan.passes;
     return measureWorldError(sk, original, sk, candidate, identity, world_options);
   };
@@ -162,7 +229,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     out->assign(samplers, SimplifyResult());
     for (size_t s = 0; s < samplers; ++s)
-      if (base[s] >= 0) (*out)[s] = simplifySampler(animation.samplers[s], tolerance[s], options);
+      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, tolerance[s], options);
+    keepOneChannel(doc, a, rest_node, tolerance, options, out);
   };
 
   // 1. The largest global factor on the derived tolerances that verifies.
@@ -335,8 +403,10 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         double& slot = tolerance[channel.sampler];
         slot = slot < 0 ? t : std::min(slot, t);
       }
+      const std::vector<int> rest_node = droppableSamplers(doc, a, options);
       for (uint32_t s = 0; s < animation.samplers.size(); ++s)
-        if (animation.samplers[s].simplifiable) simplified[s] = simplifySampler(animation.samplers[s], tolerance[s], options);
+        if (animation.samplers[s].simplifiable) simplified[s] = reduceSampler(doc, a, s, rest_node, tolerance[s], options);
+      keepOneChannel(doc, a, rest_node, tolerance, options, &simplified);
     }
     const size_t first_edit = result.edits.size();
     bool any_change = false;
@@ -348,7 +418,8 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       edit.sampler = s;
       edit.kept = simplified[s].kept;
       edit.interpolation = simplified[s].interpolation;
-      any_change = any_change || edit.kept.size() != sampler.curve.keyCount() ||
+      edit.drop = edit.kept.empty();
+      any_change = any_change || edit.drop || edit.kept.size() != sampler.curve.keyCount() ||
                    edit.interpolation != sampler.curve.interpolation;
       result.edits.push_back(std::move(edit));
     }
@@ -377,6 +448,8 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         const SimplifyResult& r = simplified[channel.sampler];
         row.interpolation_after = r.interpolation;
         row.keys_after = r.kept.size();
+        row.dropped = r.kept.empty();
+        if (row.dropped) ++report.channels_dropped;
         row.bytes_after = gltf::storedKeyBytes(sampler, row.keys_after, row.interpolation_after);
         row.tolerance = tolerance[channel.sampler];
         row.max_error = r.max_error;

@@ -83,6 +83,7 @@ std::string reportSummary(const OptimizeReport& r) {
     any = true;
   }
   if (!any) line += " -";
+  if (r.channels_dropped) line += format("; %" PRIu64 " channels dropped (rest value)", r.channels_dropped);
   if (r.world_bound)
     line += format("; world error %.3g (%.3g%% of %.4g) within %.3g", r.world.max_error,
                    100.0 * r.world.max_error / r.reference_size, r.reference_size, r.max_error);
@@ -120,6 +121,11 @@ std::string reportTable(const OptimizeReport& r) {
                     displayError(Path(p), tolerance));
     }
   }
+  for (const ChannelReport& c : r.channels)
+    if (c.dropped)
+      out += format("  dropped: %s, channel %u: node %d '%s' %s (rest value within %.3g)\n",
+                    animationLabel(c.animation, r.animations[c.animation].name).c_str(), c.channel, c.node,
+                    c.node_name.c_str(), pathName(c.path), displayError(c.path, c.max_error));
   for (const std::string& w : r.warnings) out += "  warning: " + w + "\n";
   return out;
 }
@@ -131,7 +137,7 @@ std::string reportJson(const OptimizeReport& r) {
   j["input"] = {{"file", r.input}, {"file_bytes", r.file_bytes_before}, {"animation_bytes", r.animation_bytes_before},
                 {"keys", r.keys_before}};
   j["output"] = {{"file", r.output}, {"file_bytes", r.file_bytes_after}, {"animation_bytes", r.animation_bytes_after},
-                 {"keys", r.keys_after}};
+                 {"keys", r.keys_after}, {"channels_dropped", r.channels_dropped}};
   j["reference"] = {{"size", r.reference_size}, {"basis", r.reference_basis}};
   j["options"] = {{"criterion", r.options.criterion == Criterion::kLowe ? "lowe" : "absolute"},
                   {"rotation_tolerance_deg", r.options.rotation_tolerance_deg},
@@ -140,7 +146,8 @@ std::string reportJson(const OptimizeReport& r) {
                   {"scale_tolerance", r.options.scale.value},
                   {"scale_tolerance_percent", r.options.scale.percent},
                   {"weights_tolerance", r.options.weights_tolerance},
-                  {"lowe_threshold", r.options.lowe_threshold}};
+                  {"lowe_threshold", r.options.lowe_threshold},
+                  {"drop_rest_channels", r.options.drop_rest_channels}};
   Json errors = Json::object();
   for (int p = 0; p < 4; ++p) {
     const PathErrorReport& e = r.paths[p];
@@ -169,7 +176,7 @@ std::string reportJson(const OptimizeReport& r) {
     for (const ChannelReport& c : r.channels) {
       if (c.animation != a.index) continue;
       Json row = {{"channel", c.channel}, {"sampler", c.sampler}, {"node", c.node}, {"node_name", c.node_name},
-                  {"path", c.simplified || c.node >= 0 ? pathName(c.path) : "pointer"}, {"simplified", c.simplified},
+                  {"path", c.simplified || c.node >= 0 ? pathName(c.path) : "pointer"}, {"simplified", c.simplified}, {"dropped", c.dropped},
                   {"interpolation_before", interpolationName(c.interpolation_before)},
                   {"interpolation_after", interpolationName(c.interpolation_after)},
                   {"keys_before", c.keys_before}, {"keys_after", c.keys_after},

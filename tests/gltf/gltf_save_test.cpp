@@ -569,3 +569,39 @@ TEST(GltfSaveEdit, DracoPrimitivePassesThroughUntouched) {
 
 }  // namespace
 }  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+TEST(GltfSaveEdit, DroppedSamplerTakesItsChannelAndData) {
+  Result<Document> in = loadGlb(basicDocument());
+  ASSERT_LOADS(in);
+  SamplerEdit drop;
+  drop.animation = 0;
+  drop.sampler = 0;  // translation of node 1
+  drop.drop = true;
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {drop}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  const Animation& animation = out->animations()[0];
+  ASSERT_EQ(animation.channels.size(), 2u);
+  ASSERT_EQ(animation.samplers.size(), 2u);
+  EXPECT_EQ(animation.channels[0].path, Path::kRotation);
+  EXPECT_EQ(animation.channels[0].sampler, 0u);
+  EXPECT_EQ(animation.channels[1].path, Path::kWeights);
+  EXPECT_EQ(animation.channels[1].sampler, 1u);
+  EXPECT_TRUE(sameBits(animation.samplers[0].curve.values, in->animations()[0].samplers[1].curve.values));
+  // The translation output (5 VEC3, only that sampler used it) is gone; the shared times stay.
+  EXPECT_EQ(out->impl().json["accessors"].size(), in->impl().json["accessors"].size() - 1);
+  for (const Json& accessor : out->impl().json["accessors"])
+    EXPECT_FALSE(accessor["type"] == "VEC3" && accessor["count"] == 5) << accessor.dump();
+  // Every channel dropped: refused, an animation keeps at least one channel.
+  std::vector<SamplerEdit> all(3, drop);
+  for (uint32_t s = 0; s < 3; ++s) all[s].sampler = s;
+  auto files = saveMemory(in.value(), all, FileFormat::kGlb, "x.glb");
+  ASSERT_FALSE(files.ok());
+  EXPECT_NE(files.status().message().find("every channel"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing

@@ -270,3 +270,65 @@ TEST(WorldBound, SharedDataConfirmedByCompare) {
 
 }  // namespace
 }  // namespace animopt
+
+namespace animopt {
+namespace {
+
+TEST(DropRestChannels, RemovedOnlyWhenVerifiedAndListed) {
+  const std::string dir = ANIMOPT_SHARED_DATA_DIR;
+  std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
+  if (std::filesystem::is_directory(dir)) files.push_back(dir + "/pab_walk.glb");
+  for (const std::string& file : files) {
+    auto doc = gltf::loadFile(file);
+    ASSERT_TRUE(doc.ok());
+    OptimizeOptions options;
+    options.drop_rest_channels = true;
+    const Outcome o = optimizeAndCompare(doc.value(), options);
+    EXPECT_TRUE(o.compare.within) << file;
+    EXPECT_GT(o.report.channels_dropped, 0u) << file;
+    uint64_t dropped = 0;
+    for (const ChannelReport& c : o.report.channels) {
+      if (!c.dropped) continue;
+      ++dropped;
+      EXPECT_EQ(c.keys_after, 0u);
+      EXPECT_NE(c.path, Path::kWeights);
+      EXPECT_LE(c.max_error, c.tolerance);
+    }
+    EXPECT_EQ(dropped, o.report.channels_dropped);
+    size_t before = 0, after = 0;
+    for (const auto& a : doc->animations()) before += a.channels.size();
+    for (const auto& a : o.output.animations()) after += a.channels.size();
+    EXPECT_EQ(after, before - dropped) << file;
+    // Without the option nothing is dropped, and more keys stay.
+    const Outcome plain = optimizeAndCompare(doc.value(), OptimizeOptions());
+    EXPECT_EQ(plain.report.channels_dropped, 0u);
+    EXPECT_LT(o.report.keys_after, plain.report.keys_after);
+  }
+}
+
+// Every channel at rest: the animation still keeps one (an animation is never dropped).
+TEST(DropRestChannels, AnAnimationKeepsOneChannel) {
+  GltfBuilder b;
+  b.addNode({{"name", "a"}, {"translation", {1, 2, 3}}});
+  b.addNode({{"name", "b"}});
+  const int times = b.addFloats({0, 1, 2}, "SCALAR");
+  b.addSampler(times, b.addFloats({1, 2, 3, 1, 2, 3, 1, 2, 3}, "VEC3"));
+  b.addSampler(times, b.addFloats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC4"));
+  b.addChannel(0, 0, "translation");
+  b.addChannel(1, 1, "rotation");
+  auto doc = loadGlbBytes(b.glb(), "rest.glb");
+  ASSERT_TRUE(doc.ok()) << doc.status().message();
+  for (bool world : {true, false}) {
+    OptimizeOptions options;
+    options.world_bound = world;
+    options.drop_rest_channels = true;
+    const Outcome o = optimizeAndCompare(doc.value(), options);
+    EXPECT_EQ(o.report.channels_dropped, 1u);
+    ASSERT_EQ(o.output.animations().size(), 1u);
+    EXPECT_EQ(o.output.animations()[0].channels.size(), 1u);
+    EXPECT_EQ(o.compare.animations[0].world.max_error, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace animopt

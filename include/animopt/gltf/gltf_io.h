@@ -143,6 +143,9 @@ struct SamplerEdit {
   uint32_t sampler = 0;
   std::vector<uint32_t> kept;  // ascending key indices into the original sampler
   Interpolation interpolation = Interpolation::kLinear;
+  // Remove the sampler and every channel that uses it (kept is then ignored). An
+  // animation must keep at least one channel.
+  bool drop = false;
 };
 
 struct SaveStats {
