@@ -239,11 +239,15 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   std::vector<double> best_tolerance;
   WorldError best_error;
   bool found = false;
+  WorldError failed_error;  // of the first factor that failed
   for (double factor : {1.0, 1.5, 2.25, 3.4, 5.0, 7.6, 11.4, 17.0}) {
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
     run(tolerance, &results);
     WorldError error = verify(results);
-    if (!failingNodes(error).empty()) break;
+    if (!failingNodes(error).empty()) {
+      failed_error = std::move(error);
+      break;
+    }
     found = true;
     best_results = results;
     best_tolerance = tolerance;
@@ -294,7 +298,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // 3. Factor 1 failed: tighten the channels above the failing nodes until it holds.
   if (!found) {
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s];
-    WorldError error = verify(results);  // results are those of factor 1
+    WorldError error = std::move(failed_error);  // results and error are those of factor 1
     for (int round = 0; round < 24; ++round) {
       const std::vector<size_t> failing = failingNodes(error);
       if (failing.empty()) { found = true; break; }
