@@ -73,6 +73,16 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
                              const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
                              const WorldErrorOptions& options);
 
+// Forward kinematics building blocks. A pose is 10 doubles a node: translation (3),
+// rotation x y z w (4), scale (3), local to the parent.
+std::vector<double> restPose(const Skeleton& skeleton);
+// World matrices (16 doubles a node, column-major) of `pose`; nodes with a rest
+// matrix and animated == nullptr or animated[i] == 0 use that matrix.
+void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* animated, double* world);
+// Point `axis` of a node with world matrix m: its origin (-1), or the point at
+// `shell` (world units) along its local X, Y or Z axis (0, 1, 2).
+void worldPoint(const double* m, int axis, double shell, double* out);
+
 // Rest-pose lever arms: per node, the largest distance from its world origin to
 // the world origin of itself or any descendant, plus `shell_distance` (model units).
 std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance);

@@ -38,25 +38,9 @@ void multiplyAffine(const double* a, const double* b, double* out) {
 }
 
 std::vector<double> restWorld(const Skeleton& skeleton) {
-  const size_t n = skeleton.nodeCount();
-  std::vector<double> world(n * 16, 0.0);
-  double local[16];
-  for (int node : skeleton.order) {
-    const size_t i = size_t(node);
-    if (skeleton.has_matrix[i]) {
-      std::copy(&skeleton.rest_matrix[i * 16], &skeleton.rest_matrix[i * 16] + 16, local);
-    } else {
-      const double t[3] = {skeleton.rest_translation[i * 3], skeleton.rest_translation[i * 3 + 1],
-                           skeleton.rest_translation[i * 3 + 2]};
-      const double q[4] = {skeleton.rest_rotation[i * 4], skeleton.rest_rotation[i * 4 + 1],
-                           skeleton.rest_rotation[i * 4 + 2], skeleton.rest_rotation[i * 4 + 3]};
-      const double s[3] = {skeleton.rest_scale[i * 3], skeleton.rest_scale[i * 3 + 1], skeleton.rest_scale[i * 3 + 2]};
-      composeTrs(t, q, s, local);
-    }
-    const int parent = skeleton.parent[i];
-    if (parent < 0) std::copy(local, local + 16, &world[i * 16]);
-    else multiplyAffine(&world[size_t(parent) * 16], local, &world[i * 16]);
-  }
+  std::vector<double> world(skeleton.nodeCount() * 16, 0.0);
+  const std::vector<double> rest = restPose(skeleton);
+  poseToWorld(skeleton, rest.data(), nullptr, world.data());
   return world;
 }
 
@@ -70,7 +54,8 @@ class Poser {
  public:
   Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels)
       : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0),
-        trs_(skeleton.nodeCount() * 10), world_(skeleton.nodeCount() * 16), weights_(skeleton.nodeCount()) {
+        trs_(skeleton.nodeCount() * 10), rest_(restPose(skeleton)), world_(skeleton.nodeCount() * 16),
+        weights_(skeleton.nodeCount()) {
     animated_.assign(skeleton.nodeCount(), 0);
     for (const ChannelRef& c : channels)
       if (c.node >= 0 && size_t(c.node) < skeleton.nodeCount() && c.curve && c.curve->keyCount() > 0)
@@ -83,13 +68,7 @@ class Poser {
 
   // Poses at time t (t never decreases between calls).
   void pose(double t) {
-    const size_t n = skeleton_.nodeCount();
-    for (size_t i = 0; i < n; ++i) {
-      double* p = &trs_[i * 10];
-      for (int k = 0; k < 3; ++k) p[k] = skeleton_.rest_translation[i * 3 + k];
-      for (int k = 0; k < 4; ++k) p[3 + k] = skeleton_.rest_rotation[i * 4 + k];
-      for (int k = 0; k < 3; ++k) p[7 + k] = skeleton_.rest_scale[i * 3 + k];
-    }
+    std::copy(rest_.begin(), rest_.end(), trs_.begin());
     for (auto& w : weights_) w.clear();
     for (size_t c = 0; c < channels_.size(); ++c) {
       const ChannelRef& channel = channels_[c];
@@ -108,33 +87,11 @@ class Poser {
           break;
       }
     }
-    double local[16];
-    for (int node : skeleton_.order) {
-      const size_t i = size_t(node);
-      if (skeleton_.has_matrix[i] && !animated_[i]) {
-        std::copy(&skeleton_.rest_matrix[i * 16], &skeleton_.rest_matrix[i * 16] + 16, local);
-      } else {
-        const double* p = &trs_[i * 10];
-        composeTrs(p, p + 3, p + 7, local);
-      }
-      const int parent = skeleton_.parent[i];
-      if (parent < 0) std::copy(local, local + 16, &world_[i * 16]);
-      else multiplyAffine(&world_[size_t(parent) * 16], local, &world_[i * 16]);
-    }
+    poseToWorld(skeleton_, trs_.data(), animated_.data(), world_.data());
   }
 
   // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z) of node i, world space.
-  void point(size_t i, int axis, double shell, double* out) const {
-    const double* m = &world_[i * 16];
-    out[0] = m[12];
-    out[1] = m[13];
-    out[2] = m[14];
-    if (axis < 0) return;
-    const double* column = m + axis * 4;
-    const double length = std::sqrt(column[0] * column[0] + column[1] * column[1] + column[2] * column[2]);
-    if (length <= 0) return;
-    for (int k = 0; k < 3; ++k) out[k] += shell * column[k] / length;
-  }
+  void point(size_t i, int axis, double shell, double* out) const { worldPoint(&world_[i * 16], axis, shell, out); }
 
   const std::vector<double>& weights(size_t i) const { return weights_[i]; }
 
@@ -147,6 +104,7 @@ class Poser {
   const std::vector<ChannelRef>& channels_;
   std::vector<size_t> cursor_;
   std::vector<double> trs_;    // 10 per node: t, q, s
+  std::vector<double> rest_;   // the same at rest
   std::vector<double> world_;  // 16 per node
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
@@ -154,6 +112,45 @@ class Poser {
 };
 
 }  // namespace
+
+std::vector<double> restPose(const Skeleton& skeleton) {
+  const size_t n = skeleton.nodeCount();
+  std::vector<double> pose(n * 10);
+  for (size_t i = 0; i < n; ++i) {
+    double* p = &pose[i * 10];
+    for (int k = 0; k < 3; ++k) p[k] = skeleton.rest_translation[i * 3 + k];
+    for (int k = 0; k < 4; ++k) p[3 + k] = skeleton.rest_rotation[i * 4 + k];
+    for (int k = 0; k < 3; ++k) p[7 + k] = skeleton.rest_scale[i * 3 + k];
+  }
+  return pose;
+}
+
+void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* animated, double* world) {
+  double local[16];
+  for (int node : skeleton.order) {
+    const size_t i = size_t(node);
+    if (skeleton.has_matrix[i] && !(animated && animated[i])) {
+      std::copy(&skeleton.rest_matrix[i * 16], &skeleton.rest_matrix[i * 16] + 16, local);
+    } else {
+      const double* p = pose + i * 10;
+      composeTrs(p, p + 3, p + 7, local);
+    }
+    const int parent = skeleton.parent[i];
+    if (parent < 0) std::copy(local, local + 16, world + i * 16);
+    else multiplyAffine(world + size_t(parent) * 16, local, world + i * 16);
+  }
+}
+
+void worldPoint(const double* m, int axis, double shell, double* out) {
+  out[0] = m[12];
+  out[1] = m[13];
+  out[2] = m[14];
+  if (axis < 0) return;
+  const double* column = m + axis * 4;
+  const double length = std::sqrt(column[0] * column[0] + column[1] * column[1] + column[2] * column[2]);
+  if (length <= 0) return;
+  for (int k = 0; k < 3; ++k) out[k] += shell * column[k] / length;
+}
 
 std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance) {
   const size_t n = skeleton.nodeCount();
