@@ -13,6 +13,7 @@
 #include <string>
 
 #include "animopt/gltf/gltf_io.h"
+#include "animopt/keyposes.h"
 #include "animopt/optimize.h"
 
 namespace {
@@ -54,6 +55,20 @@ struct CompareCli {
   std::string max_error = "0.1%";
   std::string shell_distance = "1%";
   bool json = false;
+};
+
+struct KeyposesCli {
+  std::string input;
+  std::string animation = "0";
+  std::string max_error;
+  uint32_t count = 0;
+  int levels = 4;
+  bool uniform = false;
+  bool json = false;
+  std::string output;
+  std::string gltf;
+  std::string distance = "world";
+  std::string shell_distance = "1%";
 };
 
 struct InspectCli {
@@ -205,6 +220,62 @@ int runCompare(const CompareCli& cli) {
   return report.within ? 0 : kExitAboveBound;
 }
 
+int runKeyposes(const KeyposesCli& cli, bool count_given) {
+  animopt::KeyposeOptions options;
+  if (count_given == !cli.max_error.empty() && count_given)
+    return fail(animopt::usageError("keyposes: give --max-error E or --count N, not both"));
+  options.by_count = count_given;
+  options.count = cli.count;
+  options.levels = cli.levels;
+  options.distance = cli.distance == "axis-angle" ? animopt::PoseDistance::kAxisAngle : animopt::PoseDistance::kWorld;
+  Status status = parseTolerance(cli.max_error.empty() ? std::string("0.1%") : cli.max_error, "--max-error", &options.max_error);
+  if (status.ok()) status = parseTolerance(cli.shell_distance, "--shell-distance", &options.shell_distance);
+  if (!status.ok()) return fail(status);
+  auto doc = load(cli.input);
+  if (!doc.ok()) return fail(doc.status());
+  // --animation: an index, or a name.
+  const auto& animations = doc->animations();
+  char* end = nullptr;
+  const unsigned long index = std::strtoul(cli.animation.c_str(), &end, 10);
+  if (!cli.animation.empty() && *end == '\0') {
+    options.animation = uint32_t(std::min<unsigned long>(index, UINT32_MAX));
+  } else {
+    options.animation = uint32_t(animations.size());
+    for (size_t a = 0; a < animations.size(); ++a)
+      if (animations[a].name == cli.animation) options.animation = uint32_t(a);
+    if (options.animation == animations.size())
+      return fail(animopt::usageError("--animation: no animation named '" + cli.animation + "'"));
+  }
+  auto result = animopt::extractKeyposes(doc.value(), options);
+  if (!result.ok()) return fail(Status(result.status().code(), cli.input + ": " + result.status().message()));
+  std::string text = cli.json ? animopt::keyposesJson(result.value()) : animopt::keyposesText(result.value());
+  if (cli.uniform && !cli.json) {
+    for (size_t l = 0; l < result->levels.size(); ++l) {
+      text += "  uniform " + std::to_string(l) + ":";
+      for (uint32_t f : result->levels[l].uniform_frames) text += " " + std::to_string(f);
+      text += "\n";
+    }
+  }
+  std::fputs(text.c_str(), stdout);
+  if (!cli.output.empty()) {
+    status = writeText(cli.output, animopt::keyposesJson(result.value()));
+    if (!status.ok()) return fail(status);
+  }
+  if (!cli.gltf.empty()) {
+    // Every animation as its key postures (the finest level), so a viewer plays the summary.
+    std::vector<std::vector<uint32_t>> frames(animations.size());
+    for (uint32_t a = 0; a < animations.size(); ++a) {
+      animopt::KeyposeOptions each = options;
+      each.animation = a;
+      auto r = animopt::extractKeyposes(doc.value(), each);
+      if (r.ok()) frames[a] = r->levels.back().frames;
+    }
+    status = animopt::gltf::saveFile(doc.value(), animopt::keyposeEdits(doc.value(), frames), cli.gltf);
+    if (!status.ok()) return fail(status);
+  }
+  return 0;
+}
+
 int runInspect(const InspectCli& cli) {
   auto doc = load(cli.input);
   if (!doc.ok()) return fail(doc.status());
@@ -275,6 +346,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   compare_cmd->add_flag("--json", compare.json, "Print JSON (schema animopt-compare v1)");
 
+  KeyposesCli keyposes;
+  CLI::App* keyposes_cmd =
+      app.add_subcommand("keyposes", "Key postures: summarise a motion by the poses that matter (the whole body as one curve)");
+  keyposes_cmd->add_option("input", keyposes.input, "Input .gltf or .glb")->required();
+  keyposes_cmd->add_option("--animation", keyposes.animation, "Animation index or name")->capture_default_str();
+  keyposes_cmd->add_option("--max-error", keyposes.max_error,
+                           "World-space bound of the motion rebuilt from the postures (default 0.1%)");
+  CLI::Option* count_opt = keyposes_cmd->add_option("--count", keyposes.count, "Exactly N postures (N >= 2)");
+  keyposes_cmd->add_option("--levels", keyposes.levels, "Nested levels, coarsest first (1..16)")->capture_default_str();
+  keyposes_cmd->add_flag("--uniform", keyposes.uniform, "Also list the uniform samples of the same counts");
+  keyposes_cmd->add_flag("--json", keyposes.json, "Print JSON (schema animopt-keyposes v1)");
+  keyposes_cmd->add_option("-o,--output", keyposes.output, "Write the JSON to a file");
+  keyposes_cmd->add_option("--gltf", keyposes.gltf, "Write a .glb/.gltf whose animations hold only the key postures");
+  keyposes_cmd->add_option("--distance", keyposes.distance,
+                           "Pose distance: world (rebuild error, default) or axis-angle (the paper's pose curve)")
+      ->check(CLI::IsMember({"world", "axis-angle"}))
+      ->capture_default_str();
+  keyposes_cmd->add_option("--shell-distance", keyposes.shell_distance, "Shell points along each node's axes")
+      ->capture_default_str();
+
   InspectCli inspect;
   CLI::App* inspect_cmd = app.add_subcommand("inspect", "List animations, channels, samplers, keys, durations, bytes");
   inspect_cmd->add_option("input", inspect.input, "Input .gltf or .glb")->required();
@@ -303,6 +394,7 @@ int main(int argc, char** argv) {
       return runOptimize(optimize, per_channel);
     }
     if (*compare_cmd) return runCompare(compare);
+    if (*keyposes_cmd) return runKeyposes(keyposes, count_opt->count() > 0);
     if (*copy_cmd) return runCopy(copy);
     if (*inspect_cmd) return runInspect(inspect);
   } catch (const std::exception& e) {

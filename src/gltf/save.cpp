@@ -184,6 +184,15 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       edit_of[{edit.animation, edit.sampler}] = &edit;
       continue;
     }
+    if (edit.replace) {
+      const Curve& r = edit.replacement;
+      if (r.keyCount() == 0 || r.dimension != sampler.curve.dimension || r.path != sampler.curve.path ||
+          r.interpolation == Interpolation::kCubicSpline || r.values.size() != r.keyCount() * r.dimension ||
+          !std::is_sorted(r.times.begin(), r.times.end(), [](float a, float b) { return a <= b; }))
+        return outputFailure("a replacement curve that does not fit its sampler");
+      edit_of[{edit.animation, edit.sampler}] = &edit;
+      continue;
+    }
     if (edit.kept.empty() || edit.kept.back() >= keys ||
         !std::is_sorted(edit.kept.begin(), edit.kept.end(), [](uint32_t a, uint32_t b) { return a <= b; }))
       return outputFailure("edit with kept keys that are not ascending indices of the sampler");
@@ -217,11 +226,18 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       std::vector<uint32_t> all;
       const std::vector<uint32_t>* kept = nullptr;
       Interpolation interpolation = curve.interpolation;
+      const Curve* source = &curve;  // where the kept keys come from
       if (it != edit_of.end() && it->second->drop) {
         rewritten[a][s] = {kDropped, kDropped};
         continue;
       }
-      if (it != edit_of.end()) {
+      if (it != edit_of.end() && it->second->replace) {
+        source = &it->second->replacement;
+        all.resize(source->keyCount());
+        for (size_t k = 0; k < all.size(); ++k) all[k] = uint32_t(k);
+        kept = &all;
+        interpolation = source->interpolation;
+      } else if (it != edit_of.end()) {
         kept = &it->second->kept;
         interpolation = it->second->interpolation;
       }
@@ -237,9 +253,9 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       input.is_input = true;
       input.type = "SCALAR";
       input.count = kept->size();
-      input.min = curve.times[(*kept)[0]];
-      input.max = curve.times[kept->back()];
-      for (uint32_t k : *kept) encodeComponent(curve.times[k], ComponentType::kFloat, &input.bytes);
+      input.min = source->times[(*kept)[0]];
+      input.max = source->times[kept->back()];
+      for (uint32_t k : *kept) encodeComponent(source->times[k], ComponentType::kFloat, &input.bytes);
       NewAccessor output;
       output.component_code = componentCode(sampler.output_component);
       output.normalized = sampler.output_component != ComponentType::kFloat;
@@ -247,8 +263,8 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
       const bool cubic_out = interpolation == Interpolation::kCubicSpline;
       for (uint32_t k : *kept) {
-        const float* p = cubic_out ? curve.values.data() + size_t(k) * curve.stride() : curve.keyValue(k);
-        const size_t n = cubic_out ? curve.stride() : curve.dimension;
+        const float* p = cubic_out ? source->values.data() + size_t(k) * source->stride() : source->keyValue(k);
+        const size_t n = cubic_out ? source->stride() : curve.dimension;
         for (size_t i = 0; i < n; ++i) encodeComponent(p[i], sampler.output_component, &output.bytes);
       }
       output.count = kept->size() * (curve.dimension / per_element) * (cubic_out ? 3 : 1);

@@ -146,6 +146,11 @@ struct SamplerEdit {
   // Remove the sampler and every channel that uses it (kept is then ignored). An
   // animation must keep at least one channel.
   bool drop = false;
+  // Write `replacement` (same path and dimension; LINEAR or STEP) instead of a
+  // subset of the original keys (kept is then ignored): new values, stored in the
+  // output's component type.
+  bool replace = false;
+  Curve replacement;
 };
 
 struct SaveStats {

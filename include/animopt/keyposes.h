@@ -1,0 +1,79 @@
+// Key postures: the whole pose at each frame as one point, simplified by the same
+// recursive split (Lim & Thalmann, EMBS 2001, section III). The kept frames are an
+// adaptive summary of a motion; nested levels come from one split order.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "animopt/gltf/gltf_io.h"
+#include "animopt/optimize.h"
+
+namespace animopt {
+
+enum class PoseDistance : uint8_t {
+  // World space (default, chosen by measurement): the deviation of a frame from a
+  // segment is the largest displacement of any moved node or shell point between
+  // the frame's pose and the pose interpolated between the segment's postures
+  // (every channel: slerp / lerp), i.e. exactly the error of the rebuilt motion.
+  kWorld,
+  // The paper's pose curve: every rotation channel's 4 axis-angle numbers side by
+  // side, plus time scaled so that the clip length counts as pi radians; the
+  // deviation is the perpendicular distance from the segment's chord.
+  kAxisAngle,
+};
+
+struct KeyposeOptions {
+  uint32_t animation = 0;
+  bool by_count = false;        // true: `count` postures; false: `max_error`
+  uint32_t count = 0;           // >= 2 (first and last frame included)
+  Tolerance max_error{0.1, true};
+  int levels = 4;               // >= 1; level i (coarsest first) uses max_error * 2^(levels-1-i),
+                                // or count / 2^(levels-1-i) (at least 2)
+  Tolerance shell_distance{1.0, true};
+  PoseDistance distance = PoseDistance::kWorld;
+};
+
+struct KeyposeLevel {
+  double tolerance = 0.0;          // model units; 0 for a count level
+  std::vector<uint32_t> frames;    // ascending frame indices
+  double error = 0.0;              // world error of the motion rebuilt from these postures, model units
+  std::vector<uint32_t> uniform_frames;  // the same count, evenly spaced in time
+  double uniform_error = 0.0;
+};
+
+struct KeyposeResult {
+  std::string file;
+  uint32_t animation = 0;
+  std::string animation_name;
+  double reference_size = 1.0;
+  double shell_distance = 0.0;     // model units
+  PoseDistance distance = PoseDistance::kWorld;
+  std::vector<double> frame_times; // every frame of the animation (union of its key times)
+  std::vector<uint32_t> split_order;
+  std::vector<KeyposeLevel> levels;  // coarsest first; each contains the previous
+};
+
+// Extracts the key postures of one animation. kUsage for a bad animation index or
+// options; kInvalidInput for an animation without frames.
+Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOptions& options);
+
+// The world error (model units) of animation `animation` rebuilt from the postures
+// at `frames` (ascending indices into the animation's frames), measured at every
+// frame: the measure reported for each level.
+double rebuildError(const gltf::Document& doc, uint32_t animation, const std::vector<uint32_t>& frames,
+                    double shell_distance);
+
+// Edits that turn each animation into its postures at `frames_per_animation[a]`
+// (every animated channel keyed at those frames' times, LINEAR), for saveFile.
+std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
+                                            const std::vector<std::vector<uint32_t>>& frames_per_animation);
+
+// The frame times of an animation: the sorted union of its channels' key times.
+std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation);
+
+std::string keyposesText(const KeyposeResult& result);
+std::string keyposesJson(const KeyposeResult& result);
+
+}  // namespace animopt

@@ -1,0 +1,355 @@
+// Key-posture extraction (Lim & Thalmann, EMBS 2001): the recursive split run on the
+// whole pose curve of an animation.
+#include "animopt/keyposes.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "animopt/rotation.h"
+#include "animopt/sample.h"
+#include "animopt/split.h"
+#include "animopt/world.h"
+
+namespace animopt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double toUnits(const Tolerance& tolerance, double reference_size) {
+  return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
+}
+
+// Every channel of one animation evaluated at every frame, the original world
+// points at every frame, and what it takes to rebuild a frame from two postures.
+class PoseTrack {
+ public:
+  PoseTrack(const gltf::Document& doc, uint32_t animation, double shell)
+      : skeleton_(gltf::skeletonOf(doc)), channels_(gltf::channelsOf(doc, animation)),
+        frames_(animationFrames(doc, animation)), shell_(shell) {
+    const size_t nodes = skeleton_.nodeCount();
+    animated_.assign(nodes, 0);
+    for (const ChannelRef& c : channels_) {
+      offset_.push_back(stride_);
+      stride_ += c.curve->dimension;
+      if (c.path != Path::kWeights) animated_[size_t(c.node)] = 1;
+    }
+    std::vector<uint8_t> moved = animated_;
+    for (int node : skeleton_.order)
+      if (skeleton_.parent[size_t(node)] >= 0 && moved[size_t(skeleton_.parent[size_t(node)])]) moved[size_t(node)] = 1;
+    for (size_t n = 0; n < nodes; ++n)
+      if (moved[n]) measured_.push_back(n);
+    values_.assign(frames_.size() * stride_, 0.0);
+    for (size_t c = 0; c < channels_.size(); ++c)
+      for (size_t f = 0; f < frames_.size(); ++f) evaluateCurve(*channels_[c].curve, frames_[f], &values_[f * stride_ + offset_[c]]);
+    rest_ = restPose(skeleton_);
+    pose_.resize(rest_.size());
+    world_.resize(nodes * 16);
+    blend_.resize(stride_);
+    points_per_frame_ = measured_.size() * 4;
+    points_.resize(frames_.size() * points_per_frame_ * 3);
+    for (size_t f = 0; f < frames_.size(); ++f) {
+      pose(&values_[f * stride_]);
+      collect(&points_[f * points_per_frame_ * 3]);
+    }
+  }
+
+  size_t frameCount() const { return frames_.size(); }
+  const std::vector<double>& frames() const { return frames_; }
+
+  // The world error at frame k of the motion interpolated between postures a and b.
+  double rebuiltError(size_t a, size_t b, size_t k) {
+    const double span = frames_[b] - frames_[a];
+    const double u = span > 0 ? (frames_[k] - frames_[a]) / span : 0.0;
+    const double* va = &values_[a * stride_];
+    const double* vb = &values_[b * stride_];
+    for (size_t c = 0; c < channels_.size(); ++c) {
+      const size_t o = offset_[c];
+      if (channels_[c].path == Path::kRotation) {
+        slerp(va + o, vb + o, u, &blend_[o]);
+      } else {
+        for (uint32_t i = 0; i < channels_[c].curve->dimension; ++i) blend_[o + i] = va[o + i] + (vb[o + i] - va[o + i]) * u;
+      }
+    }
+    pose(blend_.data());
+    const double* original = &points_[k * points_per_frame_ * 3];
+    double worst = 0;
+    for (size_t m = 0; m < measured_.size(); ++m) {
+      const double* w = &world_[measured_[m] * 16];
+      for (int axis = -1; axis < 3; ++axis) {
+        double p[3];
+        worldPoint(w, axis, shell_, p);
+        const double* q = original + (m * 4 + size_t(axis + 1)) * 3;
+        worst = std::max(worst, std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
+      }
+    }
+    // Morph weights: the vertex displacement they cause.
+    const double* vk = &values_[k * stride_];
+    for (size_t c = 0; c < channels_.size(); ++c) {
+      if (channels_[c].path != Path::kWeights) continue;
+      const std::vector<double>& d = skeleton_.morph_displacement[size_t(channels_[c].node)];
+      double error = 0;
+      for (uint32_t i = 0; i < channels_[c].curve->dimension; ++i)
+        error += std::fabs(blend_[offset_[c] + i] - vk[offset_[c] + i]) * (i < d.size() ? d[i] : 0.0);
+      worst = std::max(worst, error);
+    }
+    return worst;
+  }
+
+  // The paper's pose curve: per rotation channel, 4 continuous axis-angle numbers; then
+  // time, scaled so the clip length counts as pi.
+  std::vector<double> axisAngleCurve(size_t* out_dimension) const {
+    std::vector<size_t> rotations;
+    for (size_t c = 0; c < channels_.size(); ++c)
+      if (channels_[c].path == Path::kRotation) rotations.push_back(c);
+    const size_t n = frames_.size(), dim = rotations.size() * 4 + 1;
+    std::vector<double> curve(n * dim, 0.0);
+    std::vector<float> q(n * 4), aa(n * 4);
+    for (size_t r = 0; r < rotations.size(); ++r) {
+      for (size_t f = 0; f < n; ++f)
+        for (int i = 0; i < 4; ++i) q[f * 4 + size_t(i)] = float(values_[f * stride_ + offset_[rotations[r]] + size_t(i)]);
+      quaternionsToAxisAngle(q.data(), n, aa.data());
+      for (size_t f = 0; f < n; ++f)
+        for (int i = 0; i < 4; ++i) curve[f * dim + r * 4 + size_t(i)] = aa[f * 4 + size_t(i)];
+    }
+    const double duration = n > 1 ? frames_.back() - frames_.front() : 1.0;
+    for (size_t f = 0; f < n; ++f) curve[f * dim + dim - 1] = (frames_[f] - frames_.front()) / (duration > 0 ? duration : 1.0) * kPi;
+    *out_dimension = dim;
+    return curve;
+  }
+
+ private:
+  void pose(const double* values) {
+    std::copy(rest_.begin(), rest_.end(), pose_.begin());
+    for (size_t c = 0; c < channels_.size(); ++c) {
+      double* p = &pose_[size_t(channels_[c].node) * 10];
+      const double* v = values + offset_[c];
+      switch (channels_[c].path) {
+        case Path::kTranslation: std::copy(v, v + 3, p); break;
+        case Path::kRotation: std::copy(v, v + 4, p + 3); break;
+        case Path::kScale: std::copy(v, v + 3, p + 7); break;
+        case Path::kWeights: break;
+      }
+    }
+    poseToWorld(skeleton_, pose_.data(), animated_.data(), world_.data());
+  }
+
+  void collect(double* out) const {
+    for (size_t m = 0; m < measured_.size(); ++m)
+      for (int axis = -1; axis < 3; ++axis) worldPoint(&world_[measured_[m] * 16], axis, shell_, out + (m * 4 + size_t(axis + 1)) * 3);
+  }
+
+  Skeleton skeleton_;
+  std::vector<ChannelRef> channels_;
+  std::vector<double> frames_;
+  double shell_;
+  std::vector<size_t> offset_;  // per channel, into a frame's values
+  size_t stride_ = 0;           // values per frame
+  std::vector<uint8_t> animated_;
+  std::vector<size_t> measured_;
+  std::vector<double> values_;  // frames x stride
+  std::vector<double> rest_, pose_, world_, blend_;
+  size_t points_per_frame_ = 0;
+  std::vector<double> points_;  // frames x points x 3
+};
+
+double maxRebuildError(PoseTrack& track, const std::vector<uint32_t>& frames) {
+  double worst = 0;
+  for (size_t i = 0; i + 1 < frames.size(); ++i)
+    for (size_t k = frames[i] + 1; k < frames[i + 1]; ++k) worst = std::max(worst, track.rebuiltError(frames[i], frames[i + 1], k));
+  return worst;
+}
+
+std::vector<uint32_t> uniformFrames(const std::vector<double>& times, size_t count) {
+  std::vector<uint32_t> frames;
+  if (times.empty()) return frames;
+  const double t0 = times.front(), t1 = times.back();
+  for (size_t i = 0; i < count; ++i) {
+    const double t = count > 1 ? t0 + (t1 - t0) * double(i) / double(count - 1) : t0;
+    const auto it = std::lower_bound(times.begin(), times.end(), t);
+    size_t f = size_t(it - times.begin());
+    if (f == times.size()) f = times.size() - 1;
+    if (f > 0 && t - times[f - 1] < times[f] - t) --f;
+    if (frames.empty() || frames.back() != f) frames.push_back(uint32_t(f));
+  }
+  if (frames.back() != times.size() - 1) frames.push_back(uint32_t(times.size() - 1));
+  return frames;
+}
+
+std::vector<uint32_t> prefix(const SplitOrder& order, size_t m) {
+  std::vector<uint32_t> frames(order.order.begin(), order.order.begin() + ptrdiff_t(std::min(m, order.order.size())));
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+const char* distanceName(PoseDistance d) { return d == PoseDistance::kWorld ? "world" : "axis-angle"; }
+
+}  // namespace
+
+std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation) {
+  std::vector<double> times;
+  for (const ChannelRef& c : gltf::channelsOf(doc, animation)) times.insert(times.end(), c.curve->times.begin(), c.curve->times.end());
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+double rebuildError(const gltf::Document& doc, uint32_t animation, const std::vector<uint32_t>& frames,
+                    double shell_distance) {
+  PoseTrack track(doc, animation, shell_distance);
+  return maxRebuildError(track, frames);
+}
+
+Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOptions& options) {
+  if (options.animation >= doc.animations().size())
+    return usageError("--animation: index " + std::to_string(options.animation) + " out of range (" +
+                      std::to_string(doc.animations().size()) + " animations)");
+  if (options.levels < 1 || options.levels > 16) return usageError("--levels: must be in 1..16");
+  if (options.by_count && options.count < 2) return usageError("--count: must be at least 2");
+  KeyposeResult result;
+  result.file = doc.path();
+  result.animation = options.animation;
+  result.animation_name = doc.animations()[options.animation].name;
+  result.reference_size = doc.referenceSize();
+  result.shell_distance = toUnits(options.shell_distance, doc.referenceSize());
+  result.distance = options.distance;
+  PoseTrack track(doc, options.animation, result.shell_distance);
+  result.frame_times = track.frames();
+  const size_t n = track.frameCount();
+  if (n == 0) return invalidInput("animation " + std::to_string(options.animation) + " has no keyed channel");
+
+  SplitOrder order;
+  if (options.distance == PoseDistance::kWorld) {
+    order = recursiveSplit(n, [&](size_t a, size_t b, size_t k) { return track.rebuiltError(a, b, k); });
+  } else {
+    size_t dim = 0;
+    const std::vector<double> curve = track.axisAngleCurve(&dim);
+    order = recursiveSplit(n, [&](size_t a, size_t b, size_t k) {
+      // Perpendicular distance of point k from the line through a and b.
+      const double* pa = &curve[a * dim];
+      const double* pb = &curve[b * dim];
+      const double* pk = &curve[k * dim];
+      double ab2 = 0, dot = 0, ak2 = 0;
+      for (size_t i = 0; i < dim; ++i) {
+        const double ab = pb[i] - pa[i], ak = pk[i] - pa[i];
+        ab2 += ab * ab;
+        dot += ab * ak;
+        ak2 += ak * ak;
+      }
+      return std::sqrt(std::max(0.0, ak2 - (ab2 > 0 ? dot * dot / ab2 : 0.0)));
+    });
+  }
+  result.split_order = order.order;
+
+  const double bound = toUnits(options.max_error, doc.referenceSize());
+  std::vector<size_t> counts;
+  for (int level = 0; level < options.levels; ++level) {
+    const double scale = std::ldexp(1.0, options.levels - 1 - level);
+    size_t m = 0;
+    if (options.by_count) {
+      m = std::max<size_t>(2, size_t(std::lround(double(options.count) / scale)));
+    } else {
+      // The shortest prefix whose rebuilt motion is within this level's bound.
+      const double tolerance = bound * scale;
+      m = std::min<size_t>(2, n);
+      if (options.distance == PoseDistance::kWorld) {
+        // The world deviation is the rebuild error: remaining[m] is the prefix's error.
+        while (m < n && m < order.remaining.size() && order.remaining[m] > tolerance) ++m;
+      } else {
+        while (m < n && maxRebuildError(track, prefix(order, m)) > tolerance) ++m;
+      }
+    }
+    m = std::min(m, n);
+    if (!counts.empty()) m = std::max(m, counts.back());
+    counts.push_back(m);
+    KeyposeLevel row;
+    row.tolerance = options.by_count ? 0.0 : bound * scale;
+    row.frames = prefix(order, m);
+    row.error = maxRebuildError(track, row.frames);
+    row.uniform_frames = uniformFrames(result.frame_times, row.frames.size());
+    row.uniform_error = maxRebuildError(track, row.uniform_frames);
+    result.levels.push_back(std::move(row));
+  }
+  return result;
+}
+
+std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
+                                            const std::vector<std::vector<uint32_t>>& frames_per_animation) {
+  std::vector<gltf::SamplerEdit> edits;
+  for (uint32_t a = 0; a < doc.animations().size() && a < frames_per_animation.size(); ++a) {
+    const std::vector<double> frames = animationFrames(doc, a);
+    std::vector<float> times;
+    for (uint32_t f : frames_per_animation[a])
+      if (f < frames.size()) times.push_back(float(frames[f]));
+    const gltf::Animation& animation = doc.animations()[a];
+    for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
+      const gltf::Sampler& sampler = animation.samplers[s];
+      if (!sampler.simplifiable || times.empty()) continue;
+      gltf::SamplerEdit edit;
+      edit.animation = a;
+      edit.sampler = s;
+      edit.interpolation = Interpolation::kLinear;
+      edit.replace = true;
+      Curve& curve = edit.replacement;
+      curve.path = sampler.curve.path;
+      curve.interpolation = Interpolation::kLinear;
+      curve.dimension = sampler.curve.dimension;
+      curve.times = times;
+      std::vector<double> value(curve.dimension);
+      for (float t : times) {
+        evaluateCurve(sampler.curve, t, value.data());
+        for (double v : value) curve.values.push_back(float(v));
+      }
+      edits.push_back(std::move(edit));
+    }
+  }
+  return edits;
+}
+
+std::string keyposesText(const KeyposeResult& r) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: animation %u%s%s%s: %zu frames, %s pose distance, reference size %.6g\n",
+                r.file.c_str(), r.animation, r.animation_name.empty() ? "" : " '", r.animation_name.c_str(),
+                r.animation_name.empty() ? "" : "'", r.frame_times.size(), distanceName(r.distance), r.reference_size);
+  out += line;
+  for (size_t l = 0; l < r.levels.size(); ++l) {
+    const KeyposeLevel& level = r.levels[l];
+    std::snprintf(line, sizeof line, "  level %zu: %zu postures, error %.4g (%.3g%%), uniform %.4g (%.3g%%)\n    frames:", l,
+                  level.frames.size(), level.error, 100 * level.error / r.reference_size, level.uniform_error,
+                  100 * level.uniform_error / r.reference_size);
+    out += line;
+    for (uint32_t f : level.frames) {
+      std::snprintf(line, sizeof line, " %u (%.3fs)", f, r.frame_times[f]);
+      out += line;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string keyposesJson(const KeyposeResult& r) {
+  nlohmann::ordered_json j;
+  j["schema"] = "animopt-keyposes";
+  j["version"] = 1;
+  j["file"] = r.file;
+  j["animation"] = {{"index", r.animation}, {"name", r.animation_name}};
+  j["frames"] = r.frame_times.size();
+  j["pose_distance"] = distanceName(r.distance);
+  j["reference_size"] = r.reference_size;
+  j["shell_distance"] = r.shell_distance;
+  nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+  for (const KeyposeLevel& level : r.levels) {
+    nlohmann::ordered_json keys = nlohmann::ordered_json::array(), uniform = nlohmann::ordered_json::array();
+    for (uint32_t f : level.frames) keys.push_back({{"frame", f}, {"time", r.frame_times[f]}});
+    for (uint32_t f : level.uniform_frames) uniform.push_back({{"frame", f}, {"time", r.frame_times[f]}});
+    levels.push_back({{"tolerance", level.tolerance}, {"count", level.frames.size()}, {"keys", keys},
+                      {"error", level.error}, {"uniform_keys", uniform}, {"uniform_error", level.uniform_error}});
+  }
+  j["levels"] = std::move(levels);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace animopt
