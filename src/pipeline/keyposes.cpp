@@ -222,7 +222,27 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
 
   SplitOrder order;
   if (options.distance == PoseDistance::kWorld) {
-    order = recursiveSplit(n, [&](size_t a, size_t b, size_t k) { return track.rebuiltError(a, b, k); });
+    // Several split rules (largest deviation; minimax among the 4, 8, 16 largest), and
+    // the order whose finest level is best: fewest postures for the bound, or the
+    // smallest error at the count. One order serves every level, so they nest.
+    auto deviation = [&](size_t a, size_t b, size_t k) { return track.rebuiltError(a, b, k); };
+    const double finest_bound = toUnits(options.max_error, doc.referenceSize());
+    double best_score = HUGE_VAL;
+    for (size_t candidates : {size_t(0), size_t(4), size_t(8), size_t(16)}) {
+      SplitOrder trial = recursiveSplit(n, deviation, candidates);
+      double score = 0;
+      if (options.by_count) {
+        score = trial.remaining[std::min<size_t>(std::max<uint32_t>(options.count, 2), trial.remaining.size() - 1)];
+      } else {
+        size_t m = 2;
+        while (m < n && m < trial.remaining.size() && trial.remaining[m] > finest_bound) ++m;
+        score = double(m);
+      }
+      if (score < best_score) {
+        best_score = score;
+        order = std::move(trial);
+      }
+    }
   } else {
     size_t dim = 0;
     const std::vector<double> curve = track.axisAngleCurve(&dim);

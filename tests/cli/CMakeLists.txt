@@ -70,3 +70,12 @@ add_test(NAME cli.compare_prepare_web COMMAND ${TOOL} optimize ${SAMPLES}/walker
 set_tests_properties(cli.compare_above PROPERTIES DEPENDS cli.compare_prepare_web)
 cli_test(compare_json 0 "\"schema\": \"animopt-compare\"" -- ${TOOL} compare --json ${SAMPLES}/rigid.gltf ${SAMPLES}/rigid.gltf)
 cli_test(compare_missing 2 "^error: .*nothing.glb: cannot open" -- ${TOOL} compare ${SAMPLES}/rigid.gltf ${WORK}/nothing.glb)
+
+# Key postures.
+cli_test(keyposes_count 0 "level 3: 16 postures, error .*uniform" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 16)
+cli_test(keyposes_name 0 "animation 1 'Wave'" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --animation Wave --count 8 --uniform)
+cli_test(keyposes_json 0 "\"schema\": \"animopt-keyposes\"" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --max-error 1% --json)
+cli_test(keyposes_both 1 "^error: keyposes: give --max-error E or --count N, not both" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 8 --max-error 1%)
+cli_test(keyposes_no_animation 1 "^error: --animation: no animation named 'Run'" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --animation Run --count 8)
+cli_test(keyposes_bad_count 1 "^error: --count: must be at least 2" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 1)
+cli_test(keyposes_gltf 0 "level" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 12 --gltf ${WORK}/keyposes.glb)
