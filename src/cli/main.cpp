@@ -247,7 +247,10 @@ int runKeyposes(const KeyposesCli& cli, bool count_given) {
       return fail(animopt::usageError("--animation: no animation named '" + cli.animation + "'"));
   }
   auto result = animopt::extractKeyposes(doc.value(), options);
-  if (!result.ok()) return fail(Status(result.status().code(), cli.input + ": " + result.status().message()));
+  if (!result.ok()) {
+    const Status& why = result.status();
+    return fail(why.code() == StatusCode::kUsage ? why : Status(why.code(), cli.input + ": " + why.message()));
+  }
   std::string text = cli.json ? animopt::keyposesJson(result.value()) : animopt::keyposesText(result.value());
   if (cli.uniform && !cli.json) {
     for (size_t l = 0; l < result->levels.size(); ++l) {
