@@ -15,6 +15,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(meshoptimizer REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 
 set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
@@ -28,7 +29,7 @@ add_library(animopt STATIC ${ANIMOPT_CORE_SOURCES} ${ANIMOPT_GLTF_SOURCES} ${ANI
 add_library(animopt::animopt ALIAS animopt)
 target_include_directories(animopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
+target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer Eigen3::Eigen)
 target_compile_options(animopt PRIVATE ${ANIMOPT_WARNINGS})
 set_target_properties(animopt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # tinygltf is compiled here, in one translation unit with hidden visibility: Debian's

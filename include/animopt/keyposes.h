@@ -74,6 +74,12 @@ std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
 std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation);
 
 std::string keyposesText(const KeyposeResult& result);
+// The visual summary: per level a row of stick figures (joint world positions on the
+// plane of the two principal axes of the motion, bones as lines), each above a bar
+// for the time span it is shown in playback, on a shared time axis, the uniform
+// samples of the finest count below; self-contained SVG, and an HTML page with it.
+std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result);
+std::string keyposesHtml(const gltf::Document& doc, const KeyposeResult& result);
 std::string keyposesJson(const KeyposeResult& result);
 
 }  // namespace animopt

@@ -67,6 +67,8 @@ struct KeyposesCli {
   bool json = false;
   std::string output;
   std::string gltf;
+  std::string svg;
+  std::string html;
   std::string distance = "world";
   std::string shell_distance = "1%";
 };
@@ -264,6 +266,14 @@ int runKeyposes(const KeyposesCli& cli, bool count_given) {
     status = writeText(cli.output, animopt::keyposesJson(result.value()));
     if (!status.ok()) return fail(status);
   }
+  if (!cli.svg.empty()) {
+    status = writeText(cli.svg, animopt::keyposesSvg(doc.value(), result.value()));
+    if (!status.ok()) return fail(status);
+  }
+  if (!cli.html.empty()) {
+    status = writeText(cli.html, animopt::keyposesHtml(doc.value(), result.value()));
+    if (!status.ok()) return fail(status);
+  }
   if (!cli.gltf.empty()) {
     // Every animation as its key postures (the finest level), so a viewer plays the summary.
     std::vector<std::vector<uint32_t>> frames(animations.size());
@@ -361,6 +371,8 @@ int main(int argc, char** argv) {
   keyposes_cmd->add_flag("--uniform", keyposes.uniform, "Also list the uniform samples of the same counts");
   keyposes_cmd->add_flag("--json", keyposes.json, "Print JSON (schema animopt-keyposes v1)");
   keyposes_cmd->add_option("-o,--output", keyposes.output, "Write the JSON to a file");
+  keyposes_cmd->add_option("--svg", keyposes.svg, "Write the visual summary as a self-contained SVG");
+  keyposes_cmd->add_option("--html", keyposes.html, "Write the visual summary as a self-contained HTML page");
   keyposes_cmd->add_option("--gltf", keyposes.gltf, "Write a .glb/.gltf whose animations hold only the key postures");
   keyposes_cmd->add_option("--distance", keyposes.distance,
                            "Pose distance: world (rebuild error, default) or axis-angle (the paper's pose curve)")

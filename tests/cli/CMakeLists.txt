@@ -79,3 +79,5 @@ cli_test(keyposes_both 1 "^error: keyposes: give --max-error E or --count N, not
 cli_test(keyposes_no_animation 1 "^error: --animation: no animation named 'Run'" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --animation Run --count 8)
 cli_test(keyposes_bad_count 1 "^error: --count: must be at least 2" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 1)
 cli_test(keyposes_gltf 0 "level" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 12 --gltf ${WORK}/keyposes.glb)
+add_test(NAME cli.keyposes_svg_renders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_svg.sh ${TOOL} ${SAMPLES}/walker.glb ${WORK}/render)
+set_tests_properties(cli.keyposes_svg_renders PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

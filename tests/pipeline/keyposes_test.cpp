@@ -177,3 +177,38 @@ TEST(Keyposes, BadOptions) {
 
 }  // namespace
 }  // namespace animopt
+
+namespace animopt {
+namespace {
+
+size_t occurrences(const std::string& text, const std::string& what) {
+  size_t count = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++count;
+  return count;
+}
+
+// One stick figure (a group of bone lines) and one bar per posture, per row; the
+// uniform row last; no external reference.
+TEST(Keyposes, SvgSummaryHasAFigureAndABarPerPosture) {
+  auto doc = gltf::loadFile(std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb");
+  ASSERT_TRUE(doc.ok());
+  const KeyposeResult r = keyposes(doc.value(), 12, 3);
+  const std::string svg = keyposesSvg(doc.value(), r);
+  size_t postures = 0;
+  for (const KeyposeLevel& level : r.levels) postures += level.frames.size();
+  postures += r.levels.back().uniform_frames.size();
+  EXPECT_EQ(occurrences(svg, "<g stroke="), postures);
+  EXPECT_EQ(occurrences(svg, "<rect x="), postures);
+  // 24 skin joints: 23 bones a figure.
+  EXPECT_GE(occurrences(svg, "<line x1="), postures * 23);
+  EXPECT_NE(svg.find("level 2"), std::string::npos);
+  EXPECT_NE(svg.find("uniform"), std::string::npos);
+  EXPECT_EQ(svg.find("http://www.w3.org/2000/svg"), svg.rfind("http"));  // only the namespace
+  EXPECT_EQ(svg.find("<script"), std::string::npos);
+  const std::string html = keyposesHtml(doc.value(), r);
+  EXPECT_NE(html.find(svg), std::string::npos);
+  EXPECT_EQ(occurrences(html, "<tr>"), r.levels.size() + 1);
+}
+
+}  // namespace
+}  // namespace animopt
