@@ -17,7 +17,7 @@ find_package(CLI11 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 # Core: curves, rotations, simplification, error. Only the standard library and GLM.
 file(GLOB ANIMOPT_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
