@@ -104,8 +104,32 @@ bool sameFile(const std::string& a, const std::string& b) {
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+// --max-memory, shared by every command that loads a file.
+uint64_t g_max_memory = uint64_t(4) << 30;
+
+// "4G", "512M", "100000K", "123456" (bytes); whole string, > 0.
+Status parseSize(const std::string& text, uint64_t* out) {
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  double scale = 1;
+  std::string suffix = end ? std::string(end) : std::string();
+  if (suffix == "K" || suffix == "k" || suffix == "KiB") scale = 1024.0;
+  else if (suffix == "M" || suffix == "m" || suffix == "MiB") scale = 1024.0 * 1024.0;
+  else if (suffix == "G" || suffix == "g" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
+  else if (!suffix.empty()) scale = -1;
+  if (text.empty() || errno != 0 || scale < 0 || !std::isfinite(value) || value <= 0 || value * scale > 1.8e19)
+    return animopt::usageError("--max-memory: '" + text + "' is not a size > 0 (bytes, or with K, M, G)");
+  *out = uint64_t(value * scale);
+  return Status();
+}
+
 animopt::Result<animopt::gltf::Document> load(const std::string& path) {
-  animopt::Result<animopt::gltf::Document> doc = animopt::gltf::loadFile(path);
+  animopt::gltf::LoadOptions options;
+  options.max_memory_bytes = g_max_memory;
+  options.max_file_bytes = std::min(options.max_file_bytes, g_max_memory);
+  options.max_decoded_bytes = std::min(options.max_decoded_bytes, g_max_memory);
+  animopt::Result<animopt::gltf::Document> doc = animopt::gltf::loadFile(path, options);
   if (!doc.ok()) return Status(doc.status().code(), path + ": " + doc.status().message());
   return doc;
 }
@@ -386,6 +410,10 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("input", inspect.input, "Input .gltf or .glb")->required();
   inspect_cmd->add_flag("--json", inspect.json, "Print JSON (schema animopt-inspect v1)");
 
+  std::string max_memory;
+  for (CLI::App* command : {optimize_cmd, copy_cmd, inspect_cmd, compare_cmd, keyposes_cmd})
+    command->add_option("--max-memory", max_memory,
+                        "Refuse inputs that would need more memory than this (default 4G; K, M, G suffixes)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -400,6 +428,10 @@ int main(int argc, char** argv) {
       if (c == '\n') c = ' ';
     std::fprintf(stderr, "error: %s (see animopt --help)\n", message.c_str());
     return int(StatusCode::kUsage);
+  }
+  if (!max_memory.empty()) {
+    const Status status = parseSize(max_memory, &g_max_memory);
+    if (!status.ok()) return fail(status);
   }
   try {
     if (*optimize_cmd) {

@@ -51,6 +51,8 @@ constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr uint32_t kChunkJson = 0x4E4F534A;
 constexpr uint32_t kChunkBin = 0x004E4942;
 constexpr size_t kMaxJsonDepth = 512;
+// Bytes of the parsed JSON document (nlohmann ordered_json) per byte of text, at most.
+constexpr uint64_t kJsonOverhead = 16;
 
 // Extensions whose presence changes nothing animopt reads or writes, or that it
 // handles; any other required extension is refused.
@@ -102,7 +104,7 @@ Result<std::vector<uint8_t>> readWholeFile(const std::string& path, uint64_t max
   if (!S_ISREG(info.st_mode)) return invalidInput("not a regular file");
   if (uint64_t(info.st_size) > max_bytes)
     return invalidInput("file of " + std::to_string(info.st_size) + " bytes exceeds the limit of " +
-                        std::to_string(max_bytes) + " bytes");
+                        std::to_string(max_bytes) + " bytes (--max-memory / 3)");
   std::ifstream file(path, std::ios::binary);
   if (!file) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
   std::vector<uint8_t> bytes(size_t(info.st_size));
@@ -277,7 +279,40 @@ class Loader {
     return Status();
   }
 
+  // The memory that decoding the animation curves will take, from the counts the
+  // file declares, against the limit: checked before any curve is allocated.
+  Status checkMemory() const {
+    uint64_t bytes = 0;
+    for (const std::vector<uint8_t>& buffer : doc_.buffers) bytes += buffer.size();
+    bytes += doc_.json_bytes * kJsonOverhead;
+    const Json& accessors = rootArray(doc_.json, "accessors");
+    std::set<uint64_t> counted;
+    for (const Json& animation : rootArray(doc_.json, "animations")) {
+      if (!animation.is_object() || !animation.contains("samplers") || !animation["samplers"].is_array()) continue;
+      for (const Json& sampler : animation["samplers"]) {
+        if (!sampler.is_object()) continue;
+        for (const char* key : {"input", "output"}) {
+          auto it = sampler.find(key);
+          if (it == sampler.end() || !it->is_number_unsigned() || it->get<uint64_t>() >= accessors.size()) continue;
+          if (!counted.insert(it->get<uint64_t>()).second) continue;
+          const Json& accessor = accessors[size_t(it->get<uint64_t>())];
+          auto count = accessor.is_object() ? accessor.find("count") : accessor.end();
+          auto type = accessor.is_object() ? accessor.find("type") : accessor.end();
+          if (count == accessor.end() || !count->is_number_unsigned() || type == accessor.end() || !type->is_string())
+            continue;
+          const uint64_t floats = std::min<uint64_t>(count->get<uint64_t>(), uint64_t(1) << 56) * componentCount(type->get<std::string>());
+          bytes += std::min<uint64_t>(floats, uint64_t(1) << 58) * 4;
+        }
+      }
+    }
+    if (bytes > options_.max_memory_bytes)
+      return invalidInput("loading needs about " + std::to_string(bytes >> 20) + " MiB, more than the memory limit of " +
+                          std::to_string(options_.max_memory_bytes >> 20) + " MiB (--max-memory)");
+    return Status();
+  }
+
   Status readAnimations() {
+    ANIMOPT_RETURN_IF_ERROR(checkMemory());
     const Json& animations = rootArray(doc_.json, "animations");
     for (size_t a = 0; a < animations.size(); ++a) {
       const Json& object = animations[a];
@@ -576,7 +611,8 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
 }
 
 Result<Document> loadFile(const std::string& path, const LoadOptions& options) {
-  Result<std::vector<uint8_t>> bytes = readWholeFile(path, options.max_file_bytes);
+  // The file, tinygltf's copy of its buffers and ours: three times its size.
+  Result<std::vector<uint8_t>> bytes = readWholeFile(path, std::min(options.max_file_bytes, options.max_memory_bytes / 3));
   if (!bytes.ok()) return Status(bytes.status().code(), bytes.status().message());
   auto slash = path.find_last_of('/');
   std::string base_dir = slash == std::string::npos ? std::string(".") : path.substr(0, slash + 1);

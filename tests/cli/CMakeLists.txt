@@ -81,3 +81,9 @@ cli_test(keyposes_bad_count 1 "^error: --count: must be at least 2" -- ${TOOL} k
 cli_test(keyposes_gltf 0 "level" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 12 --gltf ${WORK}/keyposes.glb)
 add_test(NAME cli.keyposes_svg_renders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_svg.sh ${TOOL} ${SAMPLES}/walker.glb ${WORK}/render)
 set_tests_properties(cli.keyposes_svg_renders PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# --max-memory: refused before allocating, with the estimate in the message.
+cli_test(max_memory_file 2 "^error: .*walker.glb: file of 257888 bytes exceeds the limit of .* bytes \\(--max-memory / 3\\)" --absent ${WORK}/mm.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/mm.glb --max-memory 300K)
+file(WRITE ${WORK}/huge_counts.gltf "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":8,\"uri\":\"data:application/octet-stream;base64,AAAAAAAAAAA=\"}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":8}],\"accessors\":[{\"componentType\":5126,\"count\":1000000000,\"type\":\"SCALAR\"},{\"componentType\":5126,\"count\":1000000000,\"type\":\"VEC4\"}],\"nodes\":[{}],\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"rotation\"}}],\"samplers\":[{\"input\":0,\"output\":1}]}]}")
+cli_test(max_memory_curves 2 "^error: .*huge_counts.gltf: loading needs about 19073 MiB, more than the memory limit of 4096 MiB \\(--max-memory\\)" --absent ${WORK}/mm2.glb -- ${TOOL} optimize ${WORK}/huge_counts.gltf -o ${WORK}/mm2.glb)
+cli_test(max_memory_bad 1 "^error: --max-memory: '12X' is not a size" -- ${TOOL} inspect ${SAMPLES}/walker.glb --max-memory 12X)

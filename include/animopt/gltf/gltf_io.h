@@ -122,6 +122,10 @@ Skeleton skeletonOf(const Document& doc);
 std::vector<ChannelRef> channelsOf(const Document& doc, size_t animation);
 
 struct LoadOptions {
+  // Refuse, before allocating, a file whose loading would need more memory than
+  // this (the file, its buffers, the JSON document and the decoded animation
+  // curves, estimated from the sizes and counts the file declares), bytes.
+  uint64_t max_memory_bytes = uint64_t(4) << 30;  // 4 GiB
   // Refuse files (main file or any external buffer) larger than this, bytes.
   uint64_t max_file_bytes = uint64_t(4) << 30;  // 4 GiB
   // Refuse an animation accessor whose decoded floats would exceed this, bytes.
