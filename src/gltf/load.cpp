@@ -2,6 +2,9 @@
 // -> nlohmann ordered_json (the document we patch) -> our typed, validated view.
 #include <sys/stat.h>
 
+#include <climits>
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -287,6 +290,7 @@ class Loader {
     bytes += doc_.json_bytes * kJsonOverhead;
     const Json& accessors = rootArray(doc_.json, "accessors");
     std::set<uint64_t> counted;
+    uint64_t largest = 0, largest_bytes = 0;
     for (const Json& animation : rootArray(doc_.json, "animations")) {
       if (!animation.is_object() || !animation.contains("samplers") || !animation["samplers"].is_array()) continue;
       for (const Json& sampler : animation["samplers"]) {
@@ -300,13 +304,27 @@ class Loader {
           auto type = accessor.is_object() ? accessor.find("type") : accessor.end();
           if (count == accessor.end() || !count->is_number_unsigned() || type == accessor.end() || !type->is_string())
             continue;
-          const uint64_t floats = std::min<uint64_t>(count->get<uint64_t>(), uint64_t(1) << 56) * componentCount(type->get<std::string>());
-          bytes += std::min<uint64_t>(floats, uint64_t(1) << 58) * 4;
+          uint64_t elements = std::min<uint64_t>(count->get<uint64_t>(), uint64_t(1) << 56);
+          // A count its bufferView cannot hold fails its own range check, by name.
+          auto view = accessor.find("bufferView");
+          const Json& views = rootArray(doc_.json, "bufferViews");
+          if (view != accessor.end() && view->is_number_unsigned() && view->get<uint64_t>() < views.size()) {
+            uint64_t length = 0;
+            (void)readUnsigned(views[size_t(view->get<uint64_t>())], "byteLength", false, &length, "");
+            elements = std::min(elements, length + 1);
+          }
+          const uint64_t accessor_bytes = elements * componentCount(type->get<std::string>()) * 4;
+          bytes += accessor_bytes;
+          if (accessor_bytes > largest_bytes) {
+            largest_bytes = accessor_bytes;
+            largest = it->get<uint64_t>();
+          }
         }
       }
     }
     if (bytes > options_.max_memory_bytes)
-      return invalidInput("loading needs about " + std::to_string(bytes >> 20) + " MiB, more than the memory limit of " +
+      return invalidInput("accessor " + std::to_string(largest) + ": " + std::to_string(largest_bytes >> 20) +
+                          " MiB of animation data; loading needs about " + std::to_string(bytes >> 20) + " MiB, more than the memory limit of " +
                           std::to_string(options_.max_memory_bytes >> 20) + " MiB (--max-memory)");
     return Status();
   }
@@ -427,6 +445,8 @@ class Loader {
       if (k > 0 && !(t > input.values[size_t(k - 1)]))
         return invalidInput(place + ": input times not increasing at key " + std::to_string(k));
     }
+    if (curve.interpolation == Interpolation::kCubicSpline && input.count < 2)
+      return invalidInput(place + ": CUBICSPLINE needs at least 2 keys, has " + std::to_string(input.count));
     AccessorRule rule = AccessorRule::kVec3Float;
     curve.dimension = 3;
     if (path == Path::kRotation) {
@@ -476,7 +496,8 @@ class Loader {
 };
 
 Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, const uint8_t** json_text,
-                      size_t* json_size) {
+                      size_t* json_size, size_t* bin_size) {
+  *bin_size = SIZE_MAX;  // no BIN chunk
   const bool is_glb = size >= 4 && readU32(data) == kGlbMagic;
   doc.format = is_glb ? FileFormat::kGlb : FileFormat::kGltf;
   if (!is_glb) {
@@ -507,6 +528,7 @@ Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, con
       *json_size = chunk_length;
     } else if (chunk == 1 && chunk_type == kChunkBin) {
       has_bin = true;
+      *bin_size = chunk_length;
     } else if (chunk_type == kChunkJson || chunk_type == kChunkBin) {
       return invalidInput("GLB: unexpected chunk " + std::to_string(chunk));
     }
@@ -551,6 +573,172 @@ Status checkBufferViewsJson(const Json& root) {
   return Status();
 }
 
+std::string shortUri(const std::string& uri) { return uri.size() > 60 ? uri.substr(0, 57) + "..." : uri; }
+
+// Strict percent-decoding; false on a bad escape (its position in *bad).
+bool percentDecode(const std::string& uri, std::string* out, size_t* bad) {
+  out->clear();
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] != '%') {
+      *out += uri[i];
+      continue;
+    }
+    if (i + 2 >= uri.size() || !std::isxdigit(uint8_t(uri[i + 1])) || !std::isxdigit(uint8_t(uri[i + 2]))) {
+      *bad = i;
+      return false;
+    }
+    *out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+    i += 2;
+  }
+  return true;
+}
+
+// Buffers checked before tinygltf, which reports these without naming the buffer
+// (or with the whole data URI in the message). Fills the expected size of every
+// external file: a longer file is valid, and only byteLength bytes of it are read.
+Status checkBuffersJson(const Json& root, FileFormat format, size_t bin_size, const std::string& base_dir,
+                        uint64_t max_file_bytes, std::vector<std::pair<std::string, uint64_t>>* external) {
+  const Json& buffers = rootArray(root, "buffers");
+  for (size_t b = 0; b < buffers.size(); ++b) {
+    const Json& buffer = buffers[b];
+    const std::string place = "buffer " + std::to_string(b);
+    if (!buffer.is_object()) return invalidInput(place + ": not an object");
+    uint64_t length = 0;
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(buffer, "byteLength", true, &length, place));
+    if (length == 0) return invalidInput(place + ": byteLength is 0");
+    auto uri_it = buffer.find("uri");
+    if (uri_it == buffer.end()) {
+      const bool fallback = buffer.contains("extensions") && buffer["extensions"].is_object() &&
+                            buffer["extensions"].contains("EXT_meshopt_compression");
+      if (fallback) continue;
+      if (format != FileFormat::kGlb || b != 0) return invalidInput(place + ": 'uri' is missing");
+      if (bin_size == SIZE_MAX) return invalidInput(place + ": the GLB has no BIN chunk");
+      if (length > bin_size)
+        return invalidInput(place + ": byteLength " + std::to_string(length) + " exceeds the GLB BIN chunk (" +
+                            std::to_string(bin_size) + " bytes)");
+      continue;
+    }
+    if (!uri_it->is_string()) return invalidInput(place + ": 'uri' is not a string");
+    const std::string uri = uri_it->get<std::string>();
+    if (uri.rfind("data:", 0) == 0) {
+      const size_t comma = uri.find(',');
+      if (comma == std::string::npos) return invalidInput(place + ": data URI has no ',' before its data");
+      const std::string header = uri.substr(5, comma - 5);
+      const std::string base64 = ";base64";
+      if (header.size() < base64.size() || header.compare(header.size() - base64.size(), base64.size(), base64) != 0)
+        return invalidInput(place + ": data URI is not base64");
+      const std::string mime = header.substr(0, header.size() - base64.size());
+      if (mime != "application/octet-stream" && mime != "application/gltf-buffer")
+        return invalidInput(place + ": data URI media type '" + mime +
+                            "' is not application/octet-stream or application/gltf-buffer");
+      size_t payload = 0, padding = 0;
+      for (size_t i = comma + 1; i < uri.size(); ++i) {
+        const char c = uri[i];
+        if (c == '=') { ++padding; continue; }
+        if (padding || !(std::isalnum(uint8_t(c)) || c == '+' || c == '/'))
+          return invalidInput(place + ": data URI is not valid base64 (character " + std::to_string(i - comma - 1) + ")");
+        ++payload;
+      }
+      const uint64_t decoded = uint64_t(payload) * 3 / 4;
+      if (decoded < length)
+        return invalidInput(place + ": data URI holds " + std::to_string(decoded) + " bytes where byteLength is " +
+                            std::to_string(length));
+      continue;
+    }
+    std::string name;
+    size_t bad = 0;
+    if (!percentDecode(uri, &name, &bad))
+      return invalidInput(place + ": URI '" + shortUri(uri) + "' has a bad percent escape at character " + std::to_string(bad));
+    if (name.empty()) return invalidInput(place + ": 'uri' is empty");
+    if (name[0] == '/' || uri.find("://") != std::string::npos || (name.size() > 1 && name[1] == ':'))
+      return invalidInput(place + ": URI '" + shortUri(uri) + "' is absolute: only files beside the input are read");
+    for (size_t start = 0; start <= name.size();) {
+      size_t end = name.find('/', start);
+      if (end == std::string::npos) end = name.size();
+      if (name.compare(start, end - start, "..") == 0 && end - start == 2)
+        return invalidInput(place + ": URI '" + shortUri(uri) + "' leaves the input's folder");
+      start = end + 1;
+    }
+    if (base_dir.empty()) return invalidInput(place + ": external file '" + shortUri(name) + "' with no folder to read it from");
+    const std::string path = base_dir + "/" + name;
+    struct stat info;
+    if (stat(path.c_str(), &info) != 0) return invalidInput(place + ": '" + shortUri(name) + "' not found beside the input");
+    if (S_ISDIR(info.st_mode)) return invalidInput(place + ": '" + shortUri(name) + "' is a directory");
+    if (!S_ISREG(info.st_mode)) return invalidInput(place + ": '" + shortUri(name) + "' is not a regular file");
+    if (uint64_t(info.st_size) < length)
+      return invalidInput(place + ": '" + shortUri(name) + "' has " + std::to_string(info.st_size) +
+                          " bytes where byteLength is " + std::to_string(length));
+    if (length > max_file_bytes)
+      return invalidInput(place + ": byteLength " + std::to_string(length) + " exceeds the file limit (--max-memory / 3)");
+    char resolved[PATH_MAX], base[PATH_MAX];
+    if (!realpath(path.c_str(), resolved) || !realpath(base_dir.c_str(), base))
+      return invalidInput(place + ": '" + shortUri(name) + "' cannot be resolved");
+    const std::string canonical(resolved), folder(base);
+    if (canonical.compare(0, folder.size() + 1, folder + "/") != 0)
+      return invalidInput(place + ": '" + shortUri(name) + "' leaves the input's folder (through a link)");
+    external->emplace_back(canonical, length);
+  }
+  return Status();
+}
+
+// Accessor fields tinygltf reports without naming the accessor.
+Status checkAccessorsJson(const Json& root) {
+  const Json& accessors = rootArray(root, "accessors");
+  for (size_t a = 0; a < accessors.size(); ++a) {
+    const std::string place = "accessor " + std::to_string(a);
+    if (!accessors[a].is_object()) return invalidInput(place + ": not an object");
+    auto sparse = accessors[a].find("sparse");
+    if (sparse == accessors[a].end()) continue;
+    if (!sparse->is_object()) return invalidInput(place + " sparse: not an object");
+    uint64_t count = 0;
+    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*sparse, "count", true, &count, place + " sparse"));
+    for (const char* part : {"indices", "values"}) {
+      auto it = sparse->find(part);
+      if (it == sparse->end() || !it->is_object()) return invalidInput(place + " sparse: '" + part + "' is missing");
+    }
+  }
+  return Status();
+}
+
+// Every bufferView inside the bytes its buffer really has (the writer copies them all).
+Status checkViewRanges(const Document::Impl& doc) {
+  const Json& views = rootArray(doc.json, "bufferViews");
+  for (size_t v = 0; v < views.size(); ++v) {
+    uint64_t offset = 0, length = 0, buffer = 0;
+    (void)readUnsigned(views[v], "byteOffset", false, &offset, "");
+    (void)readUnsigned(views[v], "byteLength", false, &length, "");
+    (void)readUnsigned(views[v], "buffer", false, &buffer, "");
+    if (buffer >= doc.buffers.size()) continue;
+    const bool meshopt_fallback = doc.buffers[size_t(buffer)].size() <= 1 && !views[v].contains("extensions") &&
+                                  rootArray(doc.json, "buffers")[size_t(buffer)].contains("extensions");
+    if (meshopt_fallback) continue;
+    const uint64_t size = doc.buffers[size_t(buffer)].size();
+    if (offset > size || length > size - offset)
+      return invalidInput("bufferView " + std::to_string(v) + ": bytes " + std::to_string(offset) + ".." +
+                          std::to_string(offset + length) + " exceed buffer " + std::to_string(buffer) + " (" +
+                          std::to_string(size) + " bytes)");
+  }
+  return Status();
+}
+
+// tinygltf 2.7.0 refuses integers written with an exponent or a fraction part of
+// zero (1e9, 3.0), which JSON and the glTF validator accept: it gets them as
+// integers. True when anything was changed.
+bool integralNumbers(Json& value) {
+  bool changed = false;
+  if (value.is_object() || value.is_array()) {
+    for (Json& child : value) changed = integralNumbers(child) || changed;
+  } else if (value.is_number_float()) {
+    const double x = value.get<double>();
+    if (std::isfinite(x) && std::floor(x) == x && std::fabs(x) < 9.0e15) {
+      if (x >= 0) value = uint64_t(x);
+      else value = int64_t(x);
+      changed = true;
+    }
+  }
+  return changed;
+}
+
 }  // namespace
 
 Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
@@ -563,7 +751,8 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
   const uint8_t* json_text = nullptr;
   size_t json_size = 0;
   if (size == 0) return invalidInput("the file is empty");
-  ANIMOPT_RETURN_IF_ERROR(parseContainer(data, size, doc, &json_text, &json_size));
+  size_t bin_size = SIZE_MAX;
+  ANIMOPT_RETURN_IF_ERROR(parseContainer(data, size, doc, &json_text, &json_size, &bin_size));
   doc.json_bytes = json_size;
   if (jsonDepth(json_text, json_size, kMaxJsonDepth) > kMaxJsonDepth)
     return invalidInput("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
@@ -575,22 +764,26 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
     return invalidInput("invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
   }
   if (!doc.json.is_object()) return invalidInput("the JSON document is not an object");
-  if (doc.format == FileFormat::kGlb) {
-    // tinygltf 2.7.0 throws on a GLB buffer of byteLength 0; say it plainly first.
-    const Json& buffers = rootArray(doc.json, "buffers");
-    if (!buffers.empty() && buffers[0].is_object() && !buffers[0].contains("uri")) {
-      auto length = buffers[0].find("byteLength");
-      if (length != buffers[0].end() && length->is_number() && length->get<double>() <= 0)
-        return invalidInput("buffer 0: byteLength is 0");
-    }
-  }
   ANIMOPT_RETURN_IF_ERROR(checkBufferViewsJson(doc.json));
+  ANIMOPT_RETURN_IF_ERROR(checkAccessorsJson(doc.json));
+  std::vector<std::pair<std::string, uint64_t>> external;
+  ANIMOPT_RETURN_IF_ERROR(checkBuffersJson(doc.json, doc.format, bin_size, base_dir, options.max_file_bytes, &external));
   const bool meshopt = usesMeshopt(doc.json);
-  std::vector<uint8_t> patched;  // what tinygltf reads when fallback buffers need stand-ins
-  if (meshopt) patched = rebuildContainer(withLoadableFallbacks(doc.json).dump(), data, size, doc.format);
-  TinyLoadResult tiny = meshopt ? tinyLoad(patched.data(), patched.size(), doc.format == FileFormat::kGlb, base_dir,
-                                           options.max_file_bytes)
-                                : tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir, options.max_file_bytes);
+  // What tinygltf reads: the file, or a copy with stand-ins for meshopt fallback
+  // buffers and plain integers where the file wrote 1e9.
+  Json for_tiny = meshopt ? withLoadableFallbacks(doc.json) : Json();
+  const bool numbers = meshopt ? integralNumbers(for_tiny) : [&] {
+    Json copy = doc.json;
+    if (!integralNumbers(copy)) return false;
+    for_tiny = std::move(copy);
+    return true;
+  }();
+  std::vector<uint8_t> patched;
+  if (meshopt || numbers) patched = rebuildContainer(for_tiny.dump(), data, size, doc.format);
+  TinyLoadResult tiny = !patched.empty() ? tinyLoad(patched.data(), patched.size(), doc.format == FileFormat::kGlb,
+                                                    base_dir, options.max_file_bytes, external)
+                                         : tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir,
+                                                    options.max_file_bytes, external);
   if (!tiny.ok) {
     std::string message = firstLine(tiny.error.empty() ? std::string("tinygltf could not load the file") : tiny.error);
     return invalidInput(message);
@@ -605,6 +798,7 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
       doc.file_bytes += doc.buffers[b].size();
   }
   if (meshopt) ANIMOPT_RETURN_IF_ERROR(decodeMeshopt(doc, options.max_decoded_bytes));
+  ANIMOPT_RETURN_IF_ERROR(checkViewRanges(doc));
   Loader loader(doc, options);
   ANIMOPT_RETURN_IF_ERROR(loader.run());
   return document;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace animopt::gltf {
@@ -19,7 +20,11 @@ struct TinyLoadResult {
 // images are never decoded, external files are read only from inside base_dir
 // (canonical paths; nothing when base_dir is empty), up to max_file_bytes each.
 // Never throws.
+// expected_sizes: canonical paths of external buffers and their byteLength; a file
+// longer than that is read up to byteLength (tinygltf 2.7.0 refuses longer files,
+// which glTF allows).
 TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std::string& base_dir,
-                        uint64_t max_file_bytes);
+                        uint64_t max_file_bytes,
+                        const std::vector<std::pair<std::string, uint64_t>>& expected_sizes = {});
 
 }  // namespace animopt::gltf

@@ -19,6 +19,7 @@ namespace {
 struct FsContext {
   std::string base_dir;  // canonical, without trailing slash; empty: no file access
   uint64_t max_file_bytes = 0;
+  const std::vector<std::pair<std::string, uint64_t>>* expected_sizes = nullptr;
 };
 
 // The canonical path of `path` when it names a regular file inside the base folder.
@@ -57,11 +58,15 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
     if (err) *err = "file larger than the limit";
     return false;
   }
+  uint64_t bytes = uint64_t(info.st_size);
+  if (context.expected_sizes)
+    for (const auto& [path_of, expected] : *context.expected_sizes)
+      if (path_of == canonical && expected < bytes) bytes = expected;
   std::ifstream file(canonical, std::ios::binary);
   if (!file) return false;
-  out->resize(size_t(info.st_size));
+  out->resize(size_t(bytes));
   if (!out->empty()) file.read(reinterpret_cast<char*>(out->data()), std::streamsize(out->size()));
-  return bool(file) || file.eof();
+  return bool(file) || file.eof() || bytes < uint64_t(info.st_size);
 }
 
 bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -81,7 +86,7 @@ bool refuseImageWrite(const std::string*, const std::string*, const tinygltf::Im
 }  // namespace
 
 TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std::string& base_dir,
-                        uint64_t max_file_bytes) {
+                        uint64_t max_file_bytes, const std::vector<std::pair<std::string, uint64_t>>& expected_sizes) {
   TinyLoadResult result;
   if (size > UINT_MAX) {
     result.error = "file larger than 4 GiB";
@@ -89,6 +94,7 @@ TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std
   }
   FsContext context;
   context.max_file_bytes = max_file_bytes;
+  context.expected_sizes = &expected_sizes;
   if (!base_dir.empty()) {
     char resolved[PATH_MAX];
     if (realpath(base_dir.c_str(), resolved)) context.base_dir = resolved;

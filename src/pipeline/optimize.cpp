@@ -140,6 +140,17 @@ void keepOneChannel(const gltf::Document& doc, uint32_t a, const std::vector<int
   (*results)[s] = simplifySampler(animation.samplers[s], std::max(tolerance[s], 0.0), options);
 }
 
+// Marks the given nodes and all their ancestors, in O(nodes) (deep chains too).
+std::vector<uint8_t> ancestorsOf(const Skeleton& skeleton, const std::vector<size_t>& nodes) {
+  std::vector<uint8_t> marked(skeleton.nodeCount(), 0);
+  for (size_t n : nodes) marked[n] = 1;
+  for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
+    const int parent = skeleton.parent[size_t(*it)];
+    if (parent >= 0 && marked[size_t(*it)]) marked[size_t(parent)] = 1;
+  }
+  return marked;
+}
+
 // World-bound mode for one animation: base tolerances from the hierarchy, a global
 // factor searched upwards while the verified bound holds, and tightening where it
 // does not. Fills tolerance and simplified per sampler; returns the final measure.
@@ -240,10 +251,17 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   WorldError best_error;
   bool found = false;
   WorldError failed_error;  // of the first factor that failed
+  // A verification costs sample times x measured points; on huge hierarchies (a
+  // 100,000-node chain) the search for a looser factor and the refinement are
+  // skipped: the derived tolerances, verified once, are kept. Deterministic.
+  constexpr double kHeavyVerification = 4e6;
+  bool heavy = false;
   for (double factor : {1.0, 1.5, 2.25, 3.4, 5.0, 7.6, 11.4, 17.0}) {
+    if (heavy && found) break;
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
     run(tolerance, &results);
     WorldError error = verify(results);
+    heavy = double(error.sample_count) * double(error.point_count) > kHeavyVerification;
     if (!failingNodes(error).empty()) {
       failed_error = std::move(error);
       break;
@@ -256,7 +274,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // 2. Local refinement: channels whose whole subtree still has room are loosened by
   // that room; a round that breaks the bound is undone for the channels above the
   // failing nodes only, and kept for the rest when that verifies.
-  if (found) {
+  if (found && !heavy) {
     std::vector<int> sampler_node(samplers, -1);
     for (const gltf::Channel& channel : animation.channels)
       if (channel.core_path) sampler_node[channel.sampler] = channel.node;  // shared samplers: any user
@@ -281,9 +299,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       WorldError error = verify(results);
       std::vector<size_t> failing = failingNodes(error);
       if (!failing.empty()) {
-        std::vector<uint8_t> above(nodes, 0);
-        for (size_t n : failing)
-          for (int m = int(n); m >= 0; m = skeleton.parent[size_t(m)]) above[size_t(m)] = 1;
+        const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
         for (size_t s = 0; s < samplers; ++s)
           if (sampler_node[s] >= 0 && above[size_t(sampler_node[s])]) trial[s] = best_tolerance[s];
         run(trial, &results);
@@ -302,9 +318,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     for (int round = 0; round < 24; ++round) {
       const std::vector<size_t> failing = failingNodes(error);
       if (failing.empty()) { found = true; break; }
-      std::vector<uint8_t> above(nodes, 0);
-      for (size_t n : failing)
-        for (int m = int(n); m >= 0; m = skeleton.parent[size_t(m)]) above[size_t(m)] = 1;
+      const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
       for (const gltf::Channel& channel : animation.channels)
         if (channel.core_path && above[size_t(channel.node)]) tolerance[channel.sampler] *= round < 12 ? 0.5 : 0.0;
       run(tolerance, &results);

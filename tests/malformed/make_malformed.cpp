@@ -376,11 +376,10 @@ void sparseCases() {
        sp + " values: bufferView index -7 is negative"},
       {"sparse_count_zero", [&](Doc& d) { sparse(d)["count"] = 0; }, sp + ": count 0 not in 1..4"},
       {"sparse_count_above_count", [&](Doc& d) { sparse(d)["count"] = 5; }, sp + ": count 5 not in 1..4"},
-      {"sparse_count_missing", [&](Doc& d) { sparse(d).erase("count"); }, literal(sp) + ".*'?count'? .*missing", true},
-      {"sparse_indices_missing", [&](Doc& d) { sparse(d).erase("indices"); }, literal(sp) + ".*'?indices'? .*missing",
-       true},
-      {"sparse_values_missing", [&](Doc& d) { sparse(d).erase("values"); }, literal(sp) + ".*'?values'? .*missing",
-       true},
+      // Checked with the JSON, before any sampler is read: the place is the accessor.
+      {"sparse_count_missing", [&](Doc& d) { sparse(d).erase("count"); }, "accessor 2 sparse: 'count' is missing"},
+      {"sparse_indices_missing", [&](Doc& d) { sparse(d).erase("indices"); }, "accessor 2 sparse: 'indices' is missing"},
+      {"sparse_values_missing", [&](Doc& d) { sparse(d).erase("values"); }, "accessor 2 sparse: 'values' is missing"},
       {"sparse_indices_component_float", [&](Doc& d) { sparse(d)["indices"]["componentType"] = kFloat; },
        sp + " indices: componentType 5126 is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT"},
       // The indices view holds 1 byte, the values view 12.
