@@ -257,15 +257,18 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       input.max = source->times[kept->back()];
       for (uint32_t k : *kept) encodeComponent(source->times[k], ComponentType::kFloat, &input.bytes);
       NewAccessor output;
-      output.component_code = componentCode(sampler.output_component);
-      output.normalized = sampler.output_component != ComponentType::kFloat;
+      // Repaired (renormalized) rotations are written as floats: quantizing them again
+      // would move them by up to half a step, outside what was verified.
+      const ComponentType stored = sampler.repaired ? ComponentType::kFloat : sampler.output_component;
+      output.component_code = componentCode(stored);
+      output.normalized = stored != ComponentType::kFloat;
       output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
       const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
       const bool cubic_out = interpolation == Interpolation::kCubicSpline;
       for (uint32_t k : *kept) {
         const float* p = cubic_out ? source->values.data() + size_t(k) * source->stride() : source->keyValue(k);
         const size_t n = cubic_out ? source->stride() : curve.dimension;
-        for (size_t i = 0; i < n; ++i) encodeComponent(p[i], sampler.output_component, &output.bytes);
+        for (size_t i = 0; i < n; ++i) encodeComponent(p[i], stored, &output.bytes);
       }
       output.count = kept->size() * (curve.dimension / per_element) * (cubic_out ? 3 : 1);
       rewritten[a][s] = {addAccessor(std::move(input)), addAccessor(std::move(output))};

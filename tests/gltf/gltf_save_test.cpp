@@ -605,3 +605,27 @@ TEST(GltfSaveEdit, DroppedSamplerTakesItsChannelAndData) {
 
 }  // namespace
 }  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+// Found by fuzz_pipeline: a normalized BYTE rotation with a key that is not unit
+// length is normalized on load; writing it back as BYTE would round it by up to half
+// a step (about 0.3 degrees), outside the verified bound. It is written as FLOAT.
+TEST(GltfSaveCopy, RepairedQuantizedRotationsAreWrittenAsFloat) {
+  GltfBuilder b = basicDocument();
+  const int bytes = b.addNormalized(std::vector<int8_t>{0, 0, 0, 127, 0, 0, 90, 90, 0, 0, 127, 60, 0, 0, 0, 127, 0, 0, 0, 127},
+                                    kByte, "VEC4");
+  b.sampler(1)["output"] = bytes;  // key 2 = (0, 0, 1, 0.47): not unit length
+  Result<Document> in = loadGltf(b);
+  ASSERT_LOADS(in);
+  ASSERT_TRUE(in->animations()[0].samplers[1].repaired);
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  EXPECT_EQ(out->animations()[0].samplers[1].output_component, ComponentType::kFloat);
+  EXPECT_TRUE(sameBits(out->animations()[0].samplers[1].curve.values, in->animations()[0].samplers[1].curve.values));
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
