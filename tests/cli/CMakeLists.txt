@@ -87,3 +87,9 @@ cli_test(max_memory_file 2 "^error: .*walker.glb: file of 257888 bytes exceeds t
 file(WRITE ${WORK}/huge_counts.gltf "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":8,\"uri\":\"data:application/octet-stream;base64,AAAAAAAAAAA=\"}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":8}],\"accessors\":[{\"componentType\":5126,\"count\":1000000000,\"type\":\"SCALAR\"},{\"componentType\":5126,\"count\":1000000000,\"type\":\"VEC4\"}],\"nodes\":[{}],\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"rotation\"}}],\"samplers\":[{\"input\":0,\"output\":1}]}]}")
 cli_test(max_memory_curves 2 "^error: .*huge_counts.gltf: accessor 1: 15258 MiB of animation data; loading needs about 19073 MiB, more than the memory limit of 4096 MiB \\(--max-memory\\)" --absent ${WORK}/mm2.glb -- ${TOOL} optimize ${WORK}/huge_counts.gltf -o ${WORK}/mm2.glb)
 cli_test(max_memory_bad 1 "^error: --max-memory: '12X' is not a size" -- ${TOOL} inspect ${SAMPLES}/walker.glb --max-memory 12X)
+
+# Fuzz findings as regressions (fuzz/findings/README.md).
+set(FINDINGS ${PROJECT_SOURCE_DIR}/fuzz/findings/fuzz_pipeline)
+add_test(NAME cli.fuzz_requantized_rotation
+  COMMAND sh -c "'${TOOL}' optimize '${FINDINGS}/world-bound-requantized-int8-rotation.gltf' -o '${WORK}/fz1.glb' -q 2>/dev/null && '${TOOL}' compare '${FINDINGS}/world-bound-requantized-int8-rotation.gltf' '${WORK}/fz1.glb'")
+cli_test(fuzz_fallback_bufferview 2 "^error: .*: bufferView 2: bytes 0..160 exceed buffer 1 \\(1 bytes\\)" --absent ${WORK}/fz2.glb -- ${TOOL} optimize ${FINDINGS}/save-fails-bufferview-exceeds-fallback-buffer.gltf -o ${WORK}/fz2.glb)
