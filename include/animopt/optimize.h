@@ -23,6 +23,13 @@ struct JointBound {
   Tolerance max_error;
 };
 
+// A tolerance in model units: value, or value % of reference_size.
+double toModelUnits(const Tolerance& tolerance, double reference_size);
+
+// "origin", "X shell point", "Y shell point", "Z shell point", "morph weights"
+// for ErrorSite::axis -1, 0, 1, 2, 3.
+const char* errorSiteName(int axis);
+
 struct OptimizeOptions {
   // World-space bound (the default): at every original key time and 3 points between
   // consecutive keys, the world position of every node an animation moves, and of

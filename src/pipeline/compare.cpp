@@ -15,9 +15,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-double toUnits(const Tolerance& tolerance, double reference_size) {
-  return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
-}
 
 std::map<std::string, int> uniqueNames(const gltf::Document& doc) {
   std::map<std::string, int> index;
@@ -84,16 +81,6 @@ std::string nodeLabel(const gltf::Document& doc, int node) {
   return name.empty() ? "node " + std::to_string(node) : "node " + std::to_string(node) + " '" + name + "'";
 }
 
-const char* axisName(int axis) {
-  switch (axis) {
-    case -1: return "origin";
-    case 0: return "X shell point";
-    case 1: return "Y shell point";
-    case 2: return "Z shell point";
-    case 3: return "morph weights";
-  }
-  return "?";
-}
 
 }  // namespace
 
@@ -103,8 +90,8 @@ CompareReport compareDocuments(const gltf::Document& first, const gltf::Document
   report.first = first.path();
   report.second = second.path();
   report.reference_size = first.referenceSize();
-  report.max_error = toUnits(options.max_error, first.referenceSize());
-  report.shell_distance = toUnits(options.shell_distance, first.referenceSize());
+  report.max_error = toModelUnits(options.max_error, first.referenceSize());
+  report.shell_distance = toModelUnits(options.shell_distance, first.referenceSize());
   const Skeleton s1 = gltf::skeletonOf(first), s2 = gltf::skeletonOf(second);
   const std::vector<int> map = matchNodes(first, second);
   WorldErrorOptions world_options;
@@ -161,7 +148,7 @@ std::string compareText(const CompareReport& r) {
                   label.c_str(), a.world.max_error, 100.0 * a.world.max_error / r.reference_size, a.world.rms_error,
                   a.world.p99_error, a.world.node >= 0 ? ("node " + std::to_string(a.world.node)).c_str() : "-",
                   a.world.node_name.empty() ? "" : " ", a.world.node_name.empty() ? "" : ("'" + a.world.node_name + "'").c_str(),
-                  axisName(a.world.axis), a.world.time);
+                  errorSiteName(a.world.axis), a.world.time);
     out += line;
     for (const std::string& missing : a.missing_channels) out += "    missing in the second: " + missing + "\n";
   }
@@ -184,7 +171,7 @@ std::string compareJson(const CompareReport& r) {
     animations.push_back({{"index", a.index}, {"name", a.name}, {"max_error", a.world.max_error},
                           {"rms_error", a.world.rms_error}, {"p99_error", a.world.p99_error},
                           {"worst", {{"node", a.world.node}, {"node_name", a.world.node_name},
-                                     {"point", axisName(a.world.axis)}, {"time", a.world.time}}},
+                                     {"point", errorSiteName(a.world.axis)}, {"time", a.world.time}}},
                           {"missing_channels", a.missing_channels}});
   j["animations"] = std::move(animations);
   j["unmatched_nodes"] = r.unmatched_nodes;

@@ -18,9 +18,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double toUnits(const Tolerance& tolerance, double reference_size) {
-  return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
-}
 
 // Every channel of one animation evaluated at every frame, the original world
 // points at every frame, and what it takes to rebuild a frame from two postures.
@@ -213,7 +210,7 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
   result.animation = options.animation;
   result.animation_name = doc.animations()[options.animation].name;
   result.reference_size = doc.referenceSize();
-  result.shell_distance = toUnits(options.shell_distance, doc.referenceSize());
+  result.shell_distance = toModelUnits(options.shell_distance, doc.referenceSize());
   result.distance = options.distance;
   PoseTrack track(doc, options.animation, result.shell_distance);
   result.frame_times = track.frames();
@@ -226,7 +223,7 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
     // the order whose finest level is best: fewest postures for the bound, or the
     // smallest error at the count. One order serves every level, so they nest.
     auto deviation = [&](size_t a, size_t b, size_t k) { return track.rebuiltError(a, b, k); };
-    const double finest_bound = toUnits(options.max_error, doc.referenceSize());
+    const double finest_bound = toModelUnits(options.max_error, doc.referenceSize());
     double best_score = HUGE_VAL;
     for (size_t candidates : {size_t(0), size_t(4), size_t(8), size_t(16)}) {
       SplitOrder trial = recursiveSplit(n, deviation, candidates);
@@ -263,7 +260,7 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
   }
   result.split_order = order.order;
 
-  const double bound = toUnits(options.max_error, doc.referenceSize());
+  const double bound = toModelUnits(options.max_error, doc.referenceSize());
   std::vector<size_t> counts;
   for (int level = 0; level < options.levels; ++level) {
     const double scale = std::ldexp(1.0, options.levels - 1 - level);

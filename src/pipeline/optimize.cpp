@@ -29,6 +29,21 @@ double pathTolerance(Path path, const OptimizeOptions& options, double reference
 
 }  // namespace
 
+double toModelUnits(const Tolerance& tolerance, double reference_size) {
+  return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
+}
+
+const char* errorSiteName(int axis) {
+  switch (axis) {
+    case -1: return "origin";
+    case 0: return "X shell point";
+    case 1: return "Y shell point";
+    case 2: return "Z shell point";
+    case 3: return "morph weights";
+  }
+  return "-";
+}
+
 Status validateOptions(const OptimizeOptions& options) {
   auto check = [](double value, const char* name) -> Status {
     if (!std::isfinite(value) || value < 0) return usageError(std::string(name) + ": must be a finite number >= 0");
@@ -52,9 +67,6 @@ Status validateOptions(const OptimizeOptions& options) {
 
 namespace {
 
-double toModelUnits(const Tolerance& tolerance, double reference_size) {
-  return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
-}
 
 // Glob with * and ?, iterative (no recursion), whole-string.
 bool globMatch(const std::string& pattern, const std::string& text) {

@@ -45,20 +45,10 @@ const char* displayUnit(Path path) {
   return "";
 }
 
-const char* pointName(int axis) {
-  switch (axis) {
-    case -1: return "origin";
-    case 0: return "X shell point";
-    case 1: return "Y shell point";
-    case 2: return "Z shell point";
-    case 3: return "morph weights";
-  }
-  return "-";
-}
 
 Json worldJson(const WorldErrorReport& w) {
   return {{"max_error", w.max_error}, {"rms_error", w.rms_error}, {"p99_error", w.p99_error},
-          {"node", w.node}, {"node_name", w.node_name}, {"point", pointName(w.axis)}, {"time", w.time}};
+          {"node", w.node}, {"node_name", w.node_name}, {"point", errorSiteName(w.axis)}, {"time", w.time}};
 }
 
 std::string animationLabel(uint32_t index, const std::string& name) {
@@ -98,7 +88,7 @@ std::string reportTable(const OptimizeReport& r) {
     for (const AnimationReport& a : r.animations)
       out += format("  %s: world error max %.4g, rms %.4g, p99 %.4g at node %d '%s' (%s), t=%.4f s; %d verifications\n",
                     animationLabel(a.index, a.name).c_str(), a.world.max_error, a.world.rms_error, a.world.p99_error,
-                    a.world.node, a.world.node_name.c_str(), pointName(a.world.axis), a.world.time, a.verify_passes);
+                    a.world.node, a.world.node_name.c_str(), errorSiteName(a.world.axis), a.world.time, a.verify_passes);
   }
   out += "  animation                         path         channels   keys before    keys after   max error (tolerance)\n";
   for (const AnimationReport& a : r.animations) {
