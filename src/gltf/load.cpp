@@ -573,7 +573,7 @@ Status checkBufferViewsJson(const Json& root) {
   return Status();
 }
 
-std::string shortUri(const std::string& uri) { return uri.size() > 60 ? uri.substr(0, 57) + "..." : uri; }
+std::string shortUri(const std::string& uri) { return uri.size() > 240 ? uri.substr(0, 237) + "..." : uri; }
 
 // Strict percent-decoding; false on a bad escape (its position in *bad).
 bool percentDecode(const std::string& uri, std::string* out, size_t* bad) {
