@@ -57,7 +57,19 @@ struct OptimizeOptions {
   // under the world bound the removal is verified like any other change. Off by
   // default. An animation always keeps at least one channel.
   bool drop_rest_channels = false;
+  // An input whose asset.generator is optimizeGenerator(options) (an output of this
+  // version at the same bound) has spent its error budget: its keys are left as they
+  // are, so optimizing an output again changes nothing and errors do not pile up
+  // (two passes at 0.1% could be 0.2% from the original). true simplifies it again,
+  // against itself.
+  bool reoptimize = false;
 };
+
+// The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"
+// (+ ", joint-error P=E", ", drop-rest-channels"), or the per-channel tolerances.
+std::string boundSpec(const OptimizeOptions& options);
+// What optimize writes as asset.generator: "animopt <version> (<boundSpec>)".
+std::string optimizeGenerator(const OptimizeOptions& options);
 
 // Checks ranges; names the option. kUsage on failure.
 Status validateOptions(const OptimizeOptions& options);
@@ -137,6 +149,7 @@ struct OptimizeReport {
   std::vector<std::string> warnings;
   double seconds = 0.0;
   OptimizeOptions options;
+  bool already_optimized = false;  // the input came from optimize at the same bound: unchanged
 };
 
 struct OptimizeResult {

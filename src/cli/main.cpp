@@ -15,13 +15,13 @@
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/keyposes.h"
 #include "animopt/optimize.h"
+#include "animopt/version.h"
 
 namespace {
 
 using animopt::Status;
 using animopt::StatusCode;
 
-constexpr const char* kVersion = "0.1.0";
 constexpr int kExitAboveBound = 5;  // compare: the second file is not within the bound
 
 struct OptimizeCli {
@@ -33,6 +33,7 @@ struct OptimizeCli {
   std::string output;
   bool in_place = false;
   bool drop_rest_channels = false;
+  bool reoptimize = false;
   std::string criterion = "absolute";
   double lowe_threshold = 0.005;
   double rotation_deg = 0.05;
@@ -184,6 +185,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.lowe_threshold = cli.lowe_threshold;
   options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
   options.drop_rest_channels = cli.drop_rest_channels;
+  options.reoptimize = cli.reoptimize;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
@@ -201,7 +203,8 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   if (!doc.ok()) return fail(doc.status());
   animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
   animopt::gltf::SaveStats stats;
-  status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats);
+  status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
+                                   animopt::optimizeGenerator(options));
   if (!status.ok()) return fail(status);
   animopt::OptimizeReport& report = result.report;
   animopt::applySaveStats(stats, output, &report);
@@ -325,7 +328,7 @@ int runInspect(const InspectCli& cli) {
 int main(int argc, char** argv) {
   CLI::App app{"animopt: makes glTF 2.0 animations small without making them look different"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", kVersion);
+  app.set_version_flag("--version", animopt::kVersion);
 
   OptimizeCli optimize;
   CLI::App* optimize_cmd = app.add_subcommand("optimize", "Simplify every animation channel and write a smaller glTF");
@@ -335,6 +338,9 @@ int main(int argc, char** argv) {
   optimize_cmd->add_flag("--drop-rest-channels", optimize.drop_rest_channels,
                          "Remove translation/rotation/scale channels equal to the node's rest value within the "
                          "bound (verified); the report lists them");
+  optimize_cmd->add_flag("--reoptimize", optimize.reoptimize,
+                         "Simplify an output of animopt again at the same bound (by default it is left as it is: "
+                         "its error budget is spent)");
   optimize_cmd->add_option("--max-error", optimize.max_error,
                            "World-space bound (default 0.1%): largest displacement of any moved node or shell "
                            "point, model units or N% of the reference size");

@@ -31,6 +31,12 @@ uint64_t Document::fileBytes() const { return impl_->file_bytes; }
 uint64_t Document::animationBytes() const { return impl_->animation_bytes; }
 const std::vector<uint64_t>& Document::animationBytesPerAnimation() const { return impl_->animation_bytes_per; }
 uint64_t Document::jsonBytes() const { return impl_->json_bytes; }
+std::string Document::generator() const {
+  auto asset = impl_->json.find("asset");
+  if (asset == impl_->json.end() || !asset->is_object()) return std::string();
+  auto generator = asset->find("generator");
+  return generator != asset->end() && generator->is_string() ? generator->get<std::string>() : std::string();
+}
 const std::vector<Node>& Document::nodes() const { return impl_->nodes; }
 const std::vector<Skin>& Document::skins() const { return impl_->skins; }
 const std::vector<Animation>& Document::animations() const { return impl_->animations; }

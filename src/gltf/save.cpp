@@ -168,9 +168,14 @@ uint64_t storedKeyBytes(const Sampler& sampler, uint64_t keys, Interpolation int
 }
 
 Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::vector<SamplerEdit>& edits,
-                                           FileFormat format, const std::string& name, SaveStats* out_stats) {
+                                           FileFormat format, const std::string& name, SaveStats* out_stats,
+                                           const std::string& generator) {
   const Document::Impl& doc = document.impl();
   Json root = doc.json;
+  if (!generator.empty()) {
+    if (!root.contains("asset") || !root["asset"].is_object()) root["asset"] = Json::object();
+    root["asset"]["generator"] = generator;
+  }
 
   // 1. What each sampler becomes.
   std::map<std::pair<uint32_t, uint32_t>, const SamplerEdit*> edit_of;
@@ -213,6 +218,41 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   // (animation, sampler) -> new accessor indices, -1 where the sampler is unchanged.
   std::vector<std::vector<std::pair<int, int>>> rewritten(doc.animations.size());
   std::vector<std::vector<Interpolation>> new_interpolation(doc.animations.size());
+  // Writes keys `kept` of `source` as new accessors for sampler (a, s).
+  auto rewrite = [&](size_t a, size_t s, const Curve& source, const std::vector<uint32_t>& kept,
+                     Interpolation interpolation) {
+    const Sampler& sampler = doc.animations[a].samplers[s];
+    const Curve& curve = sampler.curve;
+    NewAccessor input;
+    input.is_input = true;
+    input.type = "SCALAR";
+    input.count = kept.size();
+    input.min = source.times[kept[0]];
+    input.max = source.times[kept.back()];
+    for (uint32_t k : kept) encodeComponent(source.times[k], ComponentType::kFloat, &input.bytes);
+    NewAccessor output;
+    // Repaired (renormalized) rotations are written as floats: quantizing them again
+    // would move them by up to half a step, outside what was verified.
+    const ComponentType stored = sampler.repaired ? ComponentType::kFloat : sampler.output_component;
+    output.component_code = componentCode(stored);
+    output.normalized = stored != ComponentType::kFloat;
+    output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
+    const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
+    const bool cubic_out = interpolation == Interpolation::kCubicSpline;
+    for (uint32_t k : kept) {
+      const float* p = cubic_out ? source.values.data() + size_t(k) * source.stride() : source.keyValue(k);
+      const size_t n = cubic_out ? source.stride() : curve.dimension;
+      for (size_t i = 0; i < n; ++i) encodeComponent(p[i], stored, &output.bytes);
+    }
+    output.count = kept.size() * (curve.dimension / per_element) * (cubic_out ? 3 : 1);
+    rewritten[a][s] = {addAccessor(std::move(input)), addAccessor(std::move(output))};
+    new_interpolation[a][s] = interpolation;
+  };
+  auto everyKey = [](const Curve& curve) {
+    std::vector<uint32_t> all(curve.keyCount());
+    for (size_t k = 0; k < all.size(); ++k) all[k] = uint32_t(k);
+    return all;
+  };
   for (size_t a = 0; a < doc.animations.size(); ++a) {
     const Animation& animation = doc.animations[a];
     rewritten[a].assign(animation.samplers.size(), {-1, -1});
@@ -223,56 +263,91 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       new_interpolation[a][s] = curve.interpolation;
       if (!sampler.simplifiable) continue;
       auto it = edit_of.find({uint32_t(a), uint32_t(s)});
-      std::vector<uint32_t> all;
-      const std::vector<uint32_t>* kept = nullptr;
-      Interpolation interpolation = curve.interpolation;
-      const Curve* source = &curve;  // where the kept keys come from
       if (it != edit_of.end() && it->second->drop) {
         rewritten[a][s] = {kDropped, kDropped};
-        continue;
-      }
-      if (it != edit_of.end() && it->second->replace) {
-        source = &it->second->replacement;
-        all.resize(source->keyCount());
-        for (size_t k = 0; k < all.size(); ++k) all[k] = uint32_t(k);
-        kept = &all;
-        interpolation = source->interpolation;
+      } else if (it != edit_of.end() && it->second->replace) {
+        const Curve& replacement = it->second->replacement;
+        rewrite(a, s, replacement, everyKey(replacement), replacement.interpolation);
       } else if (it != edit_of.end()) {
-        kept = &it->second->kept;
-        interpolation = it->second->interpolation;
+        // Every edited sampler is rewritten, changed or not.
+        rewrite(a, s, curve, it->second->kept, it->second->interpolation);
+      } else if (sampler.repaired) {
+        rewrite(a, s, curve, everyKey(curve), curve.interpolation);
       }
-      // Every edited sampler is rewritten, changed or not, so that the old animation
-      // bufferViews are freed whole (they usually hold every sampler's data).
-      if (!kept && !sampler.repaired) continue;
-      if (!kept) {
-        all.resize(curve.keyCount());
-        for (size_t k = 0; k < all.size(); ++k) all[k] = uint32_t(k);
-        kept = &all;
+    }
+  }
+  // An unchanged sampler whose data shares a bufferView with data that goes is
+  // rewritten too (every key, bit for bit), so that the old view is freed whole
+  // rather than kept with its dead bytes; repeated, since each rewrite frees more.
+  // Views that anything but simplifiable samplers use stay as they are.
+  if (!doc.unknown_references) {
+    const Json& accessors_in = rootArray(doc.json, "accessors");
+    const size_t views = rootArray(doc.json, "bufferViews").size();
+    auto viewOf = [&](size_t accessor) {
+      return accessor < accessors_in.size() && accessors_in[accessor].is_object() && accessors_in[accessor].contains("bufferView")
+                 ? asIndex(accessors_in[accessor]["bufferView"]) : -1;
+    };
+    std::vector<uint8_t> pinned(views, 0);  // used by something other than a simplifiable sampler
+    {
+      std::vector<uint8_t> animation_owned(accessors_in.size(), 0);
+      for (const Animation& animation : doc.animations)
+        for (const Sampler& sampler : animation.samplers)
+          if (sampler.simplifiable) animation_owned[sampler.input_accessor] = animation_owned[sampler.output_accessor] = 1;
+      Json scratch = doc.json;
+      forEachMeshAccessorRef(scratch, [&](Json& v) {
+        const int i = asIndex(v);
+        if (i >= 0 && size_t(i) < animation_owned.size()) animation_owned[size_t(i)] = 0;
+      });
+      for (const Animation& animation : doc.animations)
+        for (const Sampler& sampler : animation.samplers)
+          if (!sampler.simplifiable) animation_owned[sampler.input_accessor] = animation_owned[sampler.output_accessor] = 0;
+      for (size_t i = 0; i < accessors_in.size(); ++i) {
+        if (animation_owned[i]) continue;
+        Json accessor = accessors_in[i];
+        forEachAccessorBufferViewRef(accessor, [&](Json& v) {
+          const int bv = asIndex(v);
+          if (bv >= 0 && size_t(bv) < views) pinned[size_t(bv)] = 1;
+        });
       }
-      NewAccessor input;
-      input.is_input = true;
-      input.type = "SCALAR";
-      input.count = kept->size();
-      input.min = source->times[(*kept)[0]];
-      input.max = source->times[kept->back()];
-      for (uint32_t k : *kept) encodeComponent(source->times[k], ComponentType::kFloat, &input.bytes);
-      NewAccessor output;
-      // Repaired (renormalized) rotations are written as floats: quantizing them again
-      // would move them by up to half a step, outside what was verified.
-      const ComponentType stored = sampler.repaired ? ComponentType::kFloat : sampler.output_component;
-      output.component_code = componentCode(stored);
-      output.normalized = stored != ComponentType::kFloat;
-      output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
-      const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
-      const bool cubic_out = interpolation == Interpolation::kCubicSpline;
-      for (uint32_t k : *kept) {
-        const float* p = cubic_out ? source->values.data() + size_t(k) * source->stride() : source->keyValue(k);
-        const size_t n = cubic_out ? source->stride() : curve.dimension;
-        for (size_t i = 0; i < n; ++i) encodeComponent(p[i], stored, &output.bytes);
+      for (size_t i = 0; i < accessors_in.size(); ++i) {
+        if (!animation_owned[i] || !accessors_in[i].is_object() || !accessors_in[i].contains("sparse")) continue;
+        const int bv = viewOf(i);  // sparse data is left where it is
+        if (bv >= 0 && size_t(bv) < views) pinned[size_t(bv)] = 1;
       }
-      output.count = kept->size() * (curve.dimension / per_element) * (cubic_out ? 3 : 1);
-      rewritten[a][s] = {addAccessor(std::move(input)), addAccessor(std::move(output))};
-      new_interpolation[a][s] = interpolation;
+      forEachOtherBufferViewRef(scratch, [&](Json& v) {
+        const int bv = asIndex(v);
+        if (bv >= 0 && size_t(bv) < views) pinned[size_t(bv)] = 1;
+      });
+    }
+    for (bool more = true; more;) {
+      more = false;
+      std::vector<uint8_t> still_used(accessors_in.size(), 0), freed_view(views, 0);
+      for (size_t a = 0; a < doc.animations.size(); ++a)
+        for (size_t s = 0; s < doc.animations[a].samplers.size(); ++s)
+          if (rewritten[a][s].first == -1) {
+            const Sampler& sampler = doc.animations[a].samplers[s];
+            still_used[sampler.input_accessor] = still_used[sampler.output_accessor] = 1;
+          }
+      for (size_t a = 0; a < doc.animations.size(); ++a)
+        for (size_t s = 0; s < doc.animations[a].samplers.size(); ++s) {
+          if (rewritten[a][s].first == -1) continue;
+          const Sampler& sampler = doc.animations[a].samplers[s];
+          for (uint32_t accessor : {sampler.input_accessor, sampler.output_accessor}) {
+            const int bv = viewOf(accessor);
+            if (!still_used[accessor] && bv >= 0 && size_t(bv) < views && !pinned[size_t(bv)]) freed_view[size_t(bv)] = 1;
+          }
+        }
+      for (size_t a = 0; a < doc.animations.size(); ++a)
+        for (size_t s = 0; s < doc.animations[a].samplers.size(); ++s) {
+          const Sampler& sampler = doc.animations[a].samplers[s];
+          if (!sampler.simplifiable || rewritten[a][s].first != -1) continue;
+          const int in_view = viewOf(sampler.input_accessor), out_view = viewOf(sampler.output_accessor);
+          const bool shares = (in_view >= 0 && size_t(in_view) < views && freed_view[size_t(in_view)]) ||
+                              (out_view >= 0 && size_t(out_view) < views && freed_view[size_t(out_view)]);
+          if (!shares) continue;
+          rewrite(a, s, sampler.curve, everyKey(sampler.curve), sampler.curve.interpolation);
+          more = true;
+        }
     }
   }
 
@@ -599,10 +674,10 @@ void copyExternalImages(const Document::Impl& doc, const std::string& out_dir, s
 }  // namespace
 
 Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits, const std::string& path,
-                bool allow_overwrite_input, SaveStats* out_stats) {
+                bool allow_overwrite_input, SaveStats* out_stats, const std::string& generator) {
   Result<FileFormat> format = formatFromPath(path);
   if (!format.ok()) return outputFailure(format.status().message());
-  Result<std::vector<OutputFile>> files = saveMemory(document, edits, format.value(), baseName(path), out_stats);
+  Result<std::vector<OutputFile>> files = saveMemory(document, edits, format.value(), baseName(path), out_stats, generator);
   if (!files.ok()) return files.status();
   const Document::Impl& doc = document.impl();
   // Files the input consists of: never written over unless asked.

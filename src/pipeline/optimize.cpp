@@ -3,11 +3,13 @@
 #include "animopt/optimize.h"
 
 #include "animopt/sample.h"
+#include "animopt/version.h"
 #include "animopt/world.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace animopt {
 namespace {
@@ -31,6 +33,40 @@ double pathTolerance(Path path, const OptimizeOptions& options, double reference
 
 double toModelUnits(const Tolerance& tolerance, double reference_size) {
   return tolerance.percent ? tolerance.value / 100.0 * reference_size : tolerance.value;
+}
+
+namespace {
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.9g", value);
+  return text;
+}
+
+std::string toleranceText(const Tolerance& tolerance) {
+  return number(tolerance.value) + (tolerance.percent ? "%" : "");
+}
+
+}  // namespace
+
+std::string boundSpec(const OptimizeOptions& options) {
+  std::string spec;
+  if (options.world_bound) {
+    spec = "max-error " + toleranceText(options.max_error) + ", shell-distance " + toleranceText(options.shell_distance);
+    for (const JointBound& joint : options.joint_bounds)
+      spec += ", joint-error " + joint.pattern + "=" + toleranceText(joint.max_error);
+  } else {
+    spec = "rotation " + number(options.rotation_tolerance_deg) + "deg, translation " +
+           toleranceText(options.translation) + ", scale " + toleranceText(options.scale) + ", weights " +
+           number(options.weights_tolerance);
+    if (options.criterion == Criterion::kLowe) spec += ", criterion lowe " + number(options.lowe_threshold);
+  }
+  if (options.drop_rest_channels) spec += ", drop-rest-channels";
+  return spec;
+}
+
+std::string optimizeGenerator(const OptimizeOptions& options) {
+  return std::string("animopt ") + kVersion + " (" + boundSpec(options) + ")";
 }
 
 const char* errorSiteName(int axis) {
@@ -411,13 +447,27 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     parent_scales = parentWorldScales(skeleton);
   }
 
+  report.already_optimized = !options.reoptimize && doc.generator() == optimizeGenerator(options);
+  if (report.already_optimized)
+    report.warnings.push_back("already optimized by animopt at the same bound (asset.generator): keys left as they are "
+                              "(--reoptimize simplifies it again)");
+
   const std::vector<gltf::Animation>& animations = doc.animations();
   for (uint32_t a = 0; a < animations.size(); ++a) {
     const gltf::Animation& animation = animations[a];
     std::vector<double> tolerance(animation.samplers.size(), -1.0);
     std::vector<SimplifyResult> simplified(animation.samplers.size());
     AnimationReport animation_report;
-    if (options.world_bound) {
+    if (report.already_optimized) {
+      for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
+        const Curve& curve = animation.samplers[s].curve;
+        simplified[s].kept.resize(curve.keyCount());
+        for (size_t k = 0; k < curve.keyCount(); ++k) simplified[s].kept[k] = uint32_t(k);
+        simplified[s].interpolation = curve.interpolation;
+        tolerance[s] = 0.0;
+      }
+      if (options.world_bound) animation_report.world.present = true;
+    } else if (options.world_bound) {
       WorldPlan plan = planWorld(doc, skeleton, a, options, node_bound, shell, levers, parent_scales);
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);

@@ -93,3 +93,19 @@ set(FINDINGS ${PROJECT_SOURCE_DIR}/fuzz/findings/fuzz_pipeline)
 add_test(NAME cli.fuzz_requantized_rotation
   COMMAND sh -c "'${TOOL}' optimize '${FINDINGS}/world-bound-requantized-int8-rotation.gltf' -o '${WORK}/fz1.glb' -q 2>/dev/null && '${TOOL}' compare '${FINDINGS}/world-bound-requantized-int8-rotation.gltf' '${WORK}/fz1.glb'")
 cli_test(fuzz_fallback_bufferview 2 "^error: .*: bufferView 2: bytes 0..160 exceed buffer 1 \\(1 bytes\\)" --absent ${WORK}/fz2.glb -- ${TOOL} optimize ${FINDINGS}/save-fails-bufferview-exceeds-fallback-buffer.gltf -o ${WORK}/fz2.glb)
+
+# Idempotent: an output optimized again at the same bound comes out byte for byte
+# the same (also as .gltf + .bin), with a warning that says why; --reoptimize
+# simplifies it again.
+add_test(NAME cli.optimize_twice_same_bytes
+  COMMAND sh -c "set -e; rm -rf '${WORK}/idem'; mkdir -p '${WORK}/idem/a' '${WORK}/idem/b'
+    '${TOOL}' optimize '${SAMPLES}/walker.glb' -o '${WORK}/idem/a/w.glb' -q
+    '${TOOL}' optimize '${WORK}/idem/a/w.glb' -o '${WORK}/idem/b/w.glb' 2>'${WORK}/idem/warn'
+    cmp '${WORK}/idem/a/w.glb' '${WORK}/idem/b/w.glb'
+    grep -q 'already optimized by animopt at the same bound' '${WORK}/idem/warn'
+    '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/idem/a/r.gltf' -q --drop-rest-channels
+    '${TOOL}' optimize '${WORK}/idem/a/r.gltf' -o '${WORK}/idem/b/r.gltf' -q --drop-rest-channels
+    cmp '${WORK}/idem/a/r.gltf' '${WORK}/idem/b/r.gltf'
+    cmp '${WORK}/idem/a/r.bin' '${WORK}/idem/b/r.bin'
+    '${TOOL}' optimize '${WORK}/idem/a/w.glb' -o '${WORK}/idem/b/w2.glb' --reoptimize -q
+    ! cmp -s '${WORK}/idem/a/w.glb' '${WORK}/idem/b/w2.glb'")

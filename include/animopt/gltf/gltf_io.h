@@ -90,6 +90,7 @@ class Document {
   uint64_t animationBytes() const;      // bytes of the accessors that animation samplers use
   const std::vector<uint64_t>& animationBytesPerAnimation() const;  // the same per animation
   uint64_t jsonBytes() const;           // bytes of the JSON text
+  std::string generator() const;        // asset.generator, or "" when absent
 
   const std::vector<Node>& nodes() const;
   const std::vector<Skin>& skins() const;
@@ -173,13 +174,15 @@ struct OutputFile {
 
 // Writes doc with edits applied (no edits: a faithful copy) to memory. `name` is
 // the output's file name; its stem names the .bin of a .gltf.
+// A non-empty `generator` replaces asset.generator; empty keeps the input's.
 Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vector<SamplerEdit>& edits,
                                            FileFormat format, const std::string& name,
-                                           SaveStats* out_stats = nullptr);
+                                           SaveStats* out_stats = nullptr, const std::string& generator = {});
 
 // Writes to path atomically (temporary file + rename, for each file). Refuses to
 // write over the input (also through a link) unless allow_overwrite_input.
 Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
-                bool allow_overwrite_input = false, SaveStats* out_stats = nullptr);
+                bool allow_overwrite_input = false, SaveStats* out_stats = nullptr,
+                const std::string& generator = {});
 
 }  // namespace animopt::gltf
