@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -136,17 +137,15 @@ animopt::Result<animopt::gltf::Document> load(const std::string& path) {
 }
 
 Status writeText(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".animopt-tmp";
-  {
-    std::ofstream file(temp, std::ios::binary);
-    if (!file || !file.write(text.data(), std::streamsize(text.size())))
-      return animopt::outputFailure(path + ": cannot write");
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    return animopt::outputFailure(path + ": cannot write");
-  }
-  return Status();
+  return animopt::gltf::writeFileAtomically(path, std::vector<uint8_t>(text.begin(), text.end()));
+}
+
+// SIGINT, SIGTERM, SIGHUP: remove the temporary files of a write in progress, then
+// die of the signal as usual.
+extern "C" void onTerminatingSignal(int sig) {
+  animopt::gltf::removeTemporaryFiles();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
 }
 
 // The world bound (default) or per-channel tolerances, never both.
@@ -326,6 +325,7 @@ int runInspect(const InspectCli& cli) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, onTerminatingSignal);
   CLI::App app{"animopt: makes glTF 2.0 animations small without making them look different"};
   app.require_subcommand(1);
   app.set_version_flag("--version", animopt::kVersion);

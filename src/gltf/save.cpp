@@ -6,11 +6,14 @@
 // new key data is appended in two bufferViews (times, values). All buffers become
 // one: the GLB BIN chunk, or <stem>.bin beside a .gltf.
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -598,31 +601,110 @@ bool sameFile(const std::string& a, const std::string& b) {
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-Status writeAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+// Temporary files of saves in progress, for removeTemporaryFiles() in a signal
+// handler: fixed slots, no allocation, no locks.
+constexpr int kTempSlots = 64;
+constexpr size_t kTempPathMax = 4096;
+char g_temp_path[kTempSlots][kTempPathMax];
+std::atomic<int> g_temp_used[kTempSlots];
+
+int registerTemp(const char* path) {
+  const size_t n = std::strlen(path);
+  if (n >= kTempPathMax) return -1;
+  for (int slot = 0; slot < kTempSlots; ++slot) {
+    int expected = 0;
+    if (!g_temp_used[slot].compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(g_temp_path[slot], path, n + 1);
+    g_temp_used[slot].store(2);  // readable
+    return slot;
+  }
+  return -1;  // more than kTempSlots at once: still removed on errors, not on signals
+}
+
+void unregisterTemp(int slot) {
+  if (slot >= 0) g_temp_used[slot].store(0);
+}
+
+void heldSignals(sigset_t* set) {
+  sigemptyset(set);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(set, sig);
+}
+
+// A written temporary file beside its target, renamed over it at commit.
+struct Staged {
+  std::string temp, target;
+  int slot = -1;
+};
+
+void discard(std::vector<Staged>* staged) {
+  for (Staged& file : *staged) {
+    ::unlink(file.temp.c_str());
+    unregisterTemp(file.slot);
+  }
+  staged->clear();
+}
+
+// ANIMOPT_TEST_SLOW_WRITE=<microseconds>: sleeps after every 64 KiB written (tests
+// kill the process while it writes).
+useconds_t slowWriteMicros() {
+  const char* value = std::getenv("ANIMOPT_TEST_SLOW_WRITE");
+  return value ? useconds_t(std::strtoul(value, nullptr, 10)) : 0;
+}
+
+Status stage(const std::string& path, const std::vector<uint8_t>& bytes, std::vector<Staged>* staged) {
   std::string temp = path + ".animopt-XXXXXX";
   std::vector<char> name(temp.begin(), temp.end());
   name.push_back('\0');
+  // Created and registered with the terminating signals held back, so that the
+  // handler never misses a file that exists.
+  sigset_t held, previous;
+  heldSignals(&held);
+  sigprocmask(SIG_BLOCK, &held, &previous);
   const int fd = mkstemp(name.data());
-  if (fd < 0) return outputFailure(path + ": cannot create a temporary file: " + std::strerror(errno));
+  const int create_errno = errno;
+  if (fd >= 0) staged->push_back(Staged{name.data(), path, registerTemp(name.data())});
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
+  if (fd < 0) return outputFailure(path + ": cannot create a temporary file: " + std::strerror(create_errno));
+  const useconds_t slow = slowWriteMicros();
   size_t written = 0;
   while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    const size_t chunk = std::min<size_t>(bytes.size() - written, size_t(1) << 16);
+    const ssize_t n = ::write(fd, bytes.data() + written, chunk);
     if (n < 0) {
       if (errno == EINTR) continue;
       const std::string reason = std::strerror(errno);
       ::close(fd);
-      ::unlink(name.data());
       return outputFailure(path + ": cannot write: " + reason);
     }
     written += size_t(n);
+    if (slow) ::usleep(slow);
   }
   fchmod(fd, 0644);
-  if (::close(fd) != 0 || std::rename(name.data(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(name.data());
-    return outputFailure(path + ": cannot write: " + reason);
-  }
+  if (::close(fd) != 0) return outputFailure(path + ": cannot write: " + std::strerror(errno));
   return Status();
+}
+
+// Renames every staged file over its target in order, with SIGINT, SIGTERM, SIGHUP
+// and SIGQUIT held back meanwhile: a polite kill lands before the first rename
+// (the handler removes the temporary files) or after the last.
+Status commit(std::vector<Staged>* staged) {
+  sigset_t held, previous;
+  heldSignals(&held);
+  sigprocmask(SIG_BLOCK, &held, &previous);
+  Status status;
+  size_t done = 0;
+  for (; done < staged->size(); ++done) {
+    Staged& file = (*staged)[done];
+    if (std::rename(file.temp.c_str(), file.target.c_str()) != 0) {
+      status = outputFailure(file.target + ": cannot write: " + std::strerror(errno));
+      break;
+    }
+    unregisterTemp(file.slot);
+  }
+  staged->erase(staged->begin(), staged->begin() + ptrdiff_t(done));
+  discard(staged);
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
+  return status;
 }
 
 std::string dirOf(const std::string& path) {
@@ -673,6 +755,21 @@ void copyExternalImages(const Document::Impl& doc, const std::string& out_dir, s
 
 }  // namespace
 
+Status writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  std::vector<Staged> staged;
+  Status status = stage(path, bytes, &staged);
+  if (!status.ok()) {
+    discard(&staged);
+    return status;
+  }
+  return commit(&staged);
+}
+
+void removeTemporaryFiles() noexcept {
+  for (int slot = 0; slot < kTempSlots; ++slot)
+    if (g_temp_used[slot].load() == 2) ::unlink(g_temp_path[slot]);
+}
+
 Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits, const std::string& path,
                 bool allow_overwrite_input, SaveStats* out_stats, const std::string& generator) {
   Result<FileFormat> format = formatFromPath(path);
@@ -695,18 +792,25 @@ Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits,
       if (sameFile(target, input) && !allow_overwrite_input)
         return outputFailure(target + ": is an input file; refusing to write over it (use --in-place)");
   }
-  // The main file last: it never names a .bin or an image that is not written yet.
+  // Every file is written in full beside its target first; then all are renamed
+  // over their targets, the main file last: it never names a .bin or an image that
+  // is not in place yet. On any failure every temporary file is removed.
   std::vector<OutputFile>& outputs = files.value();
   std::rotate(outputs.begin(), outputs.begin() + 1, outputs.end());
+  std::vector<Staged> staged;
   for (const OutputFile& file : outputs) {
     const auto slash = file.name.find_last_of('/');
     if (slash != std::string::npos) {
       std::error_code ignored;
       std::filesystem::create_directories(dir + file.name.substr(0, slash), ignored);
     }
-    ANIMOPT_RETURN_IF_ERROR(writeAtomically(dir + file.name, file.bytes));
+    Status status = stage(dir + file.name, file.bytes, &staged);
+    if (!status.ok()) {
+      discard(&staged);
+      return status;
+    }
   }
-  return Status();
+  return commit(&staged);
 }
 
 }  // namespace animopt::gltf

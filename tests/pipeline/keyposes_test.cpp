@@ -71,9 +71,10 @@ TEST(Keyposes, LevelsNestAndCountsAreExact) {
       EXPECT_EQ(frames.front(), 0u);
       EXPECT_EQ(frames.back(), r.frame_times.size() - 1);
       EXPECT_TRUE(std::is_sorted(frames.begin(), frames.end()));
-      if (l > 0)
+      if (l > 0) {
         for (uint32_t f : r.levels[l - 1].frames)
           EXPECT_TRUE(std::binary_search(frames.begin(), frames.end(), f)) << file << " level " << l;
+      }
     }
     // The prefix of the split order is the level.
     std::vector<uint32_t> prefix(r.split_order.begin(), r.split_order.begin() + 16);

@@ -214,7 +214,9 @@ void expectUnownedViewsKept(const Document& in, const Document& out) {
     }
     EXPECT_TRUE(found) << "bufferView " << v << " (" << before[v].json.dump() << ") lost or changed";
   }
-  if (!arrayOf(root, "meshes").empty()) EXPECT_GT(checked, 0u) << "nothing to check";
+  if (!arrayOf(root, "meshes").empty()) {
+    EXPECT_GT(checked, 0u) << "nothing to check";
+  }
 }
 
 void expectAnimationsShapeKept(const Document& in, const Document& out, bool dropped_allowed) {

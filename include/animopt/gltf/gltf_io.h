@@ -179,7 +179,16 @@ Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vecto
                                            FileFormat format, const std::string& name,
                                            SaveStats* out_stats = nullptr, const std::string& generator = {});
 
-// Writes to path atomically (temporary file + rename, for each file). Refuses to
+// Writes bytes to path through a temporary file beside it and a rename: path holds
+// its old contents or all the new ones, never a part; no temporary file stays.
+Status writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
+
+// Unlinks the temporary files of saveFile calls in progress. Async-signal-safe: for
+// a SIGINT/SIGTERM handler, so that an interrupted run leaves no stray files.
+void removeTemporaryFiles() noexcept;
+
+// Writes to path atomically: every file to a temporary beside its target, then all
+// renamed over their targets, the main file last. Refuses to
 // write over the input (also through a link) unless allow_overwrite_input.
 Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
                 bool allow_overwrite_input = false, SaveStats* out_stats = nullptr,
