@@ -63,6 +63,12 @@ struct OptimizeOptions {
   // (two passes at 0.1% could be 0.2% from the original). true simplifies it again,
   // against itself.
   bool reoptimize = false;
+  // Store rotations as normalized SHORT, and morph weights as normalized
+  // UNSIGNED_BYTE/SHORT (or BYTE/SHORT where negative) where the rounding uses at
+  // most a quarter of the channel's tolerance (the rest goes to simplification; the
+  // world bound is verified on the values as stored). Translations, scales and
+  // times stay float (the spec allows nothing else). false: the input's types.
+  bool quantize = true;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"
@@ -85,6 +91,8 @@ struct ChannelReport {
   bool dropped = false;     // removed: equal to the node's rest value (drop_rest_channels)
   Interpolation interpolation_before = Interpolation::kLinear;
   Interpolation interpolation_after = Interpolation::kLinear;
+  gltf::ComponentType component_before = gltf::ComponentType::kFloat;  // of the output values
+  gltf::ComponentType component_after = gltf::ComponentType::kFloat;
   uint64_t keys_before = 0;
   uint64_t keys_after = 0;
   // Bytes of this channel's keys: 4 a time plus its values, as stored (times

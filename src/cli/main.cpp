@@ -35,6 +35,7 @@ struct OptimizeCli {
   bool in_place = false;
   bool drop_rest_channels = false;
   bool reoptimize = false;
+  bool no_quantize = false;
   std::string criterion = "absolute";
   double lowe_threshold = 0.005;
   double rotation_deg = 0.05;
@@ -185,6 +186,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
   options.drop_rest_channels = cli.drop_rest_channels;
   options.reoptimize = cli.reoptimize;
+  options.quantize = !cli.no_quantize;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
@@ -338,6 +340,9 @@ int main(int argc, char** argv) {
   optimize_cmd->add_flag("--drop-rest-channels", optimize.drop_rest_channels,
                          "Remove translation/rotation/scale channels equal to the node's rest value within the "
                          "bound (verified); the report lists them");
+  optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
+                         "Keep the input's component types (by default rotations become normalized SHORT and "
+                         "weights normalized integers where the bound allows)");
   optimize_cmd->add_flag("--reoptimize", optimize.reoptimize,
                          "Simplify an output of animopt again at the same bound (by default it is left as it is: "
                          "its error budget is spent)");

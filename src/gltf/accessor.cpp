@@ -25,6 +25,8 @@ const char* ruleTypeName(AccessorRule rule) {
   return "";
 }
 
+}  // namespace
+
 // Dequantization per glTF 2.0 section 3.11 (animation samplers, normalized outputs).
 float decodeComponent(const uint8_t* p, int component_type) {
   switch (component_type) {
@@ -36,6 +38,8 @@ float decodeComponent(const uint8_t* p, int component_type) {
   }
   return 0.0f;
 }
+
+namespace {
 
 ComponentType toComponentType(int component_type) {
   switch (component_type) {

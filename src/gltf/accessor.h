@@ -25,6 +25,9 @@ struct AccessorData {
   std::vector<float> values;     // count * components, dequantized per the spec
 };
 
+// One component as a float: normalized integers dequantized per the glTF spec.
+float decodeComponent(const uint8_t* p, int component_type);
+
 // Reads accessor `index` of doc under `rule`: checks the index, type, component
 // type, normalized flag, bufferView and byte ranges, stride, alignment, sparse
 // storage, finiteness of every value, and the decoded size against max_bytes.

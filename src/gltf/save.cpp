@@ -57,6 +57,19 @@ void encodeComponent(float value, ComponentType type, std::vector<uint8_t>* out)
   }
 }
 
+}  // namespace
+
+float storedValue(float value, ComponentType type) {
+  if (type == ComponentType::kFloat) return value;
+  std::vector<uint8_t> bytes;
+  encodeComponent(value, type, &bytes);
+  return decodeComponent(bytes.data(), componentCode(type));
+}
+
+uint32_t componentBytes(ComponentType type) { return componentSize(componentCode(type)); }
+
+namespace {
+
 struct NewAccessor {
   std::vector<uint8_t> bytes;
   int component_code = kFloatCode;
@@ -223,7 +236,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   std::vector<std::vector<Interpolation>> new_interpolation(doc.animations.size());
   // Writes keys `kept` of `source` as new accessors for sampler (a, s).
   auto rewrite = [&](size_t a, size_t s, const Curve& source, const std::vector<uint32_t>& kept,
-                     Interpolation interpolation) {
+                     Interpolation interpolation, const SamplerEdit* edit) {
     const Sampler& sampler = doc.animations[a].samplers[s];
     const Curve& curve = sampler.curve;
     NewAccessor input;
@@ -236,7 +249,9 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     NewAccessor output;
     // Repaired (renormalized) rotations are written as floats: quantizing them again
     // would move them by up to half a step, outside what was verified.
-    const ComponentType stored = sampler.repaired ? ComponentType::kFloat : sampler.output_component;
+    const ComponentType stored = edit && edit->set_output_component ? edit->output_component
+                                 : sampler.repaired                      ? ComponentType::kFloat
+                                                                         : sampler.output_component;
     output.component_code = componentCode(stored);
     output.normalized = stored != ComponentType::kFloat;
     output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
@@ -270,12 +285,12 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
         rewritten[a][s] = {kDropped, kDropped};
       } else if (it != edit_of.end() && it->second->replace) {
         const Curve& replacement = it->second->replacement;
-        rewrite(a, s, replacement, everyKey(replacement), replacement.interpolation);
+        rewrite(a, s, replacement, everyKey(replacement), replacement.interpolation, it->second);
       } else if (it != edit_of.end()) {
         // Every edited sampler is rewritten, changed or not.
-        rewrite(a, s, curve, it->second->kept, it->second->interpolation);
+        rewrite(a, s, curve, it->second->kept, it->second->interpolation, it->second);
       } else if (sampler.repaired) {
-        rewrite(a, s, curve, everyKey(curve), curve.interpolation);
+        rewrite(a, s, curve, everyKey(curve), curve.interpolation, nullptr);
       }
     }
   }
@@ -348,7 +363,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
           const bool shares = (in_view >= 0 && size_t(in_view) < views && freed_view[size_t(in_view)]) ||
                               (out_view >= 0 && size_t(out_view) < views && freed_view[size_t(out_view)]);
           if (!shares) continue;
-          rewrite(a, s, sampler.curve, everyKey(sampler.curve), sampler.curve.interpolation);
+          rewrite(a, s, sampler.curve, everyKey(sampler.curve), sampler.curve.interpolation, nullptr);
           more = true;
         }
     }

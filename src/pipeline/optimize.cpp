@@ -1,6 +1,7 @@
 // optimize: extract -> simplify -> edits, per sampler. Policies live here (which
 // tolerance a sampler gets); the algorithms live in src/core.
 #include "animopt/optimize.h"
+#include "animopt/error.h"
 
 #include "animopt/sample.h"
 #include "animopt/version.h"
@@ -62,6 +63,7 @@ std::string boundSpec(const OptimizeOptions& options) {
     if (options.criterion == Criterion::kLowe) spec += ", criterion lowe " + number(options.lowe_threshold);
   }
   if (options.drop_rest_channels) spec += ", drop-rest-channels";
+  if (!options.quantize) spec += ", no-quantize";
   return spec;
 }
 
@@ -140,12 +142,90 @@ SimplifyResult droppedResult(double deviation) {
   return result;
 }
 
-SimplifyResult simplifySampler(const gltf::Sampler& sampler, double tolerance, const OptimizeOptions& options) {
+// How a sampler's output may be stored: normalized integer types (rotations: SHORT;
+// weights: UNSIGNED_BYTE/SHORT within [0, 1], BYTE/SHORT within [-1, 1]) smaller than
+// the input's, each with the curve as it reads back and the largest error storing
+// adds (path's units); the input's own type last (error 0). A type is used where
+// its error is at most kStorageShare of the channel's tolerance; the simplifier then
+// gets what is left (the error metric is a metric: the two add up at most).
+constexpr double kStorageShare = 0.25;
+
+struct StorageChoice {
+  gltf::ComponentType type = gltf::ComponentType::kFloat;
+  Curve curve;         // as stored; unused for the input's own type
+  double error = 0.0;  // largest over the keys
+  bool original = false;
+};
+
+struct SamplerStorage {
+  std::vector<StorageChoice> choices;  // smallest first; the input's type last
+
+  size_t pick(double tolerance) const {
+    for (size_t i = 0; i < choices.size(); ++i)
+      if (choices[i].original || choices[i].error <= kStorageShare * tolerance) return i;
+    return choices.size() - 1;
+  }
+};
+
+SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
+  SamplerStorage storage;
+  const Curve& curve = sampler.curve;
+  StorageChoice own;
+  own.type = sampler.repaired ? gltf::ComponentType::kFloat : sampler.output_component;
+  own.original = true;
+  std::vector<gltf::ComponentType> candidates;
+  if (quantize && sampler.simplifiable && curve.interpolation != Interpolation::kCubicSpline && !curve.values.empty()) {
+    const auto [lo, hi] = std::minmax_element(curve.values.begin(), curve.values.end());
+    if (curve.path == Path::kRotation) {
+      candidates = {gltf::ComponentType::kShort};
+    } else if (curve.path == Path::kWeights && *lo >= 0.0f && *hi <= 1.0f) {
+      candidates = {gltf::ComponentType::kUnsignedByte, gltf::ComponentType::kUnsignedShort};
+    } else if (curve.path == Path::kWeights && *lo >= -1.0f && *hi <= 1.0f) {
+      candidates = {gltf::ComponentType::kShort};
+    }
+  }
+  for (gltf::ComponentType type : candidates) {
+    if (gltf::componentBytes(type) >= gltf::componentBytes(own.type)) continue;
+    StorageChoice choice;
+    choice.type = type;
+    choice.curve = curve;
+    for (float& v : choice.curve.values) v = gltf::storedValue(v, type);
+    const uint32_t d = curve.dimension;
+    double a[4], b[4];
+    for (size_t k = 0; k < curve.keyCount(); ++k) {
+      for (uint32_t i = 0; i < d && i < 4; ++i) {
+        a[i] = curve.keyValue(k)[i];
+        b[i] = choice.curve.keyValue(k)[i];
+      }
+      choice.error = std::max(choice.error, valueError(curve.path, d, b, a));
+    }
+    storage.choices.push_back(std::move(choice));
+  }
+  storage.choices.push_back(std::move(own));
+  return storage;
+}
+
+// The curve a sampler is simplified from and rebuilt with for a tolerance.
+const Curve& storedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance) {
+  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
+  return choice.original ? sampler.curve : choice.curve;
+}
+
+SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
+                               const OptimizeOptions& options) {
+  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
   SimplifyOptions simplify_options;
-  simplify_options.tolerance = tolerance;
+  simplify_options.tolerance = std::max(0.0, tolerance - choice.error);
   simplify_options.criterion = options.criterion;
   simplify_options.lowe_threshold = options.lowe_threshold;
-  return simplifyCurve(sampler.curve, simplify_options);
+  SimplifyResult result = simplifyCurve(choice.original ? sampler.curve : choice.curve, simplify_options);
+  if (!choice.original && !result.kept.empty()) {
+    // The error against the input's values, as it will be stored.
+    const CurveError error = measureCurveError(sampler.curve, selectKeys(choice.curve, result.kept, result.interpolation));
+    result.max_error = error.max_error;
+    result.max_error_time = error.time;
+  }
+  return result;
 }
 
 // Per sampler of animation a: the node whose rest value it may be dropped to, or -1
@@ -163,7 +243,8 @@ std::vector<int> droppableSamplers(const gltf::Document& doc, uint32_t a, const 
 }
 
 SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, const std::vector<int>& rest_node,
-                             double tolerance, const OptimizeOptions& options) {
+                             const std::vector<SamplerStorage>& storage, double tolerance,
+                             const OptimizeOptions& options) {
   const gltf::Animation& animation = doc.animations()[a];
   if (rest_node[s] >= 0) {
     Path path = Path::kTranslation;
@@ -172,20 +253,20 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
     const double deviation = restDeviation(animation.samplers[s], doc.nodes()[size_t(rest_node[s])], path);
     if (deviation <= tolerance) return droppedResult(deviation);
   }
-  return simplifySampler(animation.samplers[s], tolerance, options);
+  return simplifySampler(animation.samplers[s], storage[s], tolerance, options);
 }
 
 // An animation keeps at least one channel: when every sampler was dropped, the
 // first is simplified instead.
 void keepOneChannel(const gltf::Document& doc, uint32_t a, const std::vector<int>& rest_node,
-                    const std::vector<double>& tolerance, const OptimizeOptions& options,
-                    std::vector<SimplifyResult>* results) {
+                    const std::vector<SamplerStorage>& storage, const std::vector<double>& tolerance,
+                    const OptimizeOptions& options, std::vector<SimplifyResult>* results) {
   const gltf::Animation& animation = doc.animations()[a];
   for (const gltf::Channel& channel : animation.channels)
     if (!channel.core_path || !(*results)[channel.sampler].kept.empty()) return;
   if (animation.channels.empty()) return;
   const uint32_t s = animation.channels[0].sampler;
-  (*results)[s] = simplifySampler(animation.samplers[s], std::max(tolerance[s], 0.0), options);
+  (*results)[s] = simplifySampler(animation.samplers[s], storage[s], std::max(tolerance[s], 0.0), options);
 }
 
 // Marks the given nodes and all their ancestors, in O(nodes) (deep chains too).
@@ -210,8 +291,8 @@ struct WorldPlan {
 };
 
 WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_t a, const OptimizeOptions& options,
-                    const std::vector<double>& node_bound, double shell, const std::vector<double>& levers,
-                    const std::vector<double>& parent_scales) {
+                    const std::vector<SamplerStorage>& storage, const std::vector<double>& node_bound, double shell,
+                    const std::vector<double>& levers, const std::vector<double>& parent_scales) {
   constexpr double kPi = 3.14159265358979323846;
   const gltf::Animation& animation = doc.animations()[a];
   const size_t nodes = doc.nodes().size();
@@ -268,10 +349,11 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   WorldErrorOptions world_options;
   world_options.shell_distance = shell;
   std::vector<Curve> reduced(samplers);
-  auto verify = [&](const std::vector<SimplifyResult>& results) {
+  auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
     for (size_t s = 0; s < samplers; ++s)
       if (base[s] >= 0 && !results[s].kept.empty())
-        reduced[s] = selectKeys(animation.samplers[s].curve, results[s].kept, results[s].interpolation);
+        reduced[s] = selectKeys(storedCurve(animation.samplers[s], storage[s], tolerance[s]), results[s].kept,
+                                results[s].interpolation);
     std::vector<ChannelRef> candidate;
     for (const gltf::Channel& channel : animation.channels)
       if (channel.core_path && !results[channel.sampler].kept.empty())
@@ -288,8 +370,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     out->assign(samplers, SimplifyResult());
     for (size_t s = 0; s < samplers; ++s)
-      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, tolerance[s], options);
-    keepOneChannel(doc, a, rest_node, tolerance, options, out);
+      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
+    keepOneChannel(doc, a, rest_node, storage, tolerance, options, out);
   };
 
   // 1. The largest global factor on the derived tolerances that verifies.
@@ -308,7 +390,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     if (heavy && found) break;
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
     run(tolerance, &results);
-    WorldError error = verify(results);
+    WorldError error = verify(results, tolerance);
     heavy = double(error.sample_count) * double(error.point_count) > kHeavyVerification;
     if (!failingNodes(error).empty()) {
       failed_error = std::move(error);
@@ -344,14 +426,14 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       }
       if (!any) break;
       run(trial, &results);
-      WorldError error = verify(results);
+      WorldError error = verify(results, trial);
       std::vector<size_t> failing = failingNodes(error);
       if (!failing.empty()) {
         const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
         for (size_t s = 0; s < samplers; ++s)
           if (sampler_node[s] >= 0 && above[size_t(sampler_node[s])]) trial[s] = best_tolerance[s];
         run(trial, &results);
-        error = verify(results);
+        error = verify(results, trial);
         if (!failingNodes(error).empty()) break;
       }
       best_results = results;
@@ -370,7 +452,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       for (const gltf::Channel& channel : animation.channels)
         if (channel.core_path && above[size_t(channel.node)]) tolerance[channel.sampler] *= round < 12 ? 0.5 : 0.0;
       run(tolerance, &results);
-      error = verify(results);
+      error = verify(results, tolerance);
     }
     if (!found && failingNodes(error).empty()) found = true;
     if (!found) {
@@ -383,7 +465,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
         for (uint32_t k = 0; k < curve.keyCount(); ++k) results[s].kept.push_back(k);
         tolerance[s] = 0;
       }
-      error = verify(results);
+      error = verify(results, tolerance);
     }
     best_results = results;
     best_tolerance = tolerance;
@@ -457,6 +539,9 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     const gltf::Animation& animation = animations[a];
     std::vector<double> tolerance(animation.samplers.size(), -1.0);
     std::vector<SimplifyResult> simplified(animation.samplers.size());
+    std::vector<SamplerStorage> storage(animation.samplers.size());
+    for (uint32_t s = 0; s < animation.samplers.size(); ++s)
+      storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized);
     AnimationReport animation_report;
     if (report.already_optimized) {
       for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
@@ -468,7 +553,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       }
       if (options.world_bound) animation_report.world.present = true;
     } else if (options.world_bound) {
-      WorldPlan plan = planWorld(doc, skeleton, a, options, node_bound, shell, levers, parent_scales);
+      WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales);
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
       animation_report.world = worldReport(doc, plan.error);
@@ -485,13 +570,16 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       }
       const std::vector<int> rest_node = droppableSamplers(doc, a, options);
       for (uint32_t s = 0; s < animation.samplers.size(); ++s)
-        if (animation.samplers[s].simplifiable) simplified[s] = reduceSampler(doc, a, s, rest_node, tolerance[s], options);
-      keepOneChannel(doc, a, rest_node, tolerance, options, &simplified);
+        if (animation.samplers[s].simplifiable)
+          simplified[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
+      keepOneChannel(doc, a, rest_node, storage, tolerance, options, &simplified);
     }
     const size_t first_edit = result.edits.size();
     bool any_change = false;
+    std::vector<gltf::ComponentType> stored(animation.samplers.size());
     for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
       const gltf::Sampler& sampler = animation.samplers[s];
+      stored[s] = sampler.output_component;
       if (!sampler.simplifiable) continue;
       gltf::SamplerEdit edit;
       edit.animation = a;
@@ -499,8 +587,13 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       edit.kept = simplified[s].kept;
       edit.interpolation = simplified[s].interpolation;
       edit.drop = edit.kept.empty();
+      const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
+      if (!choice.original && !edit.drop) {
+        edit.set_output_component = true;
+        edit.output_component = stored[s] = choice.type;
+      }
       any_change = any_change || edit.drop || edit.kept.size() != sampler.curve.keyCount() ||
-                   edit.interpolation != sampler.curve.interpolation;
+                   edit.interpolation != sampler.curve.interpolation || edit.set_output_component;
       result.edits.push_back(std::move(edit));
     }
     // An animation that nothing could reduce keeps its layout as it is.
@@ -524,13 +617,16 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       row.interpolation_after = sampler.curve.interpolation;
       row.keys_before = row.keys_after = sampler.curve.keyCount();
       row.bytes_before = row.bytes_after = gltf::storedKeyBytes(sampler, row.keys_before, row.interpolation_before);
+      row.component_before = row.component_after = sampler.output_component;
       if (sampler.simplifiable) {
         const SimplifyResult& r = simplified[channel.sampler];
         row.interpolation_after = r.interpolation;
         row.keys_after = r.kept.size();
         row.dropped = r.kept.empty();
         if (row.dropped) ++report.channels_dropped;
-        row.bytes_after = gltf::storedKeyBytes(sampler, row.keys_after, row.interpolation_after);
+        const uint64_t values = uint64_t(sampler.curve.dimension) * (row.interpolation_after == Interpolation::kCubicSpline ? 3 : 1);
+        row.bytes_after = row.keys_after * (4 + values * gltf::componentBytes(stored[channel.sampler]));
+        row.component_after = stored[channel.sampler];
         row.tolerance = tolerance[channel.sampler];
         row.max_error = r.max_error;
         row.max_error_time = r.max_error_time;

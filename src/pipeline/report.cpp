@@ -12,6 +12,17 @@
 namespace animopt {
 namespace {
 
+const char* componentName(gltf::ComponentType type) {
+  switch (type) {
+    case gltf::ComponentType::kFloat: return "FLOAT";
+    case gltf::ComponentType::kByte: return "BYTE";
+    case gltf::ComponentType::kUnsignedByte: return "UNSIGNED_BYTE";
+    case gltf::ComponentType::kShort: return "SHORT";
+    case gltf::ComponentType::kUnsignedShort: return "UNSIGNED_SHORT";
+  }
+  return "?";
+}
+
 using Json = nlohmann::ordered_json;
 constexpr double kDegreesPerRadian = 57.29577951308232;
 
@@ -169,6 +180,8 @@ std::string reportJson(const OptimizeReport& r) {
                   {"path", c.simplified || c.node >= 0 ? pathName(c.path) : "pointer"}, {"simplified", c.simplified}, {"dropped", c.dropped},
                   {"interpolation_before", interpolationName(c.interpolation_before)},
                   {"interpolation_after", interpolationName(c.interpolation_after)},
+                  {"component_before", componentName(c.component_before)},
+                  {"component_after", componentName(c.component_after)},
                   {"keys_before", c.keys_before}, {"keys_after", c.keys_after},
                   {"bytes_before", c.bytes_before}, {"bytes_after", c.bytes_after}, {"tolerance", c.tolerance},
                   {"max_error", c.max_error}, {"max_error_time", c.max_error_time}};

@@ -333,6 +333,13 @@ TEST(GltfSaveEdit, LinearToStep) {
   EXPECT_TRUE(sameBits(out->animations()[0].samplers[2].curve.values, in->animations()[0].samplers[2].curve.values));
 }
 
+void expectNormalizedShort(const Document& doc, const Sampler& sampler) {
+  EXPECT_EQ(sampler.output_component, ComponentType::kShort);
+  const Json& accessor = doc.impl().json["accessors"][sampler.output_accessor];
+  EXPECT_EQ(accessor["componentType"], kShort);
+  EXPECT_EQ(accessor["normalized"], true);
+}
+
 TEST(GltfSaveEdit, NormalizedShortRotationStaysShortAndBitExact) {
   GltfBuilder b = basicDocument();
   const std::vector<int16_t> raw = {0,     0, 0, 32767, 0, 0, 23170, 23170, 0, 0, 32767, 0, 0,
@@ -344,13 +351,41 @@ TEST(GltfSaveEdit, NormalizedShortRotationStaysShortAndBitExact) {
   Result<Document> out = saveAndReload(in.value(), {{0, 1, {0, 2, 4}, Interpolation::kLinear}}, FileFormat::kGlb, dir);
   ASSERT_LOADS(out);
   const Sampler& sampler = out->animations()[0].samplers[1];
-  EXPECT_EQ(sampler.output_component, ComponentType::kShort);
-  const Json& accessor = out->impl().json["accessors"][sampler.output_accessor];
-  EXPECT_EQ(accessor["componentType"], kShort);
-  EXPECT_EQ(accessor["normalized"], true);
+  expectNormalizedShort(out.value(), sampler);
   std::vector<int16_t> expected;
   for (size_t k : {0, 2, 4}) expected.insert(expected.end(), raw.begin() + ptrdiff_t(4 * k), raw.begin() + ptrdiff_t(4 * k + 4));
   EXPECT_EQ(accessorBytes(out.value(), sampler.output_accessor), toBytes(expected));
+}
+
+// A float rotation written as normalized SHORT: each value reads back as
+// storedValue(value, kShort), which is the nearest code (|error| <= 0.5/32767).
+TEST(GltfSaveEdit, FloatRotationWrittenAsShort) {
+  Result<Document> in = loadGlb(basicDocument());
+  ASSERT_LOADS(in);
+  const Curve& before = in->animations()[0].samplers[1].curve;
+  ASSERT_EQ(in->animations()[0].samplers[1].output_component, ComponentType::kFloat);
+  SamplerEdit edit{0, 1, {0, 2, 4}, Interpolation::kLinear};
+  edit.set_output_component = true;
+  edit.output_component = ComponentType::kShort;
+  TempDir dir;
+  Result<Document> out = saveAndReload(in.value(), {edit}, FileFormat::kGlb, dir);
+  ASSERT_LOADS(out);
+  const Sampler& sampler = out->animations()[0].samplers[1];
+  expectNormalizedShort(out.value(), sampler);
+  ASSERT_EQ(sampler.curve.keyCount(), 3u);
+  size_t row = 0;
+  for (size_t k : {0, 2, 4}) {
+    for (int i = 0; i < 4; ++i) {
+      const float original = before.keyValue(k)[i], stored = sampler.curve.keyValue(row)[i];
+      EXPECT_EQ(stored, storedValue(original, ComponentType::kShort));
+      EXPECT_LE(std::fabs(double(stored) - double(original)), 0.5 / 32767 + 1e-7);
+    }
+    ++row;
+  }
+  EXPECT_EQ(storedValue(1.0f, ComponentType::kShort), 1.0f);
+  EXPECT_EQ(storedValue(-2.0f, ComponentType::kByte), -1.0f);  // clamped
+  EXPECT_EQ(storedValue(0.5f, ComponentType::kUnsignedByte), 128.0f / 255.0f);
+  EXPECT_EQ(componentBytes(ComponentType::kShort), 2u);
 }
 
 // Every code of each normalized type through load -> edit -> save -> load, as a

@@ -1042,23 +1042,34 @@ bool readGlb(const std::string& path, J* json, Bytes* bin, std::string* why) {
   return true;
 }
 
-// Float accessor values (tight or strided; no sparse).
+// Float or normalized SHORT accessor values, as read (tight or strided; no sparse).
 bool floatValues(const J& root, const Bytes& bin, size_t a, std::vector<float>* out, std::string* why) {
+  constexpr int kShortCode = 5122;
   const J& acc = root["accessors"][a];
-  if (acc.value("componentType", 0) != kFloat || !acc.contains("bufferView")) return *why = "not a float accessor", false;
+  const int code = acc.value("componentType", 0);
+  const bool is_short = code == kShortCode && acc.value("normalized", false);
+  if ((code != kFloat && !is_short) || !acc.contains("bufferView"))
+    return *why = "not a float or normalized short accessor", false;
+  const size_t size = is_short ? 2 : 4;
   const std::string type = acc["type"];
   const size_t components = type == "SCALAR" ? 1 : type == "VEC3" ? 3 : 4;
   const J& view = root["bufferViews"][size_t(acc["bufferView"])];
-  const size_t stride = view.value("byteStride", components * 4);
+  const size_t stride = view.value("byteStride", components * size);
   const size_t start = view.value("byteOffset", size_t(0)) + acc.value("byteOffset", size_t(0));
   const size_t count = acc["count"];
   for (size_t i = 0; i < count; ++i)
     for (size_t c = 0; c < components; ++c) {
-      const size_t at = start + i * stride + c * 4;
-      if (at + 4 > bin.size()) return *why = "accessor past the BIN chunk", false;
-      float v;
-      std::memcpy(&v, bin.data() + at, 4);
-      out->push_back(v);
+      const size_t at = start + i * stride + c * size;
+      if (at + size > bin.size()) return *why = "accessor past the BIN chunk", false;
+      if (is_short) {
+        int16_t v;
+        std::memcpy(&v, bin.data() + at, 2);
+        out->push_back(std::max(float(v) / 32767.0f, -1.0f));
+      } else {
+        float v;
+        std::memcpy(&v, bin.data() + at, 4);
+        out->push_back(v);
+      }
     }
   return true;
 }

@@ -262,7 +262,10 @@ TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
     for (const auto& c : a["channel_reports"]) {
       EXPECT_LE(c["max_error"].get<double>(), c["tolerance"].get<double>());
       if (c["path"] == "rotation" && c["interpolation_after"] == "LINEAR") {
-        EXPECT_EQ(c["bytes_after"].get<uint64_t>(), c["keys_after"].get<uint64_t>() * (4 + 16));
+        // Quantized to normalized SHORT (the default) unless the bound leaves no room.
+        const uint64_t value_bytes = c["component_after"] == "SHORT" ? 8 : 16;
+        EXPECT_TRUE(c["component_after"] == "SHORT" || c["component_after"] == "FLOAT") << c["component_after"];
+        EXPECT_EQ(c["bytes_after"].get<uint64_t>(), c["keys_after"].get<uint64_t>() * (4 + value_bytes));
       }
     }
   }
@@ -322,3 +325,64 @@ TEST(Meshopt, DecodedCurvesEqualTheUncompressedTwin) {
 }
 
 }  // namespace
+
+namespace {
+
+// Rotation outputs stored as normalized SHORT, and the measured world error of the
+// output as written (dequantized on load) against the input.
+struct QuantizedRun {
+  size_t short_rotations = 0, float_rotations = 0;
+  uint64_t animation_bytes = 0;
+  double world_error = 0, bound = 0;
+};
+
+QuantizedRun runQuantized(const std::string& path, bool quantize) {
+  QuantizedRun run;
+  animopt::OptimizeOptions options;
+  options.quantize = quantize;
+  bool ok = false;
+  Optimized o = optimizeFile(path, options, &ok);
+  if (!ok) return run;
+  const auto& bytes = o.files[0].bytes;
+  auto out = animopt::gltf::loadMemory(bytes.data(), bytes.size(), "", "out.glb");
+  EXPECT_TRUE(out.ok()) << out.status().message();
+  if (!out.ok()) return run;
+  EXPECT_TRUE(out->warnings().empty()) << out->warnings()[0];  // e.g. no rotation renormalized on load
+  for (const auto& animation : out->animations())
+    for (const auto& sampler : animation.samplers) {
+      if (sampler.curve.path != Path::kRotation) continue;
+      if (sampler.output_component == animopt::gltf::ComponentType::kShort) ++run.short_rotations;
+      if (sampler.output_component == animopt::gltf::ComponentType::kFloat) ++run.float_rotations;
+    }
+  run.animation_bytes = out->animationBytes();
+  animopt::CompareOptions compare;
+  const animopt::CompareReport report = animopt::compareDocuments(o.input, out.value(), compare);
+  EXPECT_TRUE(report.within);
+  run.bound = report.max_error;
+  for (const auto& a : report.animations) run.world_error = std::max(run.world_error, a.world.max_error);
+  return run;
+}
+
+}  // namespace
+
+// Quantized rotations (the default) hold the bound as written, and are smaller.
+TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
+  std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
+  for (const std::string& f : sharedAssets()) files.push_back(f);
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    const QuantizedRun quantized = runQuantized(path, true);
+    const QuantizedRun plain = runQuantized(path, false);
+    EXPECT_LE(quantized.world_error, quantized.bound);
+    EXPECT_LE(plain.world_error, plain.bound);
+    EXPECT_EQ(plain.short_rotations, 0u);  // no SHORT input in these files
+    EXPECT_LE(quantized.animation_bytes, plain.animation_bytes);
+    // Where rotations dominate, most become SHORT and the bytes go down by more than
+    // a fifth (a rotation key: 4 + 16 bytes as floats, 4 + 8 as shorts). A file whose
+    // bound leaves no room for rounding (box_animated: every key kept) keeps floats.
+    if (plain.float_rotations >= 10) {
+      EXPECT_GT(quantized.short_rotations, plain.float_rotations / 2);
+      EXPECT_LT(double(quantized.animation_bytes), 0.8 * double(plain.animation_bytes));
+    }
+  }
+}

@@ -156,7 +156,17 @@ struct SamplerEdit {
   // output's component type.
   bool replace = false;
   Curve replacement;
+  // Store the output values as this normalized integer type (or float) instead of
+  // the input's: each value becomes storedValue(value, output_component).
+  bool set_output_component = false;
+  ComponentType output_component = ComponentType::kFloat;
 };
+
+// What a value reads back as once stored as `type` (normalized for the integer
+// types, per the glTF spec; out-of-range values are clamped).
+float storedValue(float value, ComponentType type);
+// Bytes of one component of `type`.
+uint32_t componentBytes(ComponentType type);
 
 struct SaveStats {
   uint64_t file_bytes = 0;       // all files written
