@@ -614,9 +614,12 @@ Status checkBuffersJson(const Json& root, FileFormat format, size_t bin_size, co
     if (length == 0) return invalidInput(place + ": byteLength is 0");
     auto uri_it = buffer.find("uri");
     if (uri_it == buffer.end()) {
-      const bool fallback = buffer.contains("extensions") && buffer["extensions"].is_object() &&
-                            buffer["extensions"].contains("EXT_meshopt_compression");
-      if (fallback) continue;
+      // An EXT_meshopt_compression fallback buffer ("fallback": true) has no data.
+      const Json* meshopt = buffer.contains("extensions") && buffer["extensions"].is_object() &&
+                                    buffer["extensions"].contains("EXT_meshopt_compression")
+                                ? &buffer["extensions"]["EXT_meshopt_compression"]
+                                : nullptr;
+      if (meshopt && meshopt->is_object() && meshopt->contains("fallback") && (*meshopt)["fallback"] == true) continue;
       if (format != FileFormat::kGlb || b != 0) return invalidInput(place + ": 'uri' is missing");
       if (bin_size == SIZE_MAX) return invalidInput(place + ": the GLB has no BIN chunk");
       if (length > bin_size)

@@ -22,7 +22,9 @@ const Json* extensionOf(const Json& object) {
 
 bool isFallback(const Json& buffer) {
   const Json* extension = extensionOf(buffer);
-  return extension && extension->is_object() && extension->value("fallback", false) == true;
+  if (!extension || !extension->is_object()) return false;
+  auto fallback = extension->find("fallback");  // any type: only true counts
+  return fallback != extension->end() && fallback->is_boolean() && fallback->get<bool>();
 }
 
 void eraseExtension(Json& object) {

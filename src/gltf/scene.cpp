@@ -168,7 +168,7 @@ void computeWorldAndReference(Document::Impl& doc) {
   for (size_t n = 0; n < count; ++n) {
     const int mesh = doc.nodes[n].mesh;
     if (mesh < 0) continue;
-    const Json& primitives = mesh_array[size_t(mesh)].value("primitives", Json::array());
+    const Json& primitives = rootArray(mesh_array[size_t(mesh)], "primitives");
     for (const Json& primitive : primitives) {
       if (!primitive.is_object() || !primitive.contains("attributes") || !primitive["attributes"].is_object()) continue;
       const Json& attributes = primitive["attributes"];
@@ -230,7 +230,7 @@ Skeleton skeletonOf(const Document& document) {
     if (mesh < 0 || doc.nodes[n].morph_target_count == 0) continue;
     std::vector<double>& displacement = skeleton.morph_displacement[n];
     displacement.assign(doc.nodes[n].morph_target_count, 0.0);
-    const Json& primitives = meshes[size_t(mesh)].value("primitives", Json::array());
+    const Json& primitives = rootArray(meshes[size_t(mesh)], "primitives");
     for (const Json& primitive : primitives) {
       if (!primitive.is_object() || !primitive.contains("targets") || !primitive["targets"].is_array()) continue;
       const Json& targets = primitive["targets"];

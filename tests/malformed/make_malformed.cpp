@@ -1003,6 +1003,17 @@ void jsonCases() {
               ": syntax error while parsing value - invalid string: ill-formed UTF-8 byte; last read: '\"ro\xC3\x28'");
   }
   {
+    // Fuzz finding (fuzz_load_json, 2026-12-14): an EXT_meshopt_compression buffer
+    // whose "fallback" is a string, not a boolean, threw a JSON type error out of
+    // loadMemory. It is not a fallback: a buffer without a uri in a .gltf.
+    Doc d = base();
+    d.j["extensionsUsed"] = {"EXT_meshopt_compression"};
+    d.j["extensionsRequired"] = {"EXT_meshopt_compression"};
+    d.j["buffers"] = J::array({{{"byteLength", d.bin.size()}, {"uri", dataUri(d.bin)}},
+                               {{"byteLength", 16}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", "skin"}}}}}}});
+    fails("meshopt_fallback_not_boolean", gltfFile("meshopt_fallback_not_boolean", d), 2, "buffer 1: 'uri' is missing");
+  }
+  {
     Doc d = base();
     d.node(0)["name"] = std::string("a\0b", 3);  // written as \u0000
     succeeds("nul_escaped_in_name", gltfFile("nul_escaped_in_name", d), "-", "maker");
