@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <cstdio>
 
 namespace animopt {
@@ -280,6 +281,54 @@ std::vector<uint8_t> ancestorsOf(const Skeleton& skeleton, const std::vector<siz
   return marked;
 }
 
+// Shared key times: samplers whose inputs hold the same key times (often the same
+// accessor). A channel that keeps k of those N keys costs (4 + v) k bytes with its own
+// times (v bytes of values a key), and v N with every key, reading times that one
+// accessor holds for all such channels. Where that is cheaper overall (the shared
+// times cost 4 N once), those channels keep every key: exact (but the storage
+// rounding), and under the world bound verified like any change.
+bool shareFullKeySets(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
+                      const std::vector<double>& tolerance, std::vector<SimplifyResult>* results) {
+  std::map<std::vector<float>, std::vector<uint32_t>> by_input;
+  for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
+    const gltf::Sampler& sampler = animation.samplers[s];
+    const SimplifyResult& r = (*results)[s];
+    if (!sampler.simplifiable || r.kept.empty() || sampler.curve.interpolation != Interpolation::kLinear ||
+        r.interpolation != Interpolation::kLinear)
+      continue;
+    by_input[sampler.curve.times].push_back(s);
+  }
+  bool changed = false;
+  for (const auto& [times, group] : by_input) {
+    const uint64_t n = animation.samplers[group[0]].curve.keyCount();
+    int64_t savings = 0;
+    bool grid_needed = false;
+    std::vector<uint32_t> chosen;
+    for (uint32_t s : group) {
+      const gltf::Sampler& sampler = animation.samplers[s];
+      const uint64_t k = (*results)[s].kept.size();
+      if (k == n) {
+        grid_needed = true;
+        continue;
+      }
+      const gltf::ComponentType type = storage[s].choices[storage[s].pick(tolerance[s])].type;
+      const uint64_t v = uint64_t(sampler.curve.dimension) * gltf::componentBytes(type);
+      if (v * n < (4 + v) * k) {
+        savings += int64_t((4 + v) * k) - int64_t(v * n);
+        chosen.push_back(s);
+      }
+    }
+    if (chosen.empty() || (!grid_needed && savings <= int64_t(4 * n))) continue;
+    for (uint32_t s : chosen) {
+      SimplifyResult& r = (*results)[s];
+      r.kept.resize(n);
+      for (uint32_t k = 0; k < n; ++k) r.kept[k] = k;
+    }
+    changed = true;
+  }
+  return changed;
+}
+
 // World-bound mode for one animation: base tolerances from the hierarchy, a global
 // factor searched upwards while the verified bound holds, and tightening where it
 // does not. Fills tolerance and simplified per sampler; returns the final measure.
@@ -473,6 +522,15 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   }
   for (size_t s = 0; s < samplers; ++s)
     if (base[s] < 0) best_tolerance[s] = -1.0;
+  // 4. Shared key times where they cost fewer bytes, if the bound still holds.
+  results = best_results;
+  if (shareFullKeySets(animation, storage, best_tolerance, &results)) {
+    WorldError error = verify(results, best_tolerance);
+    if (failingNodes(error).empty()) {
+      best_results = std::move(results);
+      best_error = std::move(error);
+    }
+  }
   plan.tolerance = best_tolerance;
   plan.simplified = best_results;
   plan.error = best_error;
@@ -573,6 +631,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         if (animation.samplers[s].simplifiable)
           simplified[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
       keepOneChannel(doc, a, rest_node, storage, tolerance, options, &simplified);
+      shareFullKeySets(animation, storage, tolerance, &simplified);
     }
     const size_t first_edit = result.edits.size();
     bool any_change = false;

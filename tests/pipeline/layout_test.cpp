@@ -1,0 +1,120 @@
+// Storage layout: channels whose kept keys are most of their shared key times keep
+// every key and read one shared times accessor, where that costs fewer bytes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "../gltf/gltf_builder.h"
+#include "animopt/optimize.h"
+#include "animopt/sample.h"
+
+namespace animopt::gltf::testing {
+namespace {
+
+// Rotations about Z with noise of 0.04 degrees (sigma) at every key: at 0.05 degrees
+// most keys are needed, not all.
+std::vector<float> noisyRotations(std::mt19937* rng, size_t keys) {
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<float> q;
+  for (size_t k = 0; k < keys; ++k) {
+    const double angle = (10.0 * std::sin(0.3 * double(k)) + 0.04 * noise(*rng)) * M_PI / 180.0;
+    q.insert(q.end(), {0.0f, 0.0f, float(std::sin(angle / 2)), float(std::cos(angle / 2))});
+  }
+  return q;
+}
+
+TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
+  constexpr size_t kKeys = 30, kChannels = 4;
+  std::mt19937 rng(7);
+  GltfBuilder b;
+  std::vector<float> times(kKeys);
+  for (size_t k = 0; k < kKeys; ++k) times[k] = float(k) / 30.0f;
+  b.push("animations", {{"name", "noisy"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  for (size_t c = 0; c < kChannels; ++c) {
+    const int node = b.addNode({{"name", "n" + std::to_string(c)}});
+    const int input = b.addFloats(times, "SCALAR");  // each sampler its own copy of the times
+    const int sampler = b.addSampler(input, b.addFloats(noisyRotations(&rng, kKeys), "VEC4"));
+    b.addChannel(sampler, node, "rotation");
+  }
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+
+  OptimizeOptions options;
+  options.world_bound = false;
+  options.rotation_tolerance_deg = 0.05;
+  const OptimizeResult result = optimizeDocument(in.value(), options);
+  TempDir dir;
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
+  ASSERT_TRUE(files.ok()) << files.status().message();
+  Result<Document> out = loadBytes(files.value()[0].bytes);
+  ASSERT_LOADS(out);
+
+  // Every channel keeps all 30 keys, quantized, reading one times accessor:
+  // 30 x 4 bytes of times once, 30 x 8 bytes of SHORT rotations per channel.
+  std::set<uint32_t> inputs;
+  for (const Sampler& sampler : out->animations()[0].samplers) {
+    EXPECT_EQ(sampler.curve.keyCount(), kKeys);
+    EXPECT_EQ(sampler.output_component, ComponentType::kShort);
+    inputs.insert(sampler.input_accessor);
+  }
+  EXPECT_EQ(inputs.size(), 1u);
+  EXPECT_EQ(out->animationBytes(), kKeys * 4 + kChannels * kKeys * 8);
+  // Each channel alone would keep fewer keys; the shared layout is smaller than
+  // their own times (4 + 8 bytes a key) would be.
+  uint64_t own_keys = 0;
+  SimplifyOptions simplify;
+  simplify.tolerance = 0.05 * M_PI / 180.0 * 0.75;  // what the rounding leaves, at most
+  for (const Sampler& sampler : in->animations()[0].samplers) {
+    const uint64_t k = simplifyCurve(sampler.curve, simplify).kept.size();
+    EXPECT_LT(k, kKeys);
+    EXPECT_GT(3 * k, 2 * kKeys);  // more than 2/3: sharing every key is cheaper
+    own_keys += k;
+  }
+  EXPECT_LT(out->animationBytes(), own_keys * 12);
+  // The tolerance still holds at every key: only the rounding is left.
+  for (size_t s = 0; s < kChannels; ++s) {
+    const Curve& a = in->animations()[0].samplers[s].curve;
+    const Curve& o = out->animations()[0].samplers[s].curve;
+    for (size_t k = 0; k < kKeys; ++k) {
+      double x[4], y[4];
+      for (int i = 0; i < 4; ++i) x[i] = a.keyValue(k)[i], y[i] = o.keyValue(k)[i];
+      EXPECT_LE(valueError(Path::kRotation, 4, x, y), 0.25 * 0.05 * M_PI / 180.0);
+    }
+  }
+}
+
+// When few keys are kept, each channel keeps its own times.
+TEST(Layout, SparseChannelsKeepTheirOwnTimes) {
+  constexpr size_t kKeys = 60;
+  GltfBuilder b;
+  std::vector<float> times(kKeys);
+  for (size_t k = 0; k < kKeys; ++k) times[k] = float(k) / 30.0f;
+  b.push("animations", {{"name", "smooth"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  const int input = b.addFloats(times, "SCALAR");
+  for (int c = 0; c < 2; ++c) {
+    std::vector<float> q;
+    for (size_t k = 0; k < kKeys; ++k) {
+      const double angle = (k < 30 ? double(k) : 60.0 - double(k)) * (c + 1) * M_PI / 180.0;  // a tent
+      q.insert(q.end(), {float(std::sin(angle / 2)), 0.0f, 0.0f, float(std::cos(angle / 2))});
+    }
+    b.addChannel(b.addSampler(input, b.addFloats(q, "VEC4")), b.addNode({{"name", "j" + std::to_string(c)}}), "rotation");
+  }
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  OptimizeOptions options;
+  options.world_bound = false;
+  const OptimizeResult result = optimizeDocument(in.value(), options);
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
+  ASSERT_TRUE(files.ok());
+  Result<Document> out = loadBytes(files.value()[0].bytes);
+  ASSERT_LOADS(out);
+  for (const Sampler& sampler : out->animations()[0].samplers) EXPECT_EQ(sampler.curve.keyCount(), 3u);
+  // Both keep keys {0, 30, 59}: the same times, written once.
+  EXPECT_EQ(out->animations()[0].samplers[0].input_accessor, out->animations()[0].samplers[1].input_accessor);
+  EXPECT_EQ(out->animationBytes(), 3 * 4 + 2 * 3 * 8);
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
