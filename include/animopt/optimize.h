@@ -126,6 +126,7 @@ struct AnimationReport {
   uint64_t bytes_after = 0;   // filled by applySaveStats
   WorldErrorReport world;     // world_bound mode only
   int verify_passes = 0;      // world_bound mode: forward-kinematics verifications run
+  bool kept_layout = false;   // nothing took fewer bytes: written as it was
 };
 
 // The worst error of one path over the whole document and where it is.

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 #include <cstdio>
 
 namespace animopt {
@@ -279,6 +280,31 @@ std::vector<uint8_t> ancestorsOf(const Skeleton& skeleton, const std::vector<siz
     if (parent >= 0 && marked[size_t(*it)]) marked[size_t(parent)] = 1;
   }
   return marked;
+}
+
+// Bytes the animation's samplers will take as written: each distinct kept key set's
+// times once (the writer stores identical accessors once), the values in their
+// stored types, and the samplers that are not simplified as they are.
+uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
+                                 const std::vector<double>& tolerance, const std::vector<SimplifyResult>& results) {
+  uint64_t bytes = 0;
+  std::set<std::vector<float>> time_sets;
+  for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
+    const gltf::Sampler& sampler = animation.samplers[s];
+    if (!sampler.simplifiable) {
+      bytes += gltf::storedKeyBytes(sampler, sampler.curve.keyCount(), sampler.curve.interpolation);
+      continue;
+    }
+    const SimplifyResult& r = results[s];
+    if (r.kept.empty()) continue;
+    std::vector<float> times(r.kept.size());
+    for (size_t i = 0; i < r.kept.size(); ++i) times[i] = sampler.curve.times[r.kept[i]];
+    if (time_sets.insert(std::move(times)).second) bytes += 4 * r.kept.size();
+    const gltf::ComponentType type = storage[s].choices[storage[s].pick(tolerance[s])].type;
+    const uint64_t per_key = uint64_t(sampler.curve.dimension) * (r.interpolation == Interpolation::kCubicSpline ? 3 : 1);
+    bytes += r.kept.size() * per_key * gltf::componentBytes(type);
+  }
+  return bytes;
 }
 
 // Shared key times: samplers whose inputs hold the same key times (often the same
@@ -601,23 +627,27 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     for (uint32_t s = 0; s < animation.samplers.size(); ++s)
       storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized);
     AnimationReport animation_report;
-    if (report.already_optimized) {
+    // Every key as it is: the input's layout, error 0.
+    auto keepEverything = [&] {
       for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
         const Curve& curve = animation.samplers[s].curve;
+        simplified[s] = SimplifyResult();
         simplified[s].kept.resize(curve.keyCount());
         for (size_t k = 0; k < curve.keyCount(); ++k) simplified[s].kept[k] = uint32_t(k);
         simplified[s].interpolation = curve.interpolation;
         tolerance[s] = 0.0;
+        storage[s] = storageOf(animation.samplers[s], false);
       }
-      if (options.world_bound) animation_report.world.present = true;
+      if (options.world_bound) animation_report.world = WorldErrorReport{true};
+    };
+    if (report.already_optimized) {
+      keepEverything();
     } else if (options.world_bound) {
       WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales);
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
       animation_report.world = worldReport(doc, plan.error);
       animation_report.verify_passes = plan.passes;
-      if (!report.world.present || animation_report.world.max_error > report.world.max_error)
-        report.world = animation_report.world;
     } else {
       // The tightest tolerance over the channels that share each sampler.
       for (const gltf::Channel& channel : animation.channels) {
@@ -633,6 +663,16 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       keepOneChannel(doc, a, rest_node, storage, tolerance, options, &simplified);
       shareFullKeySets(animation, storage, tolerance, &simplified);
     }
+    // Never larger: where the new layout would not take fewer bytes than the input's,
+    // the animation keeps the input's.
+    if (!report.already_optimized &&
+        a < doc.animationBytesPerAnimation().size() &&
+        estimatedAnimationBytes(animation, storage, tolerance, simplified) >= doc.animationBytesPerAnimation()[a]) {
+      keepEverything();
+      animation_report.kept_layout = true;
+    }
+    if (options.world_bound && (!report.world.present || animation_report.world.max_error > report.world.max_error))
+      report.world = animation_report.world;
     const size_t first_edit = result.edits.size();
     bool any_change = false;
     std::vector<gltf::ComponentType> stored(animation.samplers.size());

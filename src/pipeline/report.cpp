@@ -190,6 +190,7 @@ std::string reportJson(const OptimizeReport& r) {
     animations.push_back({{"index", a.index}, {"name", a.name}, {"channels", a.channels},
                           {"keys_before", a.keys_before}, {"keys_after", a.keys_after},
                           {"bytes_before", a.bytes_before}, {"bytes_after", a.bytes_after},
+                          {"kept_layout", a.kept_layout},
                           {"world_error", a.world.present ? worldJson(a.world) : Json()},
                           {"channel_reports", std::move(channels)}});
   }

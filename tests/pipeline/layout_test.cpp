@@ -118,3 +118,53 @@ TEST(Layout, SparseChannelsKeepTheirOwnTimes) {
 
 }  // namespace
 }  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+// STEP rotations, already SHORT, sharing one times accessor, each with two exact
+// repeats at its own place: simplified, each would need its own 28 times (28 x 12
+// bytes) where the input pays 30 x 8 and the times once; the animation keeps the
+// input's layout, byte for byte.
+TEST(Layout, NeverLargerThanTheInput) {
+  constexpr size_t kKeys = 30, kChannels = 10;
+  GltfBuilder b;
+  std::vector<float> times(kKeys);
+  for (size_t k = 0; k < kKeys; ++k) times[k] = float(k) / 30.0f;
+  b.push("animations", {{"name", "steps"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  const int input = b.addFloats(times, "SCALAR");
+  for (size_t c = 0; c < kChannels; ++c) {
+    std::vector<int16_t> q;
+    for (size_t k = 0; k < kKeys; ++k) {
+      const size_t step = (k == 3 * c + 1 || k == 3 * c + 2) ? 3 * c : k;  // keys 3c+1, 3c+2 repeat key 3c
+      const double angle = double(step) * 2.0 * M_PI / 180.0;
+      q.insert(q.end(), {0, 0, int16_t(std::lround(std::sin(angle / 2) * 32767)), int16_t(std::lround(std::cos(angle / 2) * 32767))});
+    }
+    b.addChannel(b.addSampler(input, b.addNormalized(q, kShort, "VEC4"), "STEP"), b.addNode({{"name", "s" + std::to_string(c)}}),
+                 "rotation");
+  }
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  ASSERT_EQ(in->animationBytes(), kKeys * 4 + kChannels * kKeys * 8);
+  for (const bool world : {false, true}) {
+    SCOPED_TRACE(world ? "world bound" : "per channel");
+    OptimizeOptions options;
+    options.world_bound = world;
+    const OptimizeResult result = optimizeDocument(in.value(), options);
+    EXPECT_TRUE(result.edits.empty());
+    ASSERT_EQ(result.report.animations.size(), 1u);
+    EXPECT_TRUE(result.report.animations[0].kept_layout);
+    EXPECT_EQ(result.report.keys_after, result.report.keys_before);
+    Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
+    ASSERT_TRUE(files.ok());
+    Result<Document> out = loadBytes(files.value()[0].bytes);
+    ASSERT_LOADS(out);
+    EXPECT_EQ(out->animationBytes(), in->animationBytes());
+  }
+  // Simplified on their own they do lose the repeats (so the test means something).
+  SimplifyOptions exact;
+  EXPECT_EQ(simplifyCurve(in->animations()[0].samplers[0].curve, exact).kept.size(), kKeys - 2);
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
