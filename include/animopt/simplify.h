@@ -24,6 +24,20 @@ enum class Criterion : uint8_t {
   kLowe,
 };
 
+enum class Method : uint8_t {
+  // Lowe's recursive split (Ramer-Douglas-Peucker), the paper's method.
+  kRecursiveSplit,
+  // The fewest keys that hold the same acceptance test (the min-# problem; Imai and
+  // Iri 1986): a shortest path over the feasible spans, with the recursive split's
+  // spans among them, so never more keys than kRecursiveSplit. Spans are tested up to
+  // kOptimalSpan keys long (longer ones only where the recursive split took them):
+  // exact for curves of up to kOptimalSpan + 1 keys. kAbsolute criterion only.
+  kOptimal,
+};
+
+// Longest span (in keys) kOptimal tests besides the recursive split's own spans.
+constexpr uint32_t kOptimalSpan = 256;
+
 struct SimplifyOptions {
   // Largest error allowed at every original key time, in the path's error units:
   // radians (rotation), model units (translation), factor (scale), weight (weights).
@@ -31,6 +45,7 @@ struct SimplifyOptions {
   double tolerance = 0.0;
   Criterion criterion = Criterion::kAbsolute;
   double lowe_threshold = 0.005;  // kLowe only; dimensionless ratio, > 0
+  Method method = Method::kRecursiveSplit;
 };
 
 struct SimplifyResult {
@@ -41,8 +56,10 @@ struct SimplifyResult {
   // The order in which the recursive split added keys: first, last, then each split
   // key; a prefix of length m is the m most significant keys. Segments are split in
   // decreasing order of their largest candidate deviation (ties: the earlier segment).
-  // Empty for STEP and for CUBICSPLINE kept as it is.
+  // Empty for STEP and for CUBICSPLINE kept as it is. kOptimal: still the recursive
+  // split's order (its prefixes are not the optimal sets).
   std::vector<uint32_t> split_order;
+  uint32_t split_keys = 0;  // keys the recursive split kept (== kept.size() for it)
 };
 
 // Reduces `curve` (keyCount() >= 1, valid as Curve documents) under `options`.

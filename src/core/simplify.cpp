@@ -260,12 +260,14 @@ SimplifyResult simplifyStep(const Curve& curve) {
   SimplifyResult result;
   result.interpolation = Interpolation::kStep;
   const size_t n = curve.keyCount();
+  result.kept.reserve(n);
   const size_t bytes = curve.dimension * sizeof(float);
   for (size_t k = 0; k < n; ++k) {
     if (k == 0 || k + 1 == n || std::memcmp(curve.keyValue(k), curve.keyValue(k - 1), bytes) != 0) {
       result.kept.push_back(uint32_t(k));
     }
   }
+  result.split_keys = uint32_t(result.kept.size());
   measureInto(curve, result);
   return result;
 }
@@ -277,7 +279,98 @@ SimplifyResult keepCubic(const Curve& curve) {
   for (size_t k = 0; k < curve.keyCount(); ++k) result.kept[k] = uint32_t(k);
   result.max_error = 0.0;
   result.max_error_time = curve.times.front();
+  result.split_keys = uint32_t(result.kept.size());
   return result;
+}
+
+// The min-# key set under the same acceptance test as the recursive split: a
+// shortest path from key 0 to key n-1 over the spans [i, j] that `accept` takes,
+// plus the recursive split's spans (accepted by construction), so it never keeps
+// more keys. Spans starting at i are tried in increasing j up to kOptimalSpan keys:
+//   - a span that cannot improve the path to j is not tested;
+//   - rotations: once the original path from i spans pi, no longer span can hold;
+//   - other paths: the velocity of span [i, j] must lie, for every interior sample
+//     s, in the box around (y_s - v_i) / (t_s - t_i) of half-width tolerance /
+//     (t_s - t_i) (exact for scale and weights, which use the largest component;
+//     it contains the ball of translations); when those boxes stop intersecting, no
+//     longer span can hold. A velocity inside them all is then checked exactly.
+// Returns false when no path exists (a cubic original that LINEAR cannot follow).
+bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vector<uint32_t>* out) {
+  const Curve& curve = *ws.curve;
+  const uint32_t n = uint32_t(ws.key_count);
+  const uint32_t dim = ws.dimension;
+  const uint32_t spk = ws.samples_per_key;
+  const bool rotation = curve.path == Path::kRotation;
+  const double tolerance = ws.options.tolerance;
+  constexpr uint32_t kUnreached = UINT32_MAX;
+  std::vector<uint32_t> best(n, kUnreached), previous(n, 0);
+  // The recursive split's spans: from each kept key to the next.
+  std::vector<uint32_t> split_next(n, 0);
+  for (uint32_t k = 0, last = 0; k < n; ++k)
+    if (split_kept[k]) {
+      if (k > 0) split_next[last] = k;
+      last = k;
+    }
+  std::vector<double> lo(dim), hi(dim);
+  best[0] = 1;
+  for (uint32_t i = 0; i + 1 < n; ++i) {
+    if (best[i] == kUnreached) continue;
+    const float* vi = curve.keyValue(i);
+    const double ti = ws.key_times[i];
+    std::fill(lo.begin(), lo.end(), -HUGE_VAL);
+    std::fill(hi.begin(), hi.end(), HUGE_VAL);
+    bool boxes_meet = true;
+    const uint32_t last = std::min<uint64_t>(n - 1, uint64_t(i) + kOptimalSpan);
+    for (uint32_t j = i + 1; j <= last && boxes_meet; ++j) {
+      if (rotation && ws.path_prefix[size_t(j) * spk] - ws.path_prefix[size_t(i) * spk] >= kPi) break;
+      if (!rotation) {
+        // The samples that became interior: from the previous end up to this one.
+        for (size_t s = size_t(j - 1) * spk + (j - 1 == i ? 1 : 0); s < size_t(j) * spk; ++s) {
+          const double dt = ws.sample_times[s] - ti;
+          const double r = tolerance / dt * (1.0 + 1e-9) + 1e-300;
+          for (uint32_t d = 0; d < dim; ++d) {
+            const double c = (ws.sample_values[s * dim + d] - vi[d]) / dt;
+            lo[d] = std::max(lo[d], c - r);
+            hi[d] = std::min(hi[d], c + r);
+            if (lo[d] > hi[d]) boxes_meet = false;
+          }
+        }
+        if (!boxes_meet) break;
+      }
+      if (best[i] + 1 >= best[j]) continue;  // cannot improve the path to j
+      if (!rotation) {
+        const float* vj = curve.keyValue(j);
+        const double dt = ws.key_times[j] - ti;
+        bool inside = true;
+        for (uint32_t d = 0; d < dim && inside; ++d) {
+          const double w = (double(vj[d]) - vi[d]) / dt;
+          inside = w >= lo[d] && w <= hi[d];
+        }
+        if (!inside) continue;
+      }
+      Segment segment;
+      segment.first = i;
+      segment.last = j;
+      // Adjacent keys of a LINEAR or STEP original rebuild it exactly (nothing lies
+      // between them); otherwise the recursive split's own test decides.
+      if ((j > i + 1 || spk > 1) && !accept(ws, segment)) continue;
+      best[j] = best[i] + 1;
+      previous[j] = i;
+    }
+    // The recursive split's span from i, however long.
+    const uint32_t j = split_next[i];
+    if (split_kept[i] && j > last && best[i] + 1 < best[j]) {
+      best[j] = best[i] + 1;
+      previous[j] = i;
+    }
+  }
+  if (best[n - 1] == kUnreached) return false;
+  out->assign(best[n - 1], 0);
+  for (uint32_t k = n - 1, slot = best[n - 1]; slot > 0; k = previous[k]) {
+    (*out)[--slot] = k;
+    if (k == 0) break;
+  }
+  return true;
 }
 
 }  // namespace
@@ -294,6 +387,7 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
     result.kept.push_back(0);
     if (n > 1) result.kept.push_back(uint32_t(n - 1));
     result.split_order = result.kept;
+    result.split_keys = uint32_t(result.kept.size());
     measureInto(curve, result);
     return result;
   }
@@ -344,6 +438,11 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
 
   for (size_t k = 0; k < n; ++k) {
     if (kept[k]) result.kept.push_back(uint32_t(k));
+  }
+  result.split_keys = uint32_t(result.kept.size());
+  if (options.method == Method::kOptimal && options.criterion == Criterion::kAbsolute && result.kept.size() > 2) {
+    std::vector<uint32_t> optimal;
+    if (optimalKeys(ws, kept, &optimal) && optimal.size() <= result.kept.size()) result.kept = std::move(optimal);
   }
   if (cubic) {
     const size_t linear_bytes = result.kept.size() * (4 + 4 * size_t(curve.dimension));

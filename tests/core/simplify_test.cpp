@@ -360,6 +360,7 @@ struct Totals {
   size_t optimal_checked = 0;
   size_t kept_in_checked = 0;  // keys kept where the optimum was computed
   size_t optimal_keys = 0;
+  std::vector<size_t> optimal_method_keys_per_level;  // Method::kOptimal, kAbsolute runs
 };
 
 // Runs the tolerance ladder on one curve and checks every promise of simplify.h.
@@ -417,6 +418,35 @@ void checkLadder(const Curve& curve, const std::vector<double>& ladder, Criterio
     ASSERT_LE(error.max_error, tolerance + kRoundoff);
     ASSERT_DOUBLE_EQ(error.max_error, result.max_error);
 
+    // The optimal method: never more keys, the same bound, and (below) the brute-force minimum.
+    SimplifyResult optimal_result;
+    if (!step && criterion == Criterion::kAbsolute) {
+      SimplifyOptions options;
+      options.tolerance = tolerance;
+      options.method = Method::kOptimal;
+      optimal_result = simplifyCurve(curve, options);
+      const std::vector<uint32_t>& best = optimal_result.kept;
+      ASSERT_EQ(optimal_result.interpolation, result.interpolation);
+      ASSERT_LE(best.size(), kept.size());
+      ASSERT_EQ(optimal_result.split_keys, kept.size());
+      ASSERT_EQ(best.front(), 0u);
+      ASSERT_EQ(best.back(), n - 1);
+      for (size_t i = 1; i < best.size(); ++i) ASSERT_LT(best[i - 1], best[i]);
+      const CurveError optimal_error =
+          measureCurveError(curve, selectKeys(curve, best, optimal_result.interpolation), cubic ? kCubicSubsamples : 0);
+      ASSERT_LE(optimal_error.max_error, tolerance + kRoundoff);
+      ASSERT_DOUBLE_EQ(optimal_error.max_error, optimal_result.max_error);
+      if (curve.path == Path::kRotation && optimal_result.interpolation == Interpolation::kLinear) {
+        for (size_t i = 1; i < best.size(); ++i) {
+          if (best[i] > best[i - 1] + 1 || cubic) {
+            ASSERT_LT(pathAngle(curve, best[i - 1], best[i]), kPi);
+          }
+        }
+      }
+      totals.optimal_method_keys_per_level.resize(ladder.size());
+      totals.optimal_method_keys_per_level[level] += best.size();
+    }
+
     // A larger tolerance keeps a subset of the keys (the split tree is fixed).
     if (level > 0) {
       ASSERT_LE(kept.size(), previous.size());
@@ -429,6 +459,9 @@ void checkLadder(const Curve& curve, const std::vector<double>& ladder, Criterio
       if (result.interpolation == Interpolation::kLinear) {
         ASSERT_GE(kept.size(), optimal);
         ASSERT_GT(optimal, 0u);
+        if (criterion == Criterion::kAbsolute) {
+          ASSERT_EQ(optimal_result.kept.size(), optimal);  // n <= 40: exact
+        }
         ++totals.optimal_checked;
         totals.kept_in_checked += kept.size();
         totals.optimal_keys += optimal;
@@ -488,6 +521,12 @@ Totals runRandom(Mode mode, uint32_t seed, Criterion criterion, int curve_count,
   }
   std::printf("\n  brute force at %g on %zu curves: %zu kept, %zu optimal\n", ladder[brute_force_index],
               totals.optimal_checked, totals.kept_in_checked, totals.optimal_keys);
+  if (!totals.optimal_method_keys_per_level.empty()) {
+    std::printf("  optimal method, kept per tolerance:");
+    for (size_t level = 0; level < ladder.size(); ++level)
+      std::printf(" %g:%zu", ladder[level], totals.optimal_method_keys_per_level[level]);
+    std::printf("\n");
+  }
   return totals;
 }
 
