@@ -52,6 +52,12 @@ struct OptimizeOptions {
   double weights_tolerance = 0.001;
   Criterion criterion = Criterion::kAbsolute;
   double lowe_threshold = 0.005;  // kLowe only; dimensionless
+  // kRecursiveSplit (Lowe's split, the paper's) or kOptimal (fewest keys per channel
+  // at the same tolerance; see simplify.h). Either way the bound is verified.
+  Method method = Method::kRecursiveSplit;
+  // Also count, per channel, the keys the other method keeps at the same tolerance
+  // (ChannelReport::keys_split / keys_optimal).
+  bool compare_methods = false;
   // Remove a translation, rotation or scale channel whose every key equals the
   // node's rest value within its tolerance (the node then plays its rest value);
   // under the world bound the removal is verified like any other change. Off by
@@ -95,6 +101,10 @@ struct ChannelReport {
   gltf::ComponentType component_after = gltf::ComponentType::kFloat;
   uint64_t keys_before = 0;
   uint64_t keys_after = 0;
+  // compare_methods: keys of the recursive split and of the optimal method at this
+  // channel's tolerance (0 when not computed).
+  uint64_t keys_split = 0;
+  uint64_t keys_optimal = 0;
   // Bytes of this channel's keys: 4 a time plus its values, as stored (times
   // counted for each channel even where samplers share them).
   uint64_t bytes_before = 0;

@@ -36,6 +36,8 @@ struct OptimizeCli {
   bool drop_rest_channels = false;
   bool reoptimize = false;
   bool no_quantize = false;
+  bool compare_methods = false;
+  std::string method;
   std::string criterion = "absolute";
   double lowe_threshold = 0.005;
   double rotation_deg = 0.05;
@@ -184,6 +186,14 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.weights_tolerance = cli.weights;
   options.lowe_threshold = cli.lowe_threshold;
   options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
+  if (!cli.method.empty()) {
+    const bool lowe = cli.method == "lowe";
+    if (options.criterion == animopt::Criterion::kLowe && !lowe)
+      return fail(animopt::usageError("--method " + cli.method + " and --criterion lowe disagree; give one"));
+    if (lowe) options.criterion = animopt::Criterion::kLowe;
+    options.method = cli.method == "optimal" ? animopt::Method::kOptimal : animopt::Method::kRecursiveSplit;
+  }
+  options.compare_methods = cli.compare_methods;
   options.drop_rest_channels = cli.drop_rest_channels;
   options.reoptimize = cli.reoptimize;
   options.quantize = !cli.no_quantize;
@@ -340,6 +350,13 @@ int main(int argc, char** argv) {
   optimize_cmd->add_flag("--drop-rest-channels", optimize.drop_rest_channels,
                          "Remove translation/rotation/scale channels equal to the node's rest value within the "
                          "bound (verified); the report lists them");
+  optimize_cmd->add_option("--method", optimize.method,
+                           "rdp: Lowe's recursive split (default; the paper's method); lowe: the same with the "
+                           "paper's significance criterion; optimal: the fewest keys per channel at the same "
+                           "tolerance (min-#)")
+      ->check(CLI::IsMember({"rdp", "lowe", "optimal"}));
+  optimize_cmd->add_flag("--compare-methods", optimize.compare_methods,
+                         "Also count each channel's keys under rdp and optimal at its tolerance (-v table, report)");
   optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
                          "Keep the input's component types (by default rotations become normalized SHORT and "
                          "weights normalized integers where the bound allows)");

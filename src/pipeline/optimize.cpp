@@ -62,8 +62,9 @@ std::string boundSpec(const OptimizeOptions& options) {
     spec = "rotation " + number(options.rotation_tolerance_deg) + "deg, translation " +
            toleranceText(options.translation) + ", scale " + toleranceText(options.scale) + ", weights " +
            number(options.weights_tolerance);
-    if (options.criterion == Criterion::kLowe) spec += ", criterion lowe " + number(options.lowe_threshold);
   }
+  if (options.criterion == Criterion::kLowe) spec += ", criterion lowe " + number(options.lowe_threshold);
+  if (options.method == Method::kOptimal) spec += ", method optimal";
   if (options.drop_rest_channels) spec += ", drop-rest-channels";
   if (!options.quantize) spec += ", no-quantize";
   return spec;
@@ -220,6 +221,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
   simplify_options.tolerance = std::max(0.0, tolerance - choice.error);
   simplify_options.criterion = options.criterion;
   simplify_options.lowe_threshold = options.lowe_threshold;
+  simplify_options.method = options.method;
   SimplifyResult result = simplifyCurve(choice.original ? sampler.curve : choice.curve, simplify_options);
   if (!choice.original && !result.kept.empty()) {
     // The error against the input's values, as it will be stored.
@@ -367,7 +369,8 @@ struct WorldPlan {
 
 WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_t a, const OptimizeOptions& options,
                     const std::vector<SamplerStorage>& storage, const std::vector<double>& node_bound, double shell,
-                    const std::vector<double>& levers, const std::vector<double>& parent_scales) {
+                    const std::vector<double>& levers, const std::vector<double>& parent_scales,
+                    Method search_method) {
   constexpr double kPi = 3.14159265358979323846;
   const gltf::Animation& animation = doc.animations()[a];
   const size_t nodes = doc.nodes().size();
@@ -442,11 +445,18 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       if (error.node_max_error[n] > node_bound[n]) failing.push_back(n);
     return failing;
   };
-  auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
+  // The search runs search_method; with the split, kOptimal is then tried on its
+  // result (step 4).
+  OptimizeOptions split_options = options;
+  split_options.method = search_method;
+  auto runWith = [&](const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     out->assign(samplers, SimplifyResult());
     for (size_t s = 0; s < samplers; ++s)
-      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
-    keepOneChannel(doc, a, rest_node, storage, tolerance, options, out);
+      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with);
+    keepOneChannel(doc, a, rest_node, storage, tolerance, with, out);
+  };
+  auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
+    runWith(split_options, tolerance, out);
   };
 
   // 1. The largest global factor on the derived tolerances that verifies.
@@ -548,7 +558,31 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   }
   for (size_t s = 0; s < samplers; ++s)
     if (base[s] < 0) best_tolerance[s] = -1.0;
-  // 4. Shared key times where they cost fewer bytes, if the bound still holds.
+  // 4. kOptimal: the fewest keys at the tolerances found (a little tighter where that
+  // does not verify, since optimal spans use the whole tolerance more often), kept
+  // where it verifies with fewer keys than the split.
+  if (options.method == Method::kOptimal && search_method == Method::kRecursiveSplit && found) {
+    auto keysOf = [](const std::vector<SimplifyResult>& r) {
+      uint64_t keys = 0;
+      for (const SimplifyResult& x : r) keys += x.kept.size();
+      return keys;
+    };
+    const uint64_t split_keys = keysOf(best_results);
+    for (double scale : {1.0, 0.8, 0.64, 0.5}) {
+      std::vector<double> trial = best_tolerance;
+      for (double& t : trial) t = t < 0 ? t : t * scale;
+      runWith(options, trial, &results);
+      if (keysOf(results) >= split_keys) break;
+      WorldError error = verify(results, trial);
+      if (failingNodes(error).empty()) {
+        best_results = results;
+        best_tolerance = trial;
+        best_error = std::move(error);
+        break;
+      }
+    }
+  }
+  // 5. Shared key times where they cost fewer bytes, if the bound still holds.
   results = best_results;
   if (shareFullKeySets(animation, storage, best_tolerance, &results)) {
     WorldError error = verify(results, best_tolerance);
@@ -643,7 +677,22 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     if (report.already_optimized) {
       keepEverything();
     } else if (options.world_bound) {
-      WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales);
+      WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
+                                 Method::kRecursiveSplit);
+      if (options.method == Method::kOptimal) {
+        // Also the whole search with optimal spans: where errors pile up less, it
+        // goes further. The plan with fewer keys wins (the first on ties).
+        WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
+                                    Method::kOptimal);
+        auto keysOf = [](const WorldPlan& p) {
+          uint64_t keys = 0;
+          for (const SimplifyResult& r : p.simplified) keys += r.kept.size();
+          return keys;
+        };
+        other.passes += plan.passes;
+        if (keysOf(other) < keysOf(plan)) plan = std::move(other);
+        else plan.passes = other.passes;
+      }
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
       animation_report.world = worldReport(doc, plan.error);
@@ -727,6 +776,14 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         row.bytes_after = row.keys_after * (4 + values * gltf::componentBytes(stored[channel.sampler]));
         row.component_after = stored[channel.sampler];
         row.tolerance = tolerance[channel.sampler];
+        if (options.compare_methods && !row.dropped && !animation_report.kept_layout && !report.already_optimized) {
+          OptimizeOptions other = options;
+          other.method = Method::kRecursiveSplit;
+          row.keys_split = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other).kept.size();
+          other.method = Method::kOptimal;
+          other.criterion = Criterion::kAbsolute;
+          row.keys_optimal = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other).kept.size();
+        }
         row.max_error = r.max_error;
         row.max_error_time = r.max_error_time;
         PathErrorReport& worst = report.paths[int(channel.path)];

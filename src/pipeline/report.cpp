@@ -127,6 +127,13 @@ std::string reportTable(const OptimizeReport& r) {
       out += format("  dropped: %s, channel %u: node %d '%s' %s (rest value within %.3g)\n",
                     animationLabel(c.animation, r.animations[c.animation].name).c_str(), c.channel, c.node,
                     c.node_name.c_str(), pathName(c.path), displayError(c.path, c.max_error));
+  if (r.options.compare_methods) {
+    uint64_t split = 0, optimal = 0;
+    for (const ChannelReport& c : r.channels) split += c.keys_split, optimal += c.keys_optimal;
+    out += format("  methods at the same tolerances: rdp %" PRIu64 " keys, optimal %" PRIu64
+                  " keys (efficiency of the split: %.1f%%)\n",
+                  split, optimal, split ? 100.0 * double(optimal) / double(split) : 100.0);
+  }
   for (const std::string& w : r.warnings) out += "  warning: " + w + "\n";
   return out;
 }
@@ -183,6 +190,7 @@ std::string reportJson(const OptimizeReport& r) {
                   {"component_before", componentName(c.component_before)},
                   {"component_after", componentName(c.component_after)},
                   {"keys_before", c.keys_before}, {"keys_after", c.keys_after},
+                  {"keys_split", c.keys_split}, {"keys_optimal", c.keys_optimal},
                   {"bytes_before", c.bytes_before}, {"bytes_after", c.bytes_after}, {"tolerance", c.tolerance},
                   {"max_error", c.max_error}, {"max_error_time", c.max_error_time}};
       channels.push_back(std::move(row));

@@ -109,3 +109,6 @@ add_test(NAME cli.optimize_twice_same_bytes
     cmp '${WORK}/idem/a/r.bin' '${WORK}/idem/b/r.bin'
     '${TOOL}' optimize '${WORK}/idem/a/w.glb' -o '${WORK}/idem/b/w2.glb' --reoptimize -q
     ! cmp -s '${WORK}/idem/a/w.glb' '${WORK}/idem/b/w2.glb'")
+cli_test(bad_method 1 "^error: --method: best not in" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bm.glb --method best)
+cli_test(method_criterion_conflict 1 "^error: --method optimal and --criterion lowe disagree" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bm.glb --method optimal --criterion lowe)
+cli_test(compare_methods 0 "methods at the same tolerances: rdp [0-9]+ keys, optimal [0-9]+ keys \\(efficiency of the split: [0-9.]+%\\)" -- ${TOOL} optimize ${SAMPLES}/rigid.gltf -o ${WORK}/cm.glb --compare-methods -v)

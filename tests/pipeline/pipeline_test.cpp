@@ -386,3 +386,34 @@ TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
     }
   }
 }
+
+// --method optimal under the world bound: never more keys than the recursive split
+// (both plans are searched; the one with fewer keys is kept), and the bound holds.
+TEST(Methods, OptimalNeverKeepsMoreKeysAndHoldsTheBound) {
+  std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
+  for (const std::string& f : sharedAssets()) files.push_back(f);
+  uint64_t split_total = 0, optimal_total = 0;
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    auto in = animopt::gltf::loadFile(path);
+    ASSERT_TRUE(in.ok());
+    animopt::OptimizeOptions options;
+    const animopt::OptimizeResult split = animopt::optimizeDocument(in.value(), options);
+    options.method = animopt::Method::kOptimal;
+    options.compare_methods = true;
+    const animopt::OptimizeResult optimal = animopt::optimizeDocument(in.value(), options);
+    EXPECT_LE(optimal.report.keys_after, split.report.keys_after);
+    split_total += split.report.keys_after;
+    optimal_total += optimal.report.keys_after;
+    EXPECT_LE(optimal.report.world.max_error, optimal.report.max_error);
+    // Per channel at the same tolerance, optimal <= split.
+    for (const animopt::ChannelReport& c : optimal.report.channels) EXPECT_LE(c.keys_optimal, c.keys_split);
+    auto files_out = animopt::gltf::saveMemory(in.value(), optimal.edits, animopt::gltf::FileFormat::kGlb, "out.glb");
+    ASSERT_TRUE(files_out.ok());
+    const auto& bytes = files_out.value()[0].bytes;
+    auto out = animopt::gltf::loadMemory(bytes.data(), bytes.size(), "", "out.glb");
+    ASSERT_TRUE(out.ok()) << out.status().message();
+    EXPECT_TRUE(animopt::compareDocuments(in.value(), out.value(), animopt::CompareOptions()).within);
+  }
+  EXPECT_LT(optimal_total, split_total);  // and somewhere strictly fewer
+}
