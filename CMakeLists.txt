@@ -10,6 +10,7 @@ endif()
 
 option(ANIMOPT_BUILD_TESTS "Build the tests" ON)
 option(ANIMOPT_BUILD_SAMPLES "Build the sample generator" ON)
+option(ANIMOPT_BUILD_BENCH "Build the Google Benchmark suite in bench/ (when found)" ON)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -49,4 +50,8 @@ endif()
 if(ANIMOPT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(ANIMOPT_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()
