@@ -42,4 +42,8 @@ uint64_t accessorElementBytes(const Json& accessor);
 // each accessor counted once: per animation, and over the document in *out_total.
 std::vector<uint64_t> animationAccessorBytes(const Json& root, uint64_t* out_total);
 
+// The size split of a document's JSON (see SizeSplit), for a file of file_bytes
+// whose JSON text is json_bytes long.
+SizeSplit sizeSplitOf(const Json& root, uint64_t json_bytes, uint64_t file_bytes);
+
 }  // namespace animopt::gltf

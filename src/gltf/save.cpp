@@ -603,6 +603,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     for (const OutputFile& file : files) stats.file_bytes += file.bytes.size();
     stats.json_bytes = text.size();
     stats.animation_bytes_per_animation = animationAccessorBytes(root, &stats.animation_bytes);
+    stats.split = sizeSplitOf(root, stats.json_bytes, stats.file_bytes);
     *out_stats = stats;
   }
   return files;

@@ -623,6 +623,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
   report.reference_basis = doc.referenceBasis();
   report.file_bytes_before = doc.fileBytes();
   report.animation_bytes_before = doc.animationBytes();
+  report.split_before = doc.sizeSplit();
   report.warnings = doc.warnings();
   report.world_bound = options.world_bound;
   for (int p = 0; p < 4; ++p)
@@ -812,6 +813,7 @@ void applySaveStats(const gltf::SaveStats& stats, const std::string& output, Opt
   report->output = output;
   report->file_bytes_after = stats.file_bytes;
   report->animation_bytes_after = stats.animation_bytes;
+  report->split_after = stats.split;
   for (AnimationReport& a : report->animations)
     if (a.index < stats.animation_bytes_per_animation.size()) a.bytes_after = stats.animation_bytes_per_animation[a.index];
 }

@@ -127,6 +127,15 @@ std::string reportTable(const OptimizeReport& r) {
       out += format("  dropped: %s, channel %u: node %d '%s' %s (rest value within %.3g)\n",
                     animationLabel(c.animation, r.animations[c.animation].name).c_str(), c.channel, c.node,
                     c.node_name.c_str(), pathName(c.path), displayError(c.path, c.max_error));
+  {
+    const gltf::SizeSplit& a = r.split_before;
+    const gltf::SizeSplit& b = r.split_after;
+    out += "  bytes: animation times " + bytesText(a.animation_times) + " -> " + bytesText(b.animation_times) +
+           ", animation values " + bytesText(a.animation_values) + " -> " + bytesText(b.animation_values) +
+           ", mesh " + bytesText(a.mesh) + " -> " + bytesText(b.mesh) + ", images " + bytesText(a.images) + " -> " +
+           bytesText(b.images) + ", JSON " + bytesText(a.json) + " -> " + bytesText(b.json) + ", other " +
+           bytesText(a.other) + " -> " + bytesText(b.other) + "\n";
+  }
   if (r.options.compare_methods) {
     uint64_t split = 0, optimal = 0;
     for (const ChannelReport& c : r.channels) split += c.keys_split, optimal += c.keys_optimal;
@@ -203,6 +212,11 @@ std::string reportJson(const OptimizeReport& r) {
                           {"channel_reports", std::move(channels)}});
   }
   j["animations"] = std::move(animations);
+  auto splitJson = [](const gltf::SizeSplit& x) {
+    return Json{{"animation_times", x.animation_times}, {"animation_values", x.animation_values}, {"mesh", x.mesh},
+                {"images", x.images}, {"json", x.json}, {"other", x.other}};
+  };
+  j["sizes"] = {{"before", splitJson(r.split_before)}, {"after", splitJson(r.split_after)}};
   j["warnings"] = r.warnings;
   j["seconds"] = r.seconds;
   return j.dump(2) + "\n";

@@ -664,3 +664,45 @@ TEST(GltfSaveCopy, RepairedQuantizedRotationsAreWrittenAsFloat) {
 
 }  // namespace
 }  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+// richDocument as GLB: times 2 accessors x 5 floats (20 + 20), values 15 + 20 + 10
+// floats (180), positions 36 bytes, an 8-byte image, the JSON; other: the GLB
+// headers (12 + 8 + 8), the JSON chunk's padding and the skin's two matrices (128).
+TEST(SizeSplit, CountsEachPartOnceInAndOut) {
+  Result<Document> in = loadGlb(richDocument());
+  ASSERT_LOADS(in);
+  const SizeSplit split = in->sizeSplit();
+  EXPECT_EQ(split.animation_times, 40u);
+  EXPECT_EQ(split.animation_values, 180u);
+  EXPECT_EQ(split.mesh, 36u);
+  EXPECT_EQ(split.images, 8u);
+  EXPECT_EQ(split.json, in->jsonBytes());
+  const uint64_t padding = ((in->jsonBytes() + 3) & ~uint64_t(3)) - in->jsonBytes();
+  EXPECT_EQ(split.other, 28 + padding + 128);
+  EXPECT_EQ(split.animation_times + split.animation_values + split.mesh + split.images + split.json + split.other,
+            in->fileBytes());
+  // Keys 0, 2, 4 of sampler 0: 3 times and 3 translations instead of 5 of each.
+  SaveStats stats;
+  Result<std::vector<OutputFile>> files =
+      saveMemory(in.value(), {{0, 0, {0, 2, 4}, Interpolation::kLinear}}, FileFormat::kGlb, "x.glb", &stats);
+  ASSERT_TRUE(files.ok());
+  EXPECT_EQ(stats.split.animation_times, 20u + 12u);
+  EXPECT_EQ(stats.split.animation_values, 180u - 24u);
+  EXPECT_EQ(stats.split.mesh, 36u);
+  EXPECT_EQ(stats.split.images, 8u);
+  EXPECT_EQ(stats.split.json, stats.json_bytes);
+  // A .gltf with embedded buffers: the data URI is not JSON, its base64 overhead is other.
+  Result<Document> embedded = loadGltf(richDocument());
+  ASSERT_LOADS(embedded);
+  const SizeSplit e = embedded->sizeSplit();
+  EXPECT_EQ(e.animation_times, 40u);
+  EXPECT_EQ(e.animation_values, 180u);
+  EXPECT_LT(e.json, embedded->jsonBytes());
+  EXPECT_EQ(e.animation_times + e.animation_values + e.mesh + e.images + e.json + e.other, embedded->fileBytes());
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing

@@ -77,6 +77,20 @@ struct Animation {
 };
 
 // A loaded file: the typed, validated view plus (privately) the JSON and the bytes.
+// Where a file's bytes go. Animation times: the samplers' input accessors; values:
+// their output accessors (count x element size, each accessor once); mesh: the
+// bufferViews of mesh accessors and Draco data; images: embedded images (bufferViews
+// and data URIs); json: the JSON text; other: the rest (skins, padding, containers,
+// unreferenced data).
+struct SizeSplit {
+  uint64_t animation_times = 0;
+  uint64_t animation_values = 0;
+  uint64_t mesh = 0;
+  uint64_t images = 0;
+  uint64_t json = 0;
+  uint64_t other = 0;
+};
+
 class Document {
  public:
   Document();
@@ -91,6 +105,7 @@ class Document {
   const std::vector<uint64_t>& animationBytesPerAnimation() const;  // the same per animation
   uint64_t jsonBytes() const;           // bytes of the JSON text
   std::string generator() const;        // asset.generator, or "" when absent
+  SizeSplit sizeSplit() const;          // of the input as loaded
 
   const std::vector<Node>& nodes() const;
   const std::vector<Skin>& skins() const;
@@ -173,6 +188,7 @@ struct SaveStats {
   uint64_t animation_bytes = 0;  // bytes of the accessors the animations use
   std::vector<uint64_t> animation_bytes_per_animation;  // the same per animation
   uint64_t json_bytes = 0;
+  SizeSplit split;
 };
 
 // One output file's contents. files[0] is the .gltf or .glb; others are written
