@@ -216,6 +216,10 @@ CompareReport compareDocuments(const gltf::Document& first, const gltf::Document
 std::string compareText(const CompareReport& report);
 std::string compareJson(const CompareReport& report);
 
+// The report of an output that is the input as it was (saveFile's never_larger
+// fallback): every key kept, no error, and a warning that says why.
+void reportKeptInput(OptimizeReport* report);
+
 // Copies the output sizes of a save into the report.
 void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);
 

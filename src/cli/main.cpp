@@ -215,9 +215,10 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
   animopt::gltf::SaveStats stats;
   status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
-                                   animopt::optimizeGenerator(options));
+                                   animopt::optimizeGenerator(options), /*never_larger=*/true);
   if (!status.ok()) return fail(status);
   animopt::OptimizeReport& report = result.report;
+  if (stats.kept_input) animopt::reportKeptInput(&report);
   animopt::applySaveStats(stats, output, &report);
   if (!cli.quiet) {
     for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", cli.input.c_str(), warning.c_str());

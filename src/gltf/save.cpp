@@ -787,11 +787,19 @@ void removeTemporaryFiles() noexcept {
 }
 
 Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits, const std::string& path,
-                bool allow_overwrite_input, SaveStats* out_stats, const std::string& generator) {
+                bool allow_overwrite_input, SaveStats* out_stats, const std::string& generator, bool never_larger) {
   Result<FileFormat> format = formatFromPath(path);
   if (!format.ok()) return outputFailure(format.status().message());
-  Result<std::vector<OutputFile>> files = saveMemory(document, edits, format.value(), baseName(path), out_stats, generator);
+  SaveStats stats;
+  Result<std::vector<OutputFile>> files = saveMemory(document, edits, format.value(), baseName(path), &stats, generator);
   if (!files.ok()) return files.status();
+  if (never_larger && stats.file_bytes >= document.fileBytes() && (!edits.empty() || !generator.empty())) {
+    // Nothing made it smaller: the input as it is (generator too).
+    files = saveMemory(document, {}, format.value(), baseName(path), &stats);
+    if (!files.ok()) return files.status();
+    stats.kept_input = true;
+  }
+  if (out_stats) *out_stats = stats;
   const Document::Impl& doc = document.impl();
   // Files the input consists of: never written over unless asked.
   std::vector<std::string> inputs = {doc.path};

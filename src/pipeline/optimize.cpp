@@ -809,6 +809,27 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
   return result;
 }
 
+void reportKeptInput(OptimizeReport* report) {
+  report->keys_after = report->keys_before;
+  report->channels_dropped = 0;
+  for (PathErrorReport& path : report->paths) path.max_error = 0.0, path.time = 0.0;
+  if (report->world.present) report->world = WorldErrorReport{true};
+  for (AnimationReport& a : report->animations) {
+    a.keys_after = a.keys_before;
+    a.kept_layout = true;
+    if (a.world.present) a.world = WorldErrorReport{true};
+  }
+  for (ChannelReport& c : report->channels) {
+    c.keys_after = c.keys_before;
+    c.bytes_after = c.bytes_before;
+    c.interpolation_after = c.interpolation_before;
+    c.component_after = c.component_before;
+    c.dropped = false;
+    c.max_error = 0.0;
+  }
+  report->warnings.push_back("nothing made the file smaller: written as it was");
+}
+
 void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report) {
   report->output = output;
   report->file_bytes_after = stats.file_bytes;

@@ -189,6 +189,7 @@ struct SaveStats {
   std::vector<uint64_t> animation_bytes_per_animation;  // the same per animation
   uint64_t json_bytes = 0;
   SizeSplit split;
+  bool kept_input = false;  // saveFile with never_larger wrote a faithful copy instead
 };
 
 // One output file's contents. files[0] is the .gltf or .glb; others are written
@@ -216,8 +217,11 @@ void removeTemporaryFiles() noexcept;
 // Writes to path atomically: every file to a temporary beside its target, then all
 // renamed over their targets, the main file last. Refuses to
 // write over the input (also through a link) unless allow_overwrite_input.
+// never_larger: where the result would not be smaller than the input's files
+// (Document::fileBytes), a faithful copy is written instead (no edit, the input's
+// generator) and out_stats->kept_input says so.
 Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
                 bool allow_overwrite_input = false, SaveStats* out_stats = nullptr,
-                const std::string& generator = {});
+                const std::string& generator = {}, bool never_larger = false);
 
 }  // namespace animopt::gltf
