@@ -283,6 +283,26 @@ SimplifyResult keepCubic(const Curve& curve) {
   return result;
 }
 
+// log(conj(a) * b) for quaternions (x, y, z, w), in the hemisphere w >= 0: the
+// half-angle rotation vector taking a to b (both normalized here).
+void relativeLog(const double* a, const double* b, double* out) {
+  const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
+  const double nb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]);
+  const double ax = -a[0] / na, ay = -a[1] / na, az = -a[2] / na, aw = a[3] / na;
+  const double bx = b[0] / nb, by = b[1] / nb, bz = b[2] / nb, bw = b[3] / nb;
+  double w = aw * bw - (ax * bx + ay * by + az * bz);
+  double x = aw * bx + bw * ax + (ay * bz - az * by);
+  double y = aw * by + bw * ay + (az * bx - ax * bz);
+  double z = aw * bz + bw * az + (ax * by - ay * bx);
+  if (w < 0) w = -w, x = -x, y = -y, z = -z;
+  const double v = std::sqrt(x * x + y * y + z * z);
+  const double half = std::atan2(v, w);
+  const double scale = v > 1e-300 ? half / v : 1.0;
+  out[0] = x * scale;
+  out[1] = y * scale;
+  out[2] = z * scale;
+}
+
 // The min-# key set under the same acceptance test as the recursive split: a
 // shortest path from key 0 to key n-1 over the spans [i, j] that `accept` takes,
 // plus the recursive split's spans (accepted by construction), so it never keeps
@@ -294,6 +314,12 @@ SimplifyResult keepCubic(const Curve& curve) {
 //     (t_s - t_i) (exact for scale and weights, which use the largest component;
 //     it contains the ball of translations); when those boxes stop intersecting, no
 //     longer span can hold. A velocity inside them all is then checked exactly.
+//   - rotations likewise, in the tangent space at key i: slerp from q_i is the
+//     straight line u * w_j there (w = log(conj(q_i) q), half-angle vectors), and on
+//     the unit sphere of quaternions, for points within R < pi/4 of q_i, distances
+//     shrink at most by sin(R) / R (Rauch), so an error of at most tolerance needs
+//     |u w_j - w_s| <= (tolerance / 2) R / sin(R), R = |w_s| + tolerance / 2. Samples
+//     farther than 0.7 rad (half angle) from q_i add no box (still sound).
 // Returns false when no path exists (a cubic original that LINEAR cannot follow).
 bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vector<uint32_t>* out) {
   const Curve& curve = *ws.curve;
@@ -311,11 +337,17 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
       if (k > 0) split_next[last] = k;
       last = k;
     }
-  std::vector<double> lo(dim), hi(dim);
+  // Rotations are pruned in the tangent space at q_i (3 components), the others in
+  // their own values.
+  constexpr double kTangentReach = 0.7;  // half-angle radians; + tolerance / 2 < pi / 4
+  const bool rotation_boxes = rotation && kTangentReach + tolerance / 2 < kPi / 4;
+  const uint32_t box_dim = rotation ? 3 : dim;
+  std::vector<double> lo(box_dim), hi(box_dim), origin(dim), point(4), tangent(3);
   best[0] = 1;
   for (uint32_t i = 0; i + 1 < n; ++i) {
     if (best[i] == kUnreached) continue;
     const float* vi = curve.keyValue(i);
+    for (uint32_t d = 0; d < dim; ++d) origin[d] = vi[d];
     const double ti = ws.key_times[i];
     std::fill(lo.begin(), lo.end(), -HUGE_VAL);
     std::fill(hi.begin(), hi.end(), HUGE_VAL);
@@ -323,27 +355,43 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
     const uint32_t last = std::min<uint64_t>(n - 1, uint64_t(i) + kOptimalSpan);
     for (uint32_t j = i + 1; j <= last && boxes_meet; ++j) {
       if (rotation && ws.path_prefix[size_t(j) * spk] - ws.path_prefix[size_t(i) * spk] >= kPi) break;
-      if (!rotation) {
+      if (!rotation || rotation_boxes) {
         // The samples that became interior: from the previous end up to this one.
         for (size_t s = size_t(j - 1) * spk + (j - 1 == i ? 1 : 0); s < size_t(j) * spk; ++s) {
           const double dt = ws.sample_times[s] - ti;
-          const double r = tolerance / dt * (1.0 + 1e-9) + 1e-300;
-          for (uint32_t d = 0; d < dim; ++d) {
-            const double c = (ws.sample_values[s * dim + d] - vi[d]) / dt;
-            lo[d] = std::max(lo[d], c - r);
-            hi[d] = std::min(hi[d], c + r);
+          const double* c = &ws.sample_values[s * dim];
+          double r = tolerance / dt;
+          if (rotation) {
+            relativeLog(origin.data(), c, tangent.data());
+            const double reach = std::sqrt(tangent[0] * tangent[0] + tangent[1] * tangent[1] + tangent[2] * tangent[2]);
+            if (reach > kTangentReach) continue;
+            const double R = reach + tolerance / 2;
+            r = (tolerance / 2) * (R > 1e-12 ? R / std::sin(R) : 1.0) / dt;
+            c = tangent.data();
+          }
+          r = r * (1.0 + 1e-9) + 1e-300;
+          for (uint32_t d = 0; d < box_dim; ++d) {
+            const double centre = (c[d] - (rotation ? 0.0 : origin[d])) / dt;
+            lo[d] = std::max(lo[d], centre - r);
+            hi[d] = std::min(hi[d], centre + r);
             if (lo[d] > hi[d]) boxes_meet = false;
           }
         }
         if (!boxes_meet) break;
       }
       if (best[i] + 1 >= best[j]) continue;  // cannot improve the path to j
-      if (!rotation) {
+      if (!rotation || rotation_boxes) {
         const float* vj = curve.keyValue(j);
         const double dt = ws.key_times[j] - ti;
+        const double* target = nullptr;
+        if (rotation) {
+          for (int d = 0; d < 4; ++d) point[d] = vj[d];
+          relativeLog(origin.data(), point.data(), tangent.data());
+          target = tangent.data();
+        }
         bool inside = true;
-        for (uint32_t d = 0; d < dim && inside; ++d) {
-          const double w = (double(vj[d]) - vi[d]) / dt;
+        for (uint32_t d = 0; d < box_dim && inside; ++d) {
+          const double w = rotation ? target[d] / dt : (double(vj[d]) - origin[d]) / dt;
           inside = w >= lo[d] && w <= hi[d];
         }
         if (!inside) continue;
