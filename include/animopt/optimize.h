@@ -52,9 +52,10 @@ struct OptimizeOptions {
   double weights_tolerance = 0.001;
   Criterion criterion = Criterion::kAbsolute;
   double lowe_threshold = 0.005;  // kLowe only; dimensionless
-  // kRecursiveSplit (Lowe's split, the paper's) or kOptimal (fewest keys per channel
-  // at the same tolerance; see simplify.h). Either way the bound is verified.
-  Method method = Method::kRecursiveSplit;
+  // kOptimal (the default: fewest keys per channel at the same tolerance; see
+  // simplify.h) or kRecursiveSplit (Lowe's split, the paper's). Either way the
+  // bound is verified.
+  Method method = Method::kOptimal;
   // Also count, per channel, the keys the other method keeps at the same tolerance
   // (ChannelReport::keys_split / keys_optimal).
   bool compare_methods = false;

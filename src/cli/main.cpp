@@ -192,6 +192,8 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
       return fail(animopt::usageError("--method " + cli.method + " and --criterion lowe disagree; give one"));
     if (lowe) options.criterion = animopt::Criterion::kLowe;
     options.method = cli.method == "optimal" ? animopt::Method::kOptimal : animopt::Method::kRecursiveSplit;
+  } else if (options.criterion == animopt::Criterion::kLowe) {
+    options.method = animopt::Method::kRecursiveSplit;  // --criterion lowe: the paper's split
   }
   options.compare_methods = cli.compare_methods;
   options.drop_rest_channels = cli.drop_rest_channels;
@@ -352,9 +354,9 @@ int main(int argc, char** argv) {
                          "Remove translation/rotation/scale channels equal to the node's rest value within the "
                          "bound (verified); the report lists them");
   optimize_cmd->add_option("--method", optimize.method,
-                           "rdp: Lowe's recursive split (default; the paper's method); lowe: the same with the "
-                           "paper's significance criterion; optimal: the fewest keys per channel at the same "
-                           "tolerance (min-#)")
+                           "optimal: the fewest keys per channel at the same tolerance (min-#; default); rdp: "
+                           "Lowe's recursive split (the paper's method); lowe: the split with the paper's "
+                           "significance criterion")
       ->check(CLI::IsMember({"rdp", "lowe", "optimal"}));
   optimize_cmd->add_flag("--compare-methods", optimize.compare_methods,
                          "Also count each channel's keys under rdp and optimal at its tolerance (-v table, report)");

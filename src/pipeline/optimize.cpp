@@ -64,7 +64,7 @@ std::string boundSpec(const OptimizeOptions& options) {
            number(options.weights_tolerance);
   }
   if (options.criterion == Criterion::kLowe) spec += ", criterion lowe " + number(options.lowe_threshold);
-  if (options.method == Method::kOptimal) spec += ", method optimal";
+  if (options.method == Method::kRecursiveSplit) spec += ", method rdp";
   if (options.drop_rest_channels) spec += ", drop-rest-channels";
   if (!options.quantize) spec += ", no-quantize";
   return spec;

@@ -387,7 +387,7 @@ TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
   }
 }
 
-// --method optimal under the world bound: never more keys than the recursive split
+// --method optimal (the default) under the world bound: never more keys than the recursive split
 // (both plans are searched; the one with fewer keys is kept), and the bound holds.
 TEST(Methods, OptimalNeverKeepsMoreKeysAndHoldsTheBound) {
   std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
@@ -398,8 +398,9 @@ TEST(Methods, OptimalNeverKeepsMoreKeysAndHoldsTheBound) {
     auto in = animopt::gltf::loadFile(path);
     ASSERT_TRUE(in.ok());
     animopt::OptimizeOptions options;
+    options.method = animopt::Method::kRecursiveSplit;
     const animopt::OptimizeResult split = animopt::optimizeDocument(in.value(), options);
-    options.method = animopt::Method::kOptimal;
+    options.method = animopt::Method::kOptimal;  // the default
     options.compare_methods = true;
     const animopt::OptimizeResult optimal = animopt::optimizeDocument(in.value(), options);
     EXPECT_LE(optimal.report.keys_after, split.report.keys_after);
