@@ -1,7 +1,7 @@
 // fuzz_simplify: bytes -> one valid Curve -> simplifyCurve -> checked by measureCurveError.
 //
 // Layout: byte 0 path (2 bits), interpolation (2 bits), value mode (2 bits), criterion
-// (1 bit); byte 1 morph-target count (weights: 1..8); byte 2 tolerance exponent and
+// (1 bit), method (1 bit: optimal); byte 1 morph-target count (weights: 1..8); byte 2 tolerance exponent and
 // byte 3 its mantissa; byte 4 Lowe threshold; then per key a u16 time delta (> 0) and the
 // values (i16 / 1024, or raw float bits with non-finite and huge values replaced). Times
 // strictly increase; rotations are normalized (a zero quaternion becomes the identity).
@@ -10,7 +10,8 @@
 // input had it (CUBICSPLINE -> LINEAR allowed); the curve rebuilt from the kept keys with
 // the output interpolation is within the tolerance (+1e-9) at every original key time
 // (and 3 points between keys for CUBICSPLINE originals); split_order holds each kept key
-// once when it is not empty.
+// once when it is not empty (the split: and every kept key); optimal keeps no more keys
+// than the recursive split of the same curve.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -44,6 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // 0 for exponent byte 0; else mantissa in [1, 2) times 10^-(0..9).
   options.tolerance = b2 == 0 ? 0.0 : (1.0 + b3 / 256.0) * std::pow(10.0, -double(b2 % 10));
   options.lowe_threshold = (1 + b4) / 1024.0;
+  options.method = (b0 & 128) ? Method::kOptimal : Method::kRecursiveSplit;
 
   const size_t stride = curve.stride();
   const size_t key_bytes = 2 + stride * (value_mode == 3 ? 4 : 2);
@@ -109,8 +111,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (k >= n || seen[k]) fuzz::finding("split_order has an index out of range or twice");
       seen[k] = 1;
     }
-    for (uint32_t k : kept)
-      if (!seen[k]) fuzz::finding("a kept key is missing from split_order");
+    if (options.method == Method::kRecursiveSplit)
+      for (uint32_t k : kept)
+        if (!seen[k]) fuzz::finding("a kept key is missing from split_order");
+  }
+  if (options.method == Method::kOptimal) {
+    SimplifyOptions split = options;
+    split.method = Method::kRecursiveSplit;
+    const SimplifyResult by_split = simplifyCurve(curve, split);
+    if (kept.size() > by_split.kept.size()) fuzz::finding("optimal kept more keys than the recursive split");
+    if (result.interpolation == by_split.interpolation && result.split_keys != by_split.kept.size())
+      fuzz::finding("split_keys differs from the recursive split's count");
   }
 
   const Curve reduced = selectKeys(curve, kept, result.interpolation);
