@@ -17,6 +17,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(draco REQUIRED)
 
 set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
@@ -30,7 +31,10 @@ add_library(animopt STATIC ${ANIMOPT_CORE_SOURCES} ${ANIMOPT_GLTF_SOURCES} ${ANI
 add_library(animopt::animopt ALIAS animopt)
 target_include_directories(animopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer Eigen3::Eigen)
+# The static Draco library: Debian's libdraco.so carries its own tinygltf 2.6.3 and
+# exports its symbols (see FIELD-NOTES); ours is compiled hidden in one TU anyway.
+target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer Eigen3::Eigen
+                      draco::draco_static)
 target_compile_options(animopt PRIVATE ${ANIMOPT_WARNINGS})
 set_target_properties(animopt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # tinygltf is compiled here, in one translation unit with hidden visibility: Debian's

@@ -37,6 +37,8 @@ struct OptimizeCli {
   bool reoptimize = false;
   bool no_quantize = false;
   bool compare_methods = false;
+  bool draco = false;
+  animopt::gltf::DracoOptions draco_options;
   std::string method;
   std::string criterion = "absolute";
   double lowe_threshold = 0.005;
@@ -215,6 +217,11 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   auto doc = load(cli.input);
   if (!doc.ok()) return fail(doc.status());
   animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
+  animopt::gltf::DracoStats draco;
+  if (cli.draco) {
+    status = animopt::gltf::applyDraco(doc.value(), cli.draco_options, &draco);
+    if (!status.ok()) return fail(status);
+  }
   animopt::gltf::SaveStats stats;
   status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
                                    animopt::optimizeGenerator(options), /*never_larger=*/true);
@@ -225,6 +232,11 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   if (!cli.quiet) {
     for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", cli.input.c_str(), warning.c_str());
     std::printf("%s\n", animopt::reportSummary(report).c_str());
+    if (cli.draco)
+      std::printf("draco: %llu primitives, mesh data %llu -> %llu bytes\n",
+                  static_cast<unsigned long long>(draco.primitives),
+                  static_cast<unsigned long long>(draco.mesh_bytes_before),
+                  static_cast<unsigned long long>(draco.draco_bytes));
     if (cli.verbose) std::printf("%s", animopt::reportTable(report).c_str());
   }
   if (!cli.report_path.empty()) {
@@ -360,6 +372,18 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"rdp", "lowe", "optimal"}));
   optimize_cmd->add_flag("--compare-methods", optimize.compare_methods,
                          "Also count each channel's keys under rdp and optimal at its tolerance (-v table, report)");
+  optimize_cmd->add_flag("--draco", optimize.draco,
+                         "Compress triangle meshes with Draco (KHR_draco_mesh_compression; primitives with morph "
+                         "targets, or with accessors used elsewhere, stay as they are)");
+  optimize_cmd->add_option("--draco-position-bits", optimize.draco_options.position_bits, "Draco: position bits")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_option("--draco-normal-bits", optimize.draco_options.normal_bits, "Draco: normal bits")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_option("--draco-texcoord-bits", optimize.draco_options.texcoord_bits, "Draco: texture coordinate bits")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_option("--draco-generic-bits", optimize.draco_options.generic_bits,
+                           "Draco: bits of other float attributes (weights); integers stay exact")
+      ->check(CLI::Range(1, 30))->capture_default_str();
   optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
                          "Keep the input's component types (by default rotations become normalized SHORT and "
                          "weights normalized integers where the bound allows)");

@@ -38,6 +38,8 @@ struct Document::Impl {
   // Buffers hold bytes no bufferView needs (decoded EXT_meshopt_compression): the
   // writer copies bufferViews, never whole buffers.
   bool compact_buffers = false;
+  // bufferViews no longer needed (their data went into a Draco stream): dropped on save.
+  std::vector<uint8_t> released_views;
 };
 
 // Size in bytes of one component of a glTF componentType code; 0 when unknown.

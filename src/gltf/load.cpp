@@ -787,8 +787,37 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
     for_tiny = std::move(copy);
     return true;
   }();
+  // tinygltf 2.7.0 refuses an indices accessor without a bufferView, which is how
+  // every KHR_draco_mesh_compression primitive is written: its copy goes without
+  // those "indices" (animopt reads meshes from the JSON itself).
+  bool draco_indices = false;
+  {
+    const Json& source = (meshopt || numbers) ? for_tiny : doc.json;
+    const Json& accessors = rootArray(source, "accessors");
+    for (const Json& mesh : rootArray(source, "meshes"))
+      for (const Json& primitive : rootArray(mesh, "primitives")) {
+        if (!primitive.is_object() || !primitive.contains("indices") || !primitive.contains("extensions")) continue;
+        const Json& index = primitive["indices"];
+        if (!index.is_number_unsigned() || index.get<uint64_t>() >= accessors.size()) continue;
+        const Json& accessor = accessors[size_t(index.get<uint64_t>())];
+        if (accessor.is_object() && !accessor.contains("bufferView")) draco_indices = true;
+      }
+  }
+  if (draco_indices) {
+    if (!meshopt && !numbers) for_tiny = doc.json;
+    const Json& accessors = rootArray(for_tiny, "accessors");
+    std::vector<uint8_t> no_view(accessors.size(), 0);
+    for (size_t a = 0; a < accessors.size(); ++a)
+      no_view[a] = accessors[a].is_object() && !accessors[a].contains("bufferView");
+    for (Json& mesh : for_tiny["meshes"])
+      if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+        for (Json& primitive : mesh["primitives"])
+          if (primitive.is_object() && primitive.contains("indices") && primitive["indices"].is_number_unsigned() &&
+              primitive["indices"].get<uint64_t>() < no_view.size() && no_view[primitive["indices"].get<uint64_t>()])
+            primitive.erase("indices");
+  }
   std::vector<uint8_t> patched;
-  if (meshopt || numbers) patched = rebuildContainer(for_tiny.dump(), data, size, doc.format);
+  if (meshopt || numbers || draco_indices) patched = rebuildContainer(for_tiny.dump(), data, size, doc.format);
   TinyLoadResult tiny = !patched.empty() ? tinyLoad(patched.data(), patched.size(), doc.format == FileFormat::kGlb,
                                                     base_dir, options.max_file_bytes, external)
                                          : tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir,

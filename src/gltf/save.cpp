@@ -405,7 +405,8 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   });
   bool any_view_dropped = false;
   for (size_t v = 0; v < view_count; ++v) {
-    if (!view_used[v] || doc.unknown_references) view_kept[v] = 1;  // unreferenced views stay as they are
+    const bool released = v < doc.released_views.size() && doc.released_views[v];
+    if ((!view_used[v] && !released) || doc.unknown_references) view_kept[v] = 1;  // unreferenced views stay as they are
     any_view_dropped = any_view_dropped || !view_kept[v];
   }
 

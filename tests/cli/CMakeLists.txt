@@ -112,3 +112,5 @@ add_test(NAME cli.optimize_twice_same_bytes
 cli_test(bad_method 1 "^error: --method: best not in" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bm.glb --method best)
 cli_test(method_criterion_conflict 1 "^error: --method optimal and --criterion lowe disagree" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bm.glb --method optimal --criterion lowe)
 cli_test(compare_methods 0 "methods at the same tolerances: rdp [0-9]+ keys, optimal [0-9]+ keys \\(efficiency of the split: [0-9.]+%\\)" -- ${TOOL} optimize ${SAMPLES}/rigid.gltf -o ${WORK}/cm.glb --compare-methods -v)
+cli_test(draco 0 "draco: 1 primitives, mesh data [0-9]+ -> [0-9]+ bytes" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/walker_draco.glb --draco)
+cli_test(draco_bits_range 1 "^error: --draco-position-bits: Value 40 not in range" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/wd.glb --draco --draco-position-bits 40)

@@ -201,11 +201,24 @@ nlohmann::json validate(const std::string& file) {
   return j;
 }
 
-void checkValidator(const std::string& file, const fs::path& dir) {
-  SCOPED_TRACE(file);
+void checkValidator(const std::string& file, const fs::path& dir, bool draco = false) {
+  SCOPED_TRACE(file + (draco ? " --draco" : ""));
   bool ok = false;
-  const std::string name = fs::path(file).stem().string() + ".glb";
-  Optimized o = optimizeFile(file, {}, &ok);
+  const std::string name = fs::path(file).stem().string() + (draco ? ".draco.glb" : ".glb");
+  Optimized o;
+  if (draco) {
+    auto doc = animopt::gltf::loadFile(file);
+    ASSERT_TRUE(doc.ok()) << doc.status().message();
+    o.input = std::move(doc.value());
+    o.result = animopt::optimizeDocument(o.input, {});
+    ASSERT_TRUE(animopt::gltf::applyDraco(o.input, {}).ok());
+    auto files = animopt::gltf::saveMemory(o.input, o.result.edits, animopt::gltf::FileFormat::kGlb, "out.glb");
+    ASSERT_TRUE(files.ok()) << files.status().message();
+    o.files = std::move(files.value());
+    ok = true;
+  } else {
+    o = optimizeFile(file, {}, &ok);
+  }
   if (!ok) return;
   const fs::path out = dir / name;
   { std::ofstream(out, std::ios::binary).write(reinterpret_cast<const char*>(o.files[0].bytes.data()), std::streamsize(o.files[0].bytes.size())); }
@@ -228,6 +241,7 @@ TEST(Validator, OutputsHaveNoNewErrors) {
   std::vector<std::string> files = assets(ANIMOPT_SAMPLES_DIR);
   for (const std::string& f : sharedAssets()) files.push_back(f);
   for (const std::string& file : files) checkValidator(file, dir);
+  for (const std::string& file : files) checkValidator(file, dir, /*draco=*/true);
   fs::remove_all(dir);
 }
 

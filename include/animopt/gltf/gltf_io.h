@@ -210,6 +210,32 @@ Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vecto
 // its old contents or all the new ones, never a part; no temporary file stays.
 Status writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
+// KHR_draco_mesh_compression for triangle primitives without morph targets whose
+// accessors nothing else uses (see src/gltf/draco.cpp). Quantization bits per
+// attribute kind; speed 0 (smallest) .. 10 (fastest).
+struct DracoOptions {
+  int position_bits = 14;
+  int normal_bits = 10;
+  int texcoord_bits = 12;
+  int color_bits = 8;
+  int generic_bits = 12;  // joints (integers are kept exact) and weights
+  int speed = 5;
+};
+
+struct DracoStats {
+  uint64_t primitives = 0;         // compressed
+  uint64_t draco_bytes = 0;        // their Draco streams
+  uint64_t mesh_bytes_before = 0;  // bytes of the bufferViews released (their data is in the streams)
+};
+
+// Re-encodes the document's qualifying primitives in place (the next save writes
+// them); everything else is left as it is.
+Status applyDraco(Document& doc, const DracoOptions& options, DracoStats* stats = nullptr);
+
+// The positions a Draco stream decodes to (x, y, z per point) for the attribute of
+// unique id position_id. Never throws: malformed streams give kInvalidInput.
+Result<std::vector<float>> decodeDracoPositions(const uint8_t* data, size_t size, int position_id);
+
 // Unlinks the temporary files of saveFile calls in progress. Async-signal-safe: for
 // a SIGINT/SIGTERM handler, so that an interrupted run leaves no stray files.
 void removeTemporaryFiles() noexcept;
