@@ -76,6 +76,10 @@ struct OptimizeOptions {
   // world bound is verified on the values as stored). Translations, scales and
   // times stay float (the spec allows nothing else). false: the input's types.
   bool quantize = true;
+  // Channels that keep most of their shared key times keep all of them and read one
+  // times accessor where that is smaller. false (--keep-layout): each channel keeps
+  // exactly the keys its simplification chose.
+  bool share_key_times = true;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"

@@ -38,6 +38,7 @@ struct OptimizeCli {
   bool no_quantize = false;
   bool compare_methods = false;
   bool draco = false;
+  bool keep_layout = false;
   animopt::gltf::DracoOptions draco_options;
   std::string method;
   std::string criterion = "absolute";
@@ -201,6 +202,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.drop_rest_channels = cli.drop_rest_channels;
   options.reoptimize = cli.reoptimize;
   options.quantize = !cli.no_quantize;
+  options.share_key_times = !cli.keep_layout;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
@@ -384,6 +386,9 @@ int main(int argc, char** argv) {
   optimize_cmd->add_option("--draco-generic-bits", optimize.draco_options.generic_bits,
                            "Draco: bits of other float attributes (weights); integers stay exact")
       ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_flag("--keep-layout", optimize.keep_layout,
+                         "Each channel keeps exactly the keys its simplification chose (by default channels that "
+                         "keep most of their shared key times keep all and share one times accessor)");
   optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
                          "Keep the input's component types (by default rotations become normalized SHORT and "
                          "weights normalized integers where the bound allows)");

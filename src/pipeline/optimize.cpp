@@ -67,6 +67,7 @@ std::string boundSpec(const OptimizeOptions& options) {
   if (options.method == Method::kRecursiveSplit) spec += ", method rdp";
   if (options.drop_rest_channels) spec += ", drop-rest-channels";
   if (!options.quantize) spec += ", no-quantize";
+  if (!options.share_key_times) spec += ", keep-layout";
   return spec;
 }
 
@@ -584,7 +585,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   }
   // 5. Shared key times where they cost fewer bytes, if the bound still holds.
   results = best_results;
-  if (shareFullKeySets(animation, storage, best_tolerance, &results)) {
+  if (options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &results)) {
     WorldError error = verify(results, best_tolerance);
     if (failingNodes(error).empty()) {
       best_results = std::move(results);
@@ -711,7 +712,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         if (animation.samplers[s].simplifiable)
           simplified[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
       keepOneChannel(doc, a, rest_node, storage, tolerance, options, &simplified);
-      shareFullKeySets(animation, storage, tolerance, &simplified);
+      if (options.share_key_times) shareFullKeySets(animation, storage, tolerance, &simplified);
     }
     // Never larger: where the new layout would not take fewer bytes than the input's,
     // the animation keeps the input's.

@@ -73,6 +73,16 @@ TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
     own_keys += k;
   }
   EXPECT_LT(out->animationBytes(), own_keys * 12);
+  // --keep-layout: each channel keeps its own, fewer keys (and its own times).
+  OptimizeOptions own = options;
+  own.share_key_times = false;
+  const OptimizeResult kept_layout = optimizeDocument(in.value(), own);
+  Result<std::vector<OutputFile>> own_files = saveMemory(in.value(), kept_layout.edits, FileFormat::kGlb, "own.glb");
+  ASSERT_TRUE(own_files.ok());
+  Result<Document> own_out = loadBytes(own_files.value()[0].bytes);
+  ASSERT_LOADS(own_out);
+  for (const Sampler& sampler : own_out->animations()[0].samplers) EXPECT_LT(sampler.curve.keyCount(), kKeys);
+  EXPECT_GT(own_out->animationBytes(), out->animationBytes());
   // The tolerance still holds at every key: only the rounding is left.
   for (size_t s = 0; s < kChannels; ++s) {
     const Curve& a = in->animations()[0].samplers[s].curve;
