@@ -17,22 +17,13 @@
 
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
+#include "gltf/json_refs.h"
 #include "gltf/json_util.h"
 
 namespace animopt::gltf {
 namespace {
 
 constexpr const char* kExtension = "KHR_draco_mesh_compression";
-
-int indexOf(const Json& value) {
-  if (value.is_number_unsigned()) return int(std::min<uint64_t>(value.get<uint64_t>(), INT32_MAX));
-  return -1;
-}
-
-uint64_t field(const Json& object, const char* key) {
-  auto it = object.find(key);
-  return it != object.end() && it->is_number_unsigned() ? it->get<uint64_t>() : 0;
-}
 
 struct Raw {
   uint32_t count = 0;
@@ -49,25 +40,25 @@ bool readRaw(const Document::Impl& doc, int a, Raw* out) {
   if (a < 0 || size_t(a) >= accessors.size()) return false;
   const Json& accessor = accessors[size_t(a)];
   if (!accessor.is_object() || accessor.contains("sparse") || !accessor.contains("bufferView")) return false;
-  const int v = indexOf(accessor["bufferView"]);
+  const int v = asIndex(accessor["bufferView"]);
   if (v < 0 || size_t(v) >= views.size()) return false;
   const Json& view = views[size_t(v)];
-  const uint64_t buffer = field(view, "buffer");
+  const uint64_t buffer = unsignedField(view, "buffer");
   if (buffer >= doc.buffers.size()) return false;
-  out->component_type = int(field(accessor, "componentType"));
+  out->component_type = int(unsignedField(accessor, "componentType"));
   out->components = accessor.contains("type") && accessor["type"].is_string()
                         ? componentCount(accessor["type"].get<std::string>()) : 0;
   out->normalized = accessor.value("normalized", false) == true;
   const uint32_t size = componentSize(out->component_type);
-  const uint64_t count = field(accessor, "count");
+  const uint64_t count = unsignedField(accessor, "count");
   if (out->components == 0 || size == 0 || count == 0 || count > UINT32_MAX) return false;
   out->count = uint32_t(count);
   const uint64_t element = uint64_t(out->components) * size;
-  const uint64_t stride = field(view, "byteStride") ? field(view, "byteStride") : element;
-  const uint64_t start = field(view, "byteOffset") + field(accessor, "byteOffset");
+  const uint64_t stride = unsignedField(view, "byteStride") ? unsignedField(view, "byteStride") : element;
+  const uint64_t start = unsignedField(view, "byteOffset") + unsignedField(accessor, "byteOffset");
   const std::vector<uint8_t>& bytes = doc.buffers[buffer];
   const uint64_t end = start + (count - 1) * stride + element;
-  if (stride < element || end > bytes.size() || end > field(view, "byteOffset") + field(view, "byteLength")) return false;
+  if (stride < element || end > bytes.size() || end > unsignedField(view, "byteOffset") + unsignedField(view, "byteLength")) return false;
   out->bytes.resize(size_t(count * element));
   for (uint64_t i = 0; i < count; ++i)
     std::memcpy(out->bytes.data() + i * element, bytes.data() + start + i * stride, size_t(element));
@@ -106,21 +97,10 @@ Status applyDraco(Document& document, const DracoOptions& options, DracoStats* s
   // primitive being compressed) can lose their data.
   std::vector<int> uses(accessor_count, 0);
   auto count = [&](const Json& v) {
-    const int a = indexOf(v);
+    const int a = asIndex(v);
     if (a >= 0 && size_t(a) < accessor_count) ++uses[size_t(a)];
   };
-  for (const Json& mesh : rootArray(root, "meshes"))
-    for (const Json& primitive : rootArray(mesh, "primitives")) {
-      if (!primitive.is_object()) continue;
-      if (primitive.contains("attributes") && primitive["attributes"].is_object())
-        for (const auto& [name, v] : primitive["attributes"].items()) count(v);
-      if (primitive.contains("indices")) count(primitive["indices"]);
-      for (const Json& target : rootArray(primitive, "targets"))
-        if (target.is_object())
-          for (const auto& [name, v] : target.items()) count(v);
-    }
-  for (const Json& skin : rootArray(root, "skins"))
-    if (skin.is_object() && skin.contains("inverseBindMatrices")) count(skin["inverseBindMatrices"]);
+  forEachMeshAccessorRef(static_cast<const Json&>(root), count);
   for (const Json& animation : rootArray(root, "animations"))
     for (const Json& sampler : rootArray(animation, "samplers"))
       if (sampler.is_object()) {
@@ -145,7 +125,7 @@ Status applyDraco(Document& document, const DracoOptions& options, DracoStats* s
       bool plain = true;
       uint32_t vertices = 0;
       for (const auto& [name, v] : primitive["attributes"].items()) {
-        const int a = indexOf(v);
+        const int a = asIndex(v);
         Raw raw;
         if (a < 0 || size_t(a) >= accessor_count || uses[size_t(a)] != 1 || !readRaw(doc, a, &raw) ||
             dracoType(raw.component_type) == draco::DT_INVALID) {
@@ -159,7 +139,7 @@ Status applyDraco(Document& document, const DracoOptions& options, DracoStats* s
       if (!plain || vertices == 0) continue;
       std::vector<uint32_t> indices;
       if (primitive.contains("indices")) {
-        const int a = indexOf(primitive["indices"]);
+        const int a = asIndex(primitive["indices"]);
         Raw raw;
         if (a < 0 || size_t(a) >= accessor_count || uses[size_t(a)] != 1 || !readRaw(doc, a, &raw) || raw.components != 1)
           continue;
@@ -216,8 +196,8 @@ Status applyDraco(Document& document, const DracoOptions& options, DracoStats* s
       blob.insert(blob.end(), encoded.data(), encoded.data() + encoded.size());
       views.push_back(Json{{"buffer", new_buffer}, {"byteOffset", offset}, {"byteLength", encoded.size()}});
       primitive["extensions"] = Json{{kExtension, Json{{"bufferView", views.size() - 1}, {"attributes", ids}}}};
-      for (const auto& [name, v] : primitive["attributes"].items()) detached.push_back(indexOf(v));
-      if (primitive.contains("indices")) detached.push_back(indexOf(primitive["indices"]));
+      for (const auto& [name, v] : primitive["attributes"].items()) detached.push_back(asIndex(v));
+      if (primitive.contains("indices")) detached.push_back(asIndex(primitive["indices"]));
       if (stats) {
         ++stats->primitives;
         stats->draco_bytes += encoded.size();
@@ -231,26 +211,19 @@ Status applyDraco(Document& document, const DracoOptions& options, DracoStats* s
   std::set<int> candidate_views;
   for (int a : detached) {
     Json& accessor = accessors[size_t(a)];
-    candidate_views.insert(indexOf(accessor["bufferView"]));
+    candidate_views.insert(asIndex(accessor["bufferView"]));
     accessor.erase("bufferView");
     accessor.erase("byteOffset");
   }
   std::set<int> still_used;
-  for (const Json& accessor : accessors) {
-    if (!accessor.is_object()) continue;
-    if (accessor.contains("bufferView")) still_used.insert(indexOf(accessor["bufferView"]));
-    if (accessor.contains("sparse") && accessor["sparse"].is_object())
-      for (const char* part : {"indices", "values"})
-        if (accessor["sparse"].contains(part) && accessor["sparse"][part].is_object())
-          still_used.insert(indexOf(accessor["sparse"][part].value("bufferView", Json(-1))));
-  }
-  for (const Json& image : rootArray(root, "images"))
-    if (image.is_object() && image.contains("bufferView")) still_used.insert(indexOf(image["bufferView"]));
+  auto use = [&](const Json& v) { still_used.insert(asIndex(v)); };
+  for (const Json& accessor : accessors) forEachAccessorBufferViewRef(accessor, use);
+  forEachOtherBufferViewRef(static_cast<const Json&>(root), use);
   doc.released_views.resize(views.size(), 0);
   for (int v : candidate_views)
     if (v >= 0 && !still_used.count(v)) {
       doc.released_views[size_t(v)] = 1;
-      if (stats) stats->mesh_bytes_before += field(views[size_t(v)], "byteLength");
+      if (stats) stats->mesh_bytes_before += unsignedField(views[size_t(v)], "byteLength");
     }
   doc.buffers.push_back(std::move(blob));
   root["buffers"].push_back(Json{{"byteLength", doc.buffers.back().size()}});

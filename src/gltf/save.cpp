@@ -23,6 +23,7 @@
 
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
+#include "gltf/json_refs.h"
 #include "gltf/json_util.h"
 
 namespace animopt::gltf {
@@ -101,74 +102,6 @@ std::string stemOf(const std::string& name) {
   std::string base = baseName(name);
   auto dot = base.find_last_of('.');
   return dot == std::string::npos ? base : base.substr(0, dot);
-}
-
-// Calls f(json value holding an accessor index) for every known non-animation reference.
-template <class F>
-void forEachMeshAccessorRef(Json& root, F&& f) {
-  if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array()) {
-    for (Json& mesh : *meshes) {
-      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
-      for (Json& primitive : mesh["primitives"]) {
-        if (!primitive.is_object()) continue;
-        if (auto a = primitive.find("attributes"); a != primitive.end() && a->is_object())
-          for (auto& [key, value] : a->items()) f(value);
-        if (auto i = primitive.find("indices"); i != primitive.end()) f(*i);
-        if (auto t = primitive.find("targets"); t != primitive.end() && t->is_array())
-          for (Json& target : *t)
-            if (target.is_object())
-              for (auto& [key, value] : target.items()) f(value);
-      }
-    }
-  }
-  if (auto skins = root.find("skins"); skins != root.end() && skins->is_array())
-    for (Json& skin : *skins)
-      if (skin.is_object())
-        if (auto ibm = skin.find("inverseBindMatrices"); ibm != skin.end()) f(*ibm);
-  if (auto nodes = root.find("nodes"); nodes != root.end() && nodes->is_array())
-    for (Json& node : *nodes) {
-      if (!node.is_object() || !node.contains("extensions") || !node["extensions"].is_object()) continue;
-      auto inst = node["extensions"].find("EXT_mesh_gpu_instancing");
-      if (inst == node["extensions"].end() || !inst->is_object() || !inst->contains("attributes")) continue;
-      if ((*inst)["attributes"].is_object())
-        for (auto& [key, value] : (*inst)["attributes"].items()) f(value);
-    }
-}
-
-// Calls f(json value holding a bufferView index) for references other than accessors'.
-template <class F>
-void forEachOtherBufferViewRef(Json& root, F&& f) {
-  if (auto images = root.find("images"); images != root.end() && images->is_array())
-    for (Json& image : *images)
-      if (image.is_object())
-        if (auto bv = image.find("bufferView"); bv != image.end()) f(*bv);
-  if (auto meshes = root.find("meshes"); meshes != root.end() && meshes->is_array())
-    for (Json& mesh : *meshes) {
-      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
-      for (Json& primitive : mesh["primitives"]) {
-        if (!primitive.is_object() || !primitive.contains("extensions") || !primitive["extensions"].is_object()) continue;
-        auto draco = primitive["extensions"].find("KHR_draco_mesh_compression");
-        if (draco != primitive["extensions"].end() && draco->is_object())
-          if (auto bv = draco->find("bufferView"); bv != draco->end()) f(*bv);
-      }
-    }
-}
-
-template <class F>
-void forEachAccessorBufferViewRef(Json& accessor, F&& f) {
-  if (!accessor.is_object()) return;
-  if (auto bv = accessor.find("bufferView"); bv != accessor.end()) f(*bv);
-  if (auto sparse = accessor.find("sparse"); sparse != accessor.end() && sparse->is_object()) {
-    for (const char* part : {"indices", "values"})
-      if (auto p = sparse->find(part); p != sparse->end() && p->is_object())
-        if (auto bv = p->find("bufferView"); bv != p->end()) f(*bv);
-  }
-}
-
-int asIndex(const Json& value) {
-  if (value.is_number_unsigned()) return int(std::min<uint64_t>(value.get<uint64_t>(), INT32_MAX));
-  if (value.is_number_integer() && value.get<int64_t>() >= 0) return int(std::min<int64_t>(value.get<int64_t>(), INT32_MAX));
-  return -1;
 }
 
 void remapIndex(Json& value, const std::vector<int>& map) {
@@ -311,8 +244,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       for (const Animation& animation : doc.animations)
         for (const Sampler& sampler : animation.samplers)
           if (sampler.simplifiable) animation_owned[sampler.input_accessor] = animation_owned[sampler.output_accessor] = 1;
-      Json scratch = doc.json;
-      forEachMeshAccessorRef(scratch, [&](Json& v) {
+      forEachMeshAccessorRef(doc.json, [&](const Json& v) {
         const int i = asIndex(v);
         if (i >= 0 && size_t(i) < animation_owned.size()) animation_owned[size_t(i)] = 0;
       });
@@ -321,8 +253,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
           if (!sampler.simplifiable) animation_owned[sampler.input_accessor] = animation_owned[sampler.output_accessor] = 0;
       for (size_t i = 0; i < accessors_in.size(); ++i) {
         if (animation_owned[i]) continue;
-        Json accessor = accessors_in[i];
-        forEachAccessorBufferViewRef(accessor, [&](Json& v) {
+        forEachAccessorBufferViewRef(accessors_in[i], [&](const Json& v) {
           const int bv = asIndex(v);
           if (bv >= 0 && size_t(bv) < views) pinned[size_t(bv)] = 1;
         });
@@ -332,7 +263,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
         const int bv = viewOf(i);  // sparse data is left where it is
         if (bv >= 0 && size_t(bv) < views) pinned[size_t(bv)] = 1;
       }
-      forEachOtherBufferViewRef(scratch, [&](Json& v) {
+      forEachOtherBufferViewRef(doc.json, [&](const Json& v) {
         const int bv = asIndex(v);
         if (bv >= 0 && size_t(bv) < views) pinned[size_t(bv)] = 1;
       });

@@ -3,21 +3,11 @@
 
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
+#include "gltf/json_refs.h"
 #include "gltf/json_util.h"
 
 namespace animopt::gltf {
 namespace {
-
-int indexOf(const Json& value) {
-  if (value.is_number_unsigned()) return int(std::min<uint64_t>(value.get<uint64_t>(), INT32_MAX));
-  if (value.is_number_integer() && value.get<int64_t>() >= 0) return int(std::min<int64_t>(value.get<int64_t>(), INT32_MAX));
-  return -1;
-}
-
-uint64_t unsignedField(const Json& object, const char* key) {
-  auto it = object.is_object() ? object.find(key) : object.end();
-  return it != object.end() && it->is_number_unsigned() ? it->get<uint64_t>() : 0;
-}
 
 // Decoded size of a base64 data URI's payload.
 uint64_t dataUriBytes(const std::string& uri) {
@@ -53,43 +43,26 @@ SizeSplit sizeSplitOf(const Json& root, uint64_t json_bytes, uint64_t file_bytes
   for (const Json& animation : rootArray(root, "animations"))
     for (const Json& sampler : rootArray(animation, "samplers")) {
       if (!sampler.is_object()) continue;
-      if (sampler.contains("input")) inputs.insert(indexOf(sampler["input"]));
-      if (sampler.contains("output")) outputs.insert(indexOf(sampler["output"]));
+      if (sampler.contains("input")) inputs.insert(asIndex(sampler["input"]));
+      if (sampler.contains("output")) outputs.insert(asIndex(sampler["output"]));
     }
   for (int a : inputs) split.animation_times += accessorBytes(a);
   for (int a : outputs)
     if (!inputs.count(a)) split.animation_values += accessorBytes(a);
 
   std::set<int> mesh_views, image_views;
-  auto addAccessorViews = [&](const Json& index) {
-    const int a = indexOf(index);
-    if (a < 0 || size_t(a) >= accessors.size() || !accessors[size_t(a)].is_object()) return;
-    const Json& accessor = accessors[size_t(a)];
-    if (accessor.contains("bufferView")) mesh_views.insert(indexOf(accessor["bufferView"]));
-    if (accessor.contains("sparse") && accessor["sparse"].is_object())
-      for (const char* part : {"indices", "values"})
-        if (accessor["sparse"].contains(part) && accessor["sparse"][part].is_object() &&
-            accessor["sparse"][part].contains("bufferView"))
-          mesh_views.insert(indexOf(accessor["sparse"][part]["bufferView"]));
-  };
-  for (const Json& mesh : rootArray(root, "meshes"))
-    for (const Json& primitive : rootArray(mesh, "primitives")) {
-      if (!primitive.is_object()) continue;
-      if (primitive.contains("attributes") && primitive["attributes"].is_object())
-        for (const auto& [name, index] : primitive["attributes"].items()) addAccessorViews(index);
-      if (primitive.contains("indices")) addAccessorViews(primitive["indices"]);
-      for (const Json& target : rootArray(primitive, "targets"))
-        if (target.is_object())
-          for (const auto& [name, index] : target.items()) addAccessorViews(index);
-      if (primitive.contains("extensions") && primitive["extensions"].is_object() &&
-          primitive["extensions"].contains("KHR_draco_mesh_compression")) {
-        const Json& draco = primitive["extensions"]["KHR_draco_mesh_compression"];
-        if (draco.is_object() && draco.contains("bufferView")) mesh_views.insert(indexOf(draco["bufferView"]));
-      }
-    }
+  forEachPrimitive(root, [&](const Json& primitive) {
+    forEachPrimitiveAccessorRef(primitive, [&](const Json& index) {
+      const int a = asIndex(index);
+      if (a >= 0 && size_t(a) < accessors.size())
+        forEachAccessorBufferViewRef(accessors[size_t(a)], [&](const Json& v) { mesh_views.insert(asIndex(v)); });
+    });
+    if (const Json* draco = dracoExtensionOf(primitive); draco && draco->contains("bufferView"))
+      mesh_views.insert(asIndex((*draco)["bufferView"]));
+  });
   for (const Json& image : rootArray(root, "images")) {
     if (!image.is_object()) continue;
-    if (image.contains("bufferView")) image_views.insert(indexOf(image["bufferView"]));
+    if (image.contains("bufferView")) image_views.insert(asIndex(image["bufferView"]));
     else if (image.contains("uri") && image["uri"].is_string())
       split.images += dataUriBytes(image["uri"].get_ref<const std::string&>());
   }

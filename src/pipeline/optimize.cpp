@@ -310,6 +310,12 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
   return bytes;
 }
 
+uint64_t keptKeys(const std::vector<SimplifyResult>& results) {
+  uint64_t keys = 0;
+  for (const SimplifyResult& r : results) keys += r.kept.size();
+  return keys;
+}
+
 // Shared key times: samplers whose inputs hold the same key times (often the same
 // accessor). A channel that keeps k of those N keys costs (4 + v) k bytes with its own
 // times (v bytes of values a key), and v N with every key, reading times that one
@@ -563,17 +569,12 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // does not verify, since optimal spans use the whole tolerance more often), kept
   // where it verifies with fewer keys than the split.
   if (options.method == Method::kOptimal && search_method == Method::kRecursiveSplit && found) {
-    auto keysOf = [](const std::vector<SimplifyResult>& r) {
-      uint64_t keys = 0;
-      for (const SimplifyResult& x : r) keys += x.kept.size();
-      return keys;
-    };
-    const uint64_t split_keys = keysOf(best_results);
+    const uint64_t split_keys = keptKeys(best_results);
     for (double scale : {1.0, 0.8, 0.64, 0.5}) {
       std::vector<double> trial = best_tolerance;
       for (double& t : trial) t = t < 0 ? t : t * scale;
       runWith(options, trial, &results);
-      if (keysOf(results) >= split_keys) break;
+      if (keptKeys(results) >= split_keys) break;
       WorldError error = verify(results, trial);
       if (failingNodes(error).empty()) {
         best_results = results;
@@ -686,13 +687,8 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         // goes further. The plan with fewer keys wins (the first on ties).
         WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
                                     Method::kOptimal);
-        auto keysOf = [](const WorldPlan& p) {
-          uint64_t keys = 0;
-          for (const SimplifyResult& r : p.simplified) keys += r.kept.size();
-          return keys;
-        };
         other.passes += plan.passes;
-        if (keysOf(other) < keysOf(plan)) plan = std::move(other);
+        if (keptKeys(other.simplified) < keptKeys(plan.simplified)) plan = std::move(other);
         else plan.passes = other.passes;
       }
       tolerance = std::move(plan.tolerance);

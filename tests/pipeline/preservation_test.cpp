@@ -163,7 +163,6 @@ std::vector<uint8_t> ownedAccessors(const Document& doc) {
   for (const auto& animation : doc.animations())
     for (const auto& sampler : animation.samplers)
       if (!sampler.simplifiable) owned[sampler.input_accessor] = owned[sampler.output_accessor] = 0;
-  const Json resolved = root;
   auto unown = [&](const Json& index) {
     if (index.is_number_unsigned() && index.get<size_t>() < owned.size()) owned[index.get<size_t>()] = 0;
   };
