@@ -80,6 +80,9 @@ struct OptimizeOptions {
   // times accessor where that is smaller. false (--keep-layout): each channel keeps
   // exactly the keys its simplification chose.
   bool share_key_times = true;
+  // LINEAR channels may become CUBICSPLINE (fitted tangents, fewer keys) where that
+  // takes fewer bytes. false (--no-cubic): LINEAR stays LINEAR.
+  bool cubic = true;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"

@@ -5,6 +5,7 @@
 // single two-dimensional images", AI 31 (1987).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -60,6 +61,9 @@ struct SimplifyResult {
   // split's order (its prefixes are not the optimal sets).
   std::vector<uint32_t> split_order;
   uint32_t split_keys = 0;  // keys the recursive split kept (== kept.size() for it)
+  // Where the result is not a subset of the original keys (a fitted CUBICSPLINE, a
+  // constant written as one value): the reduced curve itself. Empty otherwise.
+  Curve curve;
 };
 
 // Reduces `curve` (keyCount() >= 1, valid as Curve documents) under `options`.
@@ -73,5 +77,33 @@ struct SimplifyResult {
 // Never recursive (no stack depth limit); worst case O(n^2) time for n keys,
 // O(n) extra memory. Lossy within tolerance.
 SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options);
+
+// Longest span (in keys) fitCubicSpline tests.
+constexpr uint32_t kCubicSpan = 256;
+
+struct CubicFit {
+  bool ok = false;             // false: not a LINEAR curve of >= 2 keys (nothing else is set)
+  std::vector<uint32_t> kept;  // ascending indices of the keys kept; first and last always
+  Curve curve;                 // CUBICSPLINE, one key per kept key, tangents as stored
+  double max_error = 0.0;      // largest error at the original keys, path's error units
+  double max_error_time = 0.0;
+};
+
+// A CUBICSPLINE curve through some of the keys of a LINEAR `curve` (keyCount() >= 2,
+// dimension <= 64) within `tolerance` of it at every original key time and at 3
+// points between each two (where the original is a straight line or slerp, the cubic
+// is not), evaluated as glTF plays it (Appendix C; rotations normalized). Where even
+// two neighbouring keys cannot hold it (rounding; a rotation's nlerp against slerp),
+// max_error exceeds tolerance and the caller keeps the linear reduction. Key values are the
+// original values (rotations negated where needed to keep neighbours on one
+// hemisphere: the same rotations); each span's out- and in-tangent are fitted by least
+// squares to the original keys inside it, then clamped to +-tangent_limit and rounded
+// to multiples of tangent_quantum (0: floats), as they will be stored, before the span
+// is checked. Spans are greedy, the longest that holds from each kept key (at most
+// kCubicSpan keys; found by doubling, then bisection): O(n log kCubicSpan) span fits
+// of O(kCubicSpan) each. Fewer keys than the linear reduction where the curve is
+// smooth, but each key stores three values.
+CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum = 0.0,
+                        double tangent_limit = HUGE_VAL);
 
 }  // namespace animopt

@@ -39,6 +39,7 @@ struct OptimizeCli {
   bool compare_methods = false;
   bool draco = false;
   bool keep_layout = false;
+  bool no_cubic = false;
   animopt::gltf::DracoOptions draco_options;
   std::string method;
   std::string criterion = "absolute";
@@ -203,6 +204,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.reoptimize = cli.reoptimize;
   options.quantize = !cli.no_quantize;
   options.share_key_times = !cli.keep_layout;
+  options.cubic = !cli.no_cubic;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
@@ -389,6 +391,9 @@ int main(int argc, char** argv) {
   optimize_cmd->add_flag("--keep-layout", optimize.keep_layout,
                          "Each channel keeps exactly the keys its simplification chose (by default channels that "
                          "keep most of their shared key times keep all and share one times accessor)");
+  optimize_cmd->add_flag("--no-cubic", optimize.no_cubic,
+                         "LINEAR channels stay LINEAR (by default one becomes CUBICSPLINE, with fitted tangents and "
+                         "fewer keys, where that takes fewer bytes)");
   optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
                          "Keep the input's component types (by default rotations become normalized SHORT and "
                          "weights normalized integers where the bound allows)");

@@ -141,7 +141,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     if (edit.replace) {
       const Curve& r = edit.replacement;
       if (r.keyCount() == 0 || r.dimension != sampler.curve.dimension || r.path != sampler.curve.path ||
-          r.interpolation == Interpolation::kCubicSpline || r.values.size() != r.keyCount() * r.dimension ||
+          r.values.size() != r.keyCount() * r.stride() ||
           !std::is_sorted(r.times.begin(), r.times.end(), [](float a, float b) { return a <= b; }))
         return outputFailure("a replacement curve that does not fit its sampler");
       edit_of[{edit.animation, edit.sampler}] = &edit;
@@ -378,25 +378,22 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       bin.insert(bin.end(), source.begin() + ptrdiff_t(offset), source.begin() + ptrdiff_t(offset + length));
     }
   }
-  int new_views[2] = {-1, -1};  // times, values
-  uint64_t new_view_offset[2] = {0, 0}, new_view_length[2] = {0, 0};
+  // Every new accessor in one bufferView (times first, then values; each 4-aligned):
+  // a view costs JSON bytes, and nothing gains from two.
+  int new_view = -1;
+  uint64_t new_view_offset = 0, new_view_length = 0;
   int next_view_index = 0;
   for (size_t v = 0; v < view_count; ++v) next_view_index = std::max(next_view_index, view_map[v] + 1);
   for (int part = 0; part < 2; ++part) {
-    bool any = false;
     for (NewAccessor& accessor : new_accessors) {
       if (accessor.is_input != (part == 0)) continue;
       bin.resize((bin.size() + 3) & ~size_t(3), 0);
-      if (!any) new_view_offset[part] = bin.size();
-      any = true;
-      accessor.byte_offset = bin.size() - new_view_offset[part];
+      if (new_view < 0) new_view_offset = bin.size(), new_view = next_view_index++;
+      accessor.byte_offset = bin.size() - new_view_offset;
       bin.insert(bin.end(), accessor.bytes.begin(), accessor.bytes.end());
     }
-    if (any) {
-      new_views[part] = next_view_index++;
-      new_view_length[part] = bin.size() - new_view_offset[part];
-    }
   }
+  if (new_view >= 0) new_view_length = bin.size() - new_view_offset;
 
   // 4. The JSON patch.
   Json views_out = Json::array();
@@ -407,9 +404,8 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     if (view_offset[v] != 0 || view.contains("byteOffset")) view["byteOffset"] = view_offset[v];
     views_out.push_back(std::move(view));
   }
-  for (int part = 0; part < 2; ++part)
-    if (new_views[part] >= 0)
-      views_out.push_back(Json{{"buffer", 0}, {"byteOffset", new_view_offset[part]}, {"byteLength", new_view_length[part]}});
+  if (new_view >= 0)
+    views_out.push_back(Json{{"buffer", 0}, {"byteOffset", new_view_offset}, {"byteLength", new_view_length}});
 
   Json accessors_out = Json::array();
   for (size_t i = 0; i < accessor_count; ++i) {
@@ -420,7 +416,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   }
   for (const NewAccessor& accessor : new_accessors) {
     Json a = Json::object();
-    a["bufferView"] = new_views[accessor.is_input ? 0 : 1];
+    a["bufferView"] = new_view;
     if (accessor.byte_offset) a["byteOffset"] = accessor.byte_offset;
     a["componentType"] = accessor.component_code;
     if (accessor.normalized) a["normalized"] = true;

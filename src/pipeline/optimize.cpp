@@ -55,7 +55,11 @@ std::string toleranceText(const Tolerance& tolerance) {
 std::string boundSpec(const OptimizeOptions& options) {
   std::string spec;
   if (options.world_bound) {
-    spec = "max-error " + toleranceText(options.max_error) + ", shell-distance " + toleranceText(options.shell_distance);
+    // The defaults are left out (asset.generator is written in every file).
+    spec = "max-error " + toleranceText(options.max_error);
+    const Tolerance default_shell = OptimizeOptions().shell_distance;
+    if (options.shell_distance.value != default_shell.value || options.shell_distance.percent != default_shell.percent)
+      spec += ", shell-distance " + toleranceText(options.shell_distance);
     for (const JointBound& joint : options.joint_bounds)
       spec += ", joint-error " + joint.pattern + "=" + toleranceText(joint.max_error);
   } else {
@@ -68,6 +72,7 @@ std::string boundSpec(const OptimizeOptions& options) {
   if (options.drop_rest_channels) spec += ", drop-rest-channels";
   if (!options.quantize) spec += ", no-quantize";
   if (!options.share_key_times) spec += ", keep-layout";
+  if (!options.cubic) spec += ", no-cubic";
   return spec;
 }
 
@@ -171,6 +176,41 @@ struct SamplerStorage {
   }
 };
 
+double dot4(const float* a, const float* b) {
+  return double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2] + double(a[3]) * b[3];
+}
+
+// Slerp takes the short way: it negates the second key where the two keys' dot
+// product is negative. Two keys half a turn apart (dot near 0) may change sides when
+// rounded, and the rotation then turns the other way round. Where rounding flips the
+// sign of a pair of consecutive keys, the second key is rounded the other way in
+// some components instead: of the 16 floor/ceil choices, the nearest one on the
+// input's side.
+void keepSlerpDirections(const Curve& curve, gltf::ComponentType type, Curve* stored) {
+  const double scale = type == gltf::ComponentType::kShort ? 32767.0 : type == gltf::ComponentType::kByte ? 127.0 : 0.0;
+  if (scale == 0.0 || curve.dimension != 4) return;
+  for (size_t k = 1; k < curve.keyCount(); ++k) {
+    const bool negative = dot4(curve.keyValue(k - 1), curve.keyValue(k)) < 0;
+    float* q = stored->values.data() + k * 4;
+    if ((dot4(stored->keyValue(k - 1), q) < 0) == negative) continue;
+    const float* original = curve.keyValue(k);
+    double best = HUGE_VAL;
+    float best_q[4] = {q[0], q[1], q[2], q[3]};
+    for (int mask = 0; mask < 16; ++mask) {
+      float c[4];
+      for (int i = 0; i < 4; ++i) {
+        const double steps = (mask >> i & 1) ? std::ceil(original[i] * scale) : std::floor(original[i] * scale);
+        c[i] = float(std::max(-scale, std::min(scale, steps)) / scale);
+      }
+      if ((dot4(stored->keyValue(k - 1), c) < 0) != negative) continue;
+      const double a[4] = {original[0], original[1], original[2], original[3]}, b[4] = {c[0], c[1], c[2], c[3]};
+      const double error = valueError(Path::kRotation, 4, a, b);
+      if (error < best) best = error, std::copy(c, c + 4, best_q);
+    }
+    std::copy(best_q, best_q + 4, q);
+  }
+}
+
 SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
   SamplerStorage storage;
   const Curve& curve = sampler.curve;
@@ -178,9 +218,13 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
   own.type = sampler.repaired ? gltf::ComponentType::kFloat : sampler.output_component;
   own.original = true;
   std::vector<gltf::ComponentType> candidates;
-  if (quantize && sampler.simplifiable && curve.interpolation != Interpolation::kCubicSpline && !curve.values.empty()) {
+  const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
+  if (quantize && sampler.simplifiable && !curve.values.empty()) {
     const auto [lo, hi] = std::minmax_element(curve.values.begin(), curve.values.end());
-    if (curve.path == Path::kRotation) {
+    if (cubic) {
+      // Tangents share the values' accessor: normalized only where they fit in [-1, 1].
+      if (curve.path == Path::kRotation && *lo >= -1.0f && *hi <= 1.0f) candidates = {gltf::ComponentType::kShort};
+    } else if (curve.path == Path::kRotation) {
       candidates = {gltf::ComponentType::kShort};
     } else if (curve.path == Path::kWeights && *lo >= 0.0f && *hi <= 1.0f) {
       candidates = {gltf::ComponentType::kUnsignedByte, gltf::ComponentType::kUnsignedShort};
@@ -194,6 +238,13 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
     choice.type = type;
     choice.curve = curve;
     for (float& v : choice.curve.values) v = gltf::storedValue(v, type);
+    if (cubic) {
+      // Rounded tangents move the curve between keys too.
+      choice.error = measureCurveError(curve, choice.curve, 3).max_error;
+      storage.choices.push_back(std::move(choice));
+      continue;
+    }
+    if (curve.path == Path::kRotation) keepSlerpDirections(curve, type, &choice.curve);
     const uint32_t d = curve.dimension;
     double a[4], b[4];
     for (size_t k = 0; k < curve.keyCount(); ++k) {
@@ -215,22 +266,147 @@ const Curve& storedCurve(const gltf::Sampler& sampler, const SamplerStorage& sto
   return choice.original ? sampler.curve : choice.curve;
 }
 
+// A LINEAR or STEP curve whose keys all lie within `tolerance` of one of them: that
+// key (the one nearest the keys' mean) and its largest deviation. glTF plays a
+// sampler with one key as that value at every time.
+bool constantKey(const Curve& curve, double tolerance, uint32_t* key, double* deviation) {
+  const size_t n = curve.keyCount();
+  const uint32_t d = curve.dimension;
+  if (n < 2 || d > 4 || curve.interpolation == Interpolation::kCubicSpline) return false;
+  double mean[4] = {0, 0, 0, 0}, value[4], first[4];
+  for (uint32_t i = 0; i < d; ++i) first[i] = curve.keyValue(0)[i];
+  for (size_t k = 0; k < n; ++k) {
+    double sign = 1.0;
+    if (curve.path == Path::kRotation) {
+      double dot = 0;
+      for (uint32_t i = 0; i < d; ++i) dot += first[i] * curve.keyValue(k)[i];
+      sign = dot < 0 ? -1.0 : 1.0;  // one hemisphere: q and -q are one rotation
+    }
+    for (uint32_t i = 0; i < d; ++i) mean[i] += sign * curve.keyValue(k)[i];
+  }
+  for (uint32_t i = 0; i < d; ++i) mean[i] /= double(n);
+  if (curve.path == Path::kRotation) {
+    const double length = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2] + mean[3] * mean[3]);
+    if (!(length > 1e-6)) return false;
+    for (double& m : mean) m /= length;
+  }
+  uint32_t best = 0;
+  double best_distance = HUGE_VAL;
+  for (size_t k = 0; k < n; ++k) {
+    for (uint32_t i = 0; i < d; ++i) value[i] = curve.keyValue(k)[i];
+    const double distance = valueError(curve.path, d, value, mean);
+    if (distance < best_distance) best_distance = distance, best = uint32_t(k);
+  }
+  double chosen[4], worst = 0;
+  for (uint32_t i = 0; i < d; ++i) chosen[i] = curve.keyValue(best)[i];
+  for (size_t k = 0; k < n && worst <= tolerance; ++k) {
+    for (uint32_t i = 0; i < d; ++i) value[i] = curve.keyValue(k)[i];
+    worst = std::max(worst, valueError(curve.path, d, value, chosen));
+  }
+  if (!(worst <= tolerance)) return false;
+  *key = best;
+  *deviation = worst;
+  return true;
+}
+
+// A one-key curve: `value` at the curve's first time.
+Curve oneKey(const Curve& curve, const float* value) {
+  Curve one;
+  one.path = curve.path;
+  one.dimension = curve.dimension;
+  one.interpolation = Interpolation::kLinear;
+  one.times = {curve.times.front()};
+  one.values.assign(value, value + curve.dimension);
+  return one;
+}
+
+// The curve a result stands for, as it will be written and read back.
+Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
+                   const SimplifyResult& result) {
+  if (result.curve.keyCount() > 0) return result.curve;
+  return selectKeys(storedCurve(sampler, storage, tolerance), result.kept, result.interpolation);
+}
+
+// The fewest bytes for one sampler at `tolerance`, from the input's values
+// (storage: how they may be stored; rest: the node's rest value for the path, or
+// null). In order:
+// - allow_constant: a channel within tolerance of one value is one key, at the
+//   curve's first time (see keepDuration): the rest value where that holds (so that
+//   equal constants share one accessor), else the key nearest the keys' mean;
+// - the linear reduction (options.method);
+// - options.cubic: a CUBICSPLINE fit of a LINEAR curve (fitCubicSpline), where it
+//   takes fewer bytes, its tangents stored in the values' type (signed types only).
 SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                               const OptimizeOptions& options) {
+                               const OptimizeOptions& options, const float* rest = nullptr,
+                               bool allow_constant = true) {
   const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
   SimplifyOptions simplify_options;
   simplify_options.tolerance = std::max(0.0, tolerance - choice.error);
   simplify_options.criterion = options.criterion;
   simplify_options.lowe_threshold = options.lowe_threshold;
   simplify_options.method = options.method;
-  SimplifyResult result = simplifyCurve(choice.original ? sampler.curve : choice.curve, simplify_options);
-  if (!choice.original && !result.kept.empty()) {
-    // The error against the input's values, as it will be stored.
-    const CurveError error = measureCurveError(sampler.curve, selectKeys(choice.curve, result.kept, result.interpolation));
-    result.max_error = error.max_error;
-    result.max_error_time = error.time;
+  const Curve& source = choice.original ? sampler.curve : choice.curve;
+  const Curve& input = sampler.curve;
+  const uint32_t d = input.dimension;
+  SimplifyResult result;
+  auto finish = [&](SimplifyResult r) {
+    if (!r.kept.empty() && (!choice.original || r.curve.keyCount() > 0)) {
+      // The error against the input's values, as it will be stored.
+      const CurveError error = measureCurveError(input, reducedCurve(sampler, storage, tolerance, r));
+      r.max_error = error.max_error;
+      r.max_error_time = error.time;
+    }
+    return r;
+  };
+  if (allow_constant && input.keyCount() > 1 && input.interpolation != Interpolation::kCubicSpline && d <= 4) {
+    if (rest != nullptr) {
+      float value[4];
+      for (uint32_t i = 0; i < d; ++i) value[i] = gltf::storedValue(rest[i], choice.type);
+      double a[4], b[4], worst = 0;
+      for (uint32_t i = 0; i < d; ++i) b[i] = value[i];
+      for (size_t k = 0; k < input.keyCount() && worst <= tolerance; ++k) {
+        for (uint32_t i = 0; i < d; ++i) a[i] = input.keyValue(k)[i];
+        worst = std::max(worst, valueError(input.path, d, a, b));
+      }
+      if (worst <= tolerance) {
+        result.kept = {0};
+        result.curve = oneKey(input, value);
+        result.split_keys = 2;
+        return finish(std::move(result));
+      }
+    }
+    uint32_t constant = 0;
+    double deviation = 0;
+    if (constantKey(source, simplify_options.tolerance, &constant, &deviation)) {
+      result.kept = {constant};
+      result.curve = oneKey(input, source.keyValue(constant));
+      result.split_keys = 2;
+      return finish(std::move(result));
+    }
   }
-  return result;
+  result = simplifyCurve(source, simplify_options);
+  const bool signed_type = choice.type == gltf::ComponentType::kFloat || choice.type == gltf::ComponentType::kShort ||
+                           choice.type == gltf::ComponentType::kByte;
+  if (options.cubic && signed_type && source.interpolation == Interpolation::kLinear && source.keyCount() > 2 &&
+      result.kept.size() > 2) {
+    const double quantum = choice.type == gltf::ComponentType::kShort  ? 1.0 / 32767
+                           : choice.type == gltf::ComponentType::kByte ? 1.0 / 127
+                                                                       : 0.0;
+    CubicFit fit = fitCubicSpline(source, simplify_options.tolerance, quantum, quantum > 0 ? 1.0 : HUGE_VAL);
+    const uint64_t value_bytes = uint64_t(d) * gltf::componentBytes(choice.type);
+    if (fit.ok && fit.max_error <= simplify_options.tolerance &&
+        fit.kept.size() * (4 + 3 * value_bytes) < result.kept.size() * (4 + value_bytes)) {
+      SimplifyResult cubic;
+      cubic.kept = std::move(fit.kept);
+      cubic.interpolation = Interpolation::kCubicSpline;
+      cubic.curve = std::move(fit.curve);
+      cubic.split_keys = result.split_keys;
+      cubic.max_error = fit.max_error;
+      cubic.max_error_time = fit.max_error_time;
+      return finish(std::move(cubic));
+    }
+  }
+  return finish(std::move(result));
 }
 
 // Per sampler of animation a: the node whose rest value it may be dropped to, or -1
@@ -247,6 +423,17 @@ std::vector<int> droppableSamplers(const gltf::Document& doc, uint32_t a, const 
   return node;
 }
 
+// The rest value of the node that sampler s of animation a animates (its first
+// channel's), or null (weights, no channel).
+const float* restValueOf(const gltf::Document& doc, uint32_t a, size_t s) {
+  for (const gltf::Channel& channel : doc.animations()[a].channels) {
+    if (channel.sampler != s || !channel.core_path || channel.node < 0 || channel.path == Path::kWeights) continue;
+    const gltf::Node& node = doc.nodes()[size_t(channel.node)];
+    return channel.path == Path::kRotation ? node.rotation : channel.path == Path::kScale ? node.scale : node.translation;
+  }
+  return nullptr;
+}
+
 SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, const std::vector<int>& rest_node,
                              const std::vector<SamplerStorage>& storage, double tolerance,
                              const OptimizeOptions& options) {
@@ -258,7 +445,7 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
     const double deviation = restDeviation(animation.samplers[s], doc.nodes()[size_t(rest_node[s])], path);
     if (deviation <= tolerance) return droppedResult(deviation);
   }
-  return simplifySampler(animation.samplers[s], storage[s], tolerance, options);
+  return simplifySampler(animation.samplers[s], storage[s], tolerance, options, restValueOf(doc, a, s));
 }
 
 // An animation keeps at least one channel: when every sampler was dropped, the
@@ -271,7 +458,46 @@ void keepOneChannel(const gltf::Document& doc, uint32_t a, const std::vector<int
     if (!channel.core_path || !(*results)[channel.sampler].kept.empty()) return;
   if (animation.channels.empty()) return;
   const uint32_t s = animation.channels[0].sampler;
-  (*results)[s] = simplifySampler(animation.samplers[s], storage[s], std::max(tolerance[s], 0.0), options);
+  (*results)[s] = simplifySampler(animation.samplers[s], storage[s], std::max(tolerance[s], 0.0), options,
+                                  restValueOf(doc, a, s));
+}
+
+// A one-key sampler is written at its curve's first time (so that such samplers
+// share one times accessor); an animation would then end earlier where every
+// sampler that reaches its end became one key: the first of those keeps its first
+// and last keys instead.
+void keepDuration(const gltf::Document& doc, uint32_t a, const std::vector<SamplerStorage>& storage,
+                  const std::vector<double>& tolerance, const OptimizeOptions& options,
+                  std::vector<SimplifyResult>* results) {
+  const gltf::Animation& animation = doc.animations()[a];
+  float end = -HUGE_VALF, reached = -HUGE_VALF;
+  int candidate = -1;
+  for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
+    const gltf::Sampler& sampler = animation.samplers[s];
+    if (sampler.curve.times.empty()) continue;
+    end = std::max(end, sampler.curve.times.back());
+    const std::vector<uint32_t>& kept = (*results)[s].kept;
+    if (!sampler.simplifiable) reached = std::max(reached, sampler.curve.times.back());
+    else if (kept.size() > 1) reached = std::max(reached, sampler.curve.times[kept.back()]);
+    else if (kept.size() == 1) {
+      reached = std::max(reached, sampler.curve.times.front());
+      if (candidate < 0 && sampler.curve.times.back() == end) candidate = int(s);
+      else if (candidate >= 0 && sampler.curve.times.back() > animation.samplers[size_t(candidate)].curve.times.back())
+        candidate = int(s);
+    }
+  }
+  if (candidate < 0 || reached >= end) return;
+  const size_t s = size_t(candidate);
+  (*results)[s] = simplifySampler(animation.samplers[s], storage[s], std::max(tolerance[s], 0.0), options, nullptr,
+                                  false);
+}
+
+// The times a sampler's kept keys are written at (see keepDuration).
+std::vector<float> keptTimes(const gltf::Sampler& sampler, const SimplifyResult& r) {
+  if (r.kept.size() == 1) return {sampler.curve.times.front()};
+  std::vector<float> times(r.kept.size());
+  for (size_t i = 0; i < r.kept.size(); ++i) times[i] = sampler.curve.times[r.kept[i]];
+  return times;
 }
 
 // Marks the given nodes and all their ancestors, in O(nodes) (deep chains too).
@@ -300,9 +526,7 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
     }
     const SimplifyResult& r = results[s];
     if (r.kept.empty()) continue;
-    std::vector<float> times(r.kept.size());
-    for (size_t i = 0; i < r.kept.size(); ++i) times[i] = sampler.curve.times[r.kept[i]];
-    if (time_sets.insert(std::move(times)).second) bytes += 4 * r.kept.size();
+    if (time_sets.insert(keptTimes(sampler, r)).second) bytes += 4 * r.kept.size();
     const gltf::ComponentType type = storage[s].choices[storage[s].pick(tolerance[s])].type;
     const uint64_t per_key = uint64_t(sampler.curve.dimension) * (r.interpolation == Interpolation::kCubicSpline ? 3 : 1);
     bytes += r.kept.size() * per_key * gltf::componentBytes(type);
@@ -437,8 +661,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
     for (size_t s = 0; s < samplers; ++s)
       if (base[s] >= 0 && !results[s].kept.empty())
-        reduced[s] = selectKeys(storedCurve(animation.samplers[s], storage[s], tolerance[s]), results[s].kept,
-                                results[s].interpolation);
+        reduced[s] = reducedCurve(animation.samplers[s], storage[s], tolerance[s], results[s]);
     std::vector<ChannelRef> candidate;
     for (const gltf::Channel& channel : animation.channels)
       if (channel.core_path && !results[channel.sampler].kept.empty())
@@ -461,6 +684,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     for (size_t s = 0; s < samplers; ++s)
       if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with);
     keepOneChannel(doc, a, rest_node, storage, tolerance, with, out);
+    keepDuration(doc, a, storage, tolerance, with, out);
   };
   auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     runWith(split_options, tolerance, out);
@@ -708,6 +932,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         if (animation.samplers[s].simplifiable)
           simplified[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
       keepOneChannel(doc, a, rest_node, storage, tolerance, options, &simplified);
+      keepDuration(doc, a, storage, tolerance, options, &simplified);
       if (options.share_key_times) shareFullKeySets(animation, storage, tolerance, &simplified);
     }
     // Never larger: where the new layout would not take fewer bytes than the input's,
@@ -734,6 +959,12 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       edit.interpolation = simplified[s].interpolation;
       edit.drop = edit.kept.empty();
       const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
+      if (!edit.drop && (!choice.original || simplified[s].curve.keyCount() > 0)) {
+        // The curve as verified: kept keys as stored (rounded), a fitted CUBICSPLINE,
+        // or a constant's one key.
+        edit.replace = true;
+        edit.replacement = reducedCurve(sampler, storage[s], tolerance[s], simplified[s]);
+      }
       if (!choice.original && !edit.drop) {
         edit.set_output_component = true;
         edit.output_component = stored[s] = choice.type;
@@ -776,6 +1007,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         row.tolerance = tolerance[channel.sampler];
         if (options.compare_methods && !row.dropped && !animation_report.kept_layout && !report.already_optimized) {
           OptimizeOptions other = options;
+          other.cubic = false;
           other.method = Method::kRecursiveSplit;
           row.keys_split = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other).kept.size();
           other.method = Method::kOptimal;

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # shared_data.sh TOOL DATA_DIR WORK_DIR: `animopt optimize` with default options exits 0
 # on every .glb and .gltf of DATA_DIR and writes a file that `animopt inspect` loads;
-# a .glb output of a .glb is never larger than its input (box_animated.glb, which
-# nothing makes smaller, comes out byte for byte).
+# a .glb output of a .glb is never larger than its input.
 # Exits 77 (skipped) when DATA_DIR is absent.
 set -u
 tool="$1"; data="$2"; work="$3"
@@ -16,9 +15,6 @@ for input in "$data"/*.glb "$data"/*.gltf; do
   if ! "$tool" inspect "$out" > /dev/null; then echo "FAIL: output of $name does not load"; failed=$((failed + 1)); fi
   if [[ "$name" == *.glb ]] && [[ $(stat -c %s "$out") -gt $(stat -c %s "$input") ]]; then
     echo "FAIL: output of $name is larger than its input"; failed=$((failed + 1))
-  fi
-  if [[ "$name" == box_animated.glb ]] && ! cmp -s "$input" "$out"; then
-    echo "FAIL: $name: nothing makes it smaller, yet the output differs from the input"; failed=$((failed + 1))
   fi
   count=$((count + 1))
 done

@@ -592,5 +592,130 @@ TEST(SimplifyCurve, HundredThousandKeysWithoutRecursion) {
   EXPECT_LE(result.max_error, 0.01);
 }
 
+
+// ---- fitCubicSpline ---------------------------------------------------------------
+
+
+// Every original key time and 3 points between each two: within tolerance, as
+// measureCurveError (the arithmetic of every later check) sees it.
+void checkCubicFit(const Curve& curve, double tolerance, double quantum, double limit, size_t* over) {
+  const CubicFit fit = fitCubicSpline(curve, tolerance, quantum, limit);
+  ASSERT_TRUE(fit.ok);
+  ASSERT_GE(fit.kept.size(), 2u);
+  ASSERT_EQ(fit.kept.front(), 0u);
+  ASSERT_EQ(fit.kept.back(), curve.keyCount() - 1);
+  ASSERT_TRUE(std::is_sorted(fit.kept.begin(), fit.kept.end(), [](uint32_t a, uint32_t b) { return a <= b; }));
+  ASSERT_EQ(fit.curve.interpolation, Interpolation::kCubicSpline);
+  ASSERT_EQ(fit.curve.keyCount(), fit.kept.size());
+  ASSERT_EQ(fit.curve.values.size(), fit.kept.size() * 3 * curve.dimension);
+  for (size_t i = 0; i < fit.kept.size(); ++i) {
+    ASSERT_EQ(fit.curve.times[i], curve.times[fit.kept[i]]);
+    // Key values are the original's (rotations possibly negated: the same rotation).
+    const float* a = fit.curve.keyValue(i);
+    const float* b = curve.keyValue(fit.kept[i]);
+    const float sign = curve.path == Path::kRotation && a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0 ? -1.f : 1.f;
+    for (uint32_t x = 0; x < curve.dimension; ++x) ASSERT_EQ(a[x], sign * b[x]);
+  }
+  if (quantum > 0) {
+    for (size_t i = 0; i < fit.kept.size(); ++i)
+      for (uint32_t x = 0; x < curve.dimension; ++x)
+        for (const float t : {fit.curve.values[i * 3 * curve.dimension + x],
+                              fit.curve.values[i * 3 * curve.dimension + 2 * curve.dimension + x]}) {
+          ASSERT_LE(std::abs(t), limit);
+          ASSERT_NEAR(t / quantum, std::round(t / quantum), 1e-3);
+        }
+  }
+  // The reported error is the measured one; above the tolerance only where two
+  // neighbouring keys cannot hold it (then the caller keeps the linear result).
+  const CurveError error = measureCurveError(curve, fit.curve, 3);
+  ASSERT_EQ(fit.max_error, error.max_error) << "at t=" << error.time;
+  if (fit.max_error > tolerance) {
+    ++*over;
+    for (size_t i = 1; i < fit.kept.size(); ++i) {
+      if (fit.kept[i] - fit.kept[i - 1] > 1) {
+        Curve span = selectKeys(curve, {fit.kept[i - 1], fit.kept[i]}, Interpolation::kLinear);
+        span.interpolation = Interpolation::kCubicSpline;
+        span.values.assign(fit.curve.values.begin() + ptrdiff_t((i - 1) * 3 * curve.dimension),
+                           fit.curve.values.begin() + ptrdiff_t((i + 1) * 3 * curve.dimension));
+        Curve part = curve;
+        part.times.assign(curve.times.begin() + fit.kept[i - 1], curve.times.begin() + fit.kept[i] + 1);
+        part.values.assign(curve.values.begin() + ptrdiff_t(fit.kept[i - 1] * curve.dimension),
+                           curve.values.begin() + ptrdiff_t((fit.kept[i] + 1) * curve.dimension));
+        ASSERT_LE(measureCurveError(part, span, 3).max_error, tolerance) << "a longer span that does not hold";
+      }
+    }
+  }
+}
+
+TEST(CubicFit, RandomCurvesHoldTheToleranceAtKeysAndBetween) {
+  std::mt19937 rng(11);
+  size_t keys_in = 0, cubic_keys = 0, linear_keys = 0, fits = 0;
+  size_t over[5] = {};
+  for (int i = 0; i < 600; ++i) {
+    const Mode mode = i % 2 ? Mode::kLinearRotation : Mode::kLinearVector;
+    const Curve curve = randomCurve(rng, mode);
+    if (curve.keyCount() < 2) continue;
+    SCOPED_TRACE(testing::Message() << "curve " << i << ", " << curve.keyCount() << " keys");
+    const double ladder[5] = {0.0, 1e-4, 1e-3, 1e-2, 0.05};
+    for (int level = 0; level < 5; ++level) {
+      const double tolerance = ladder[level];
+      checkCubicFit(curve, tolerance, 0.0, HUGE_VAL, &over[level]);
+      ++fits;
+      if (curve.path == Path::kRotation) checkCubicFit(curve, tolerance, 1.0 / 32767, 1.0, &over[level]), ++fits;
+      if (testing::Test::HasFatalFailure()) return;
+    }
+    SimplifyOptions options;
+    options.tolerance = 1e-3;
+    keys_in += curve.keyCount();
+    linear_keys += simplifyCurve(curve, options).kept.size();
+    cubic_keys += fitCubicSpline(curve, 1e-3).kept.size();
+  }
+  std::printf("  1e-3: %zu keys in, linear %zu, cubic %zu; fits above tolerance per level: %zu %zu %zu %zu %zu of %zu\n",
+              keys_in, linear_keys, cubic_keys, over[0], over[1], over[2], over[3], over[4], fits / 5);
+  EXPECT_LT(cubic_keys, linear_keys);
+  EXPECT_LT(over[3], fits / 5 / 3);  // at 1e-2, most fits hold
+}
+
+TEST(CubicFit, SmoothCurveNeedsFarFewerKeys) {
+  // One second of a sine at 120 keys a second: the split keeps dozens of keys at
+  // 1e-3, the cubic a handful.
+  std::vector<float> times, values;
+  for (int k = 0; k <= 120; ++k) {
+    times.push_back(float(k) / 120.0f);
+    const double x = double(k) / 120.0;
+    values.insert(values.end(), {float(std::sin(2 * kPi * x)), float(0.5 * std::cos(2 * kPi * x)), 0.0f});
+  }
+  const Curve curve = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, values);
+  SimplifyOptions options;
+  options.tolerance = 1e-3;
+  const size_t linear = simplifyCurve(curve, options).kept.size();
+  const CubicFit fit = fitCubicSpline(curve, 1e-3);
+  size_t over = 0;
+  checkCubicFit(curve, 1e-3, 0.0, HUGE_VAL, &over);
+  EXPECT_EQ(over, 0u);
+  EXPECT_LE(fit.max_error, 1e-3);
+  std::printf("  sine at 1e-3: linear %zu keys, cubic %zu\n", linear, fit.kept.size());
+  EXPECT_GT(linear, 40u);
+  EXPECT_LE(fit.kept.size(), 12u);
+  // A straight line is two keys.
+  std::vector<float> line;
+  for (int k = 0; k <= 120; ++k) line.insert(line.end(), {float(k) * 0.01f, 1.0f, -float(k) * 0.02f});
+  EXPECT_EQ(fitCubicSpline(testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, line), 1e-5)
+                .kept.size(),
+            2u);
+}
+
+TEST(CubicFit, OnlyLinearCurvesOfTwoKeysOrMore) {
+  const Curve step = testing_curves::makeCurve(Path::kTranslation, Interpolation::kStep, 3, {0, 1, 2},
+                                               {0, 0, 0, 1, 1, 1, 2, 2, 2});
+  EXPECT_FALSE(fitCubicSpline(step, 0.1).ok);
+  const Curve one = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, {0}, {1, 2, 3});
+  EXPECT_FALSE(fitCubicSpline(one, 0.1).ok);
+  const Curve two = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, {0, 1}, {0, 0, 0, 1, 2, 3});
+  const CubicFit fit = fitCubicSpline(two, 0.0);
+  ASSERT_TRUE(fit.ok);
+  EXPECT_EQ(fit.kept, (std::vector<uint32_t>{0, 1}));
+}
+
 }  // namespace
 }  // namespace animopt

@@ -214,9 +214,10 @@ TEST(GltfSaveEdit, KeepFirstMiddleLast) {
     EXPECT_EQ(input["max"], OJson::array({2.0}));
     EXPECT_EQ(input["count"], 3);
 
-    // Accessors 2 and 5 only sampler 0 used: gone (7 - 2 old + 2 new); bufferViews likewise.
+    // Accessors 2 and 5 only sampler 0 used: gone (7 - 2 old + 2 new); their views
+    // too, and the new accessors share one view (8 - 2 + 1).
     EXPECT_EQ(json["accessors"].size(), 7u);
-    EXPECT_EQ(json["bufferViews"].size(), 8u);
+    EXPECT_EQ(json["bufferViews"].size(), 7u);
     for (const Json& accessor : json["accessors"]) EXPECT_NE(accessor["count"], 15) << "translation output left behind";
 
     // Meshes, skins and images still point at the same bytes.
@@ -514,6 +515,30 @@ TEST_F(SaveFileTest, WritesAtomicallyWithoutLeftovers) {
   Result<Document> out = loadFile(dir_.file("out.glb"));
   ASSERT_LOADS(out);
   EXPECT_EQ(out->animations()[0].samplers[0].curve.keyCount(), 5u);
+}
+
+// never_larger: an output that would not be smaller than the input is the input,
+// byte for byte; one that is smaller is written.
+TEST_F(SaveFileTest, NeverLargerWritesTheInputWhenNothingIsSmaller) {
+  const std::vector<uint8_t> before = readFile(input_);
+  // Every key kept and a long generator: larger than the input.
+  const std::vector<SamplerEdit> same = {{0, 0, {0, 1, 2, 3, 4}, Interpolation::kLinear}};
+  SaveStats stats;
+  ASSERT_TRUE(saveFile(doc_, same, dir_.file("same.glb"), false, &stats, std::string(200, 'g'), true).ok());
+  EXPECT_TRUE(stats.kept_input);
+  EXPECT_EQ(readFile(dir_.file("same.glb")), before);
+  EXPECT_EQ(stats.file_bytes, before.size());
+  // Without never_larger, the same edit is written and is larger.
+  ASSERT_TRUE(saveFile(doc_, same, dir_.file("larger.glb"), false, &stats, std::string(200, 'g'), false).ok());
+  EXPECT_FALSE(stats.kept_input);
+  EXPECT_GT(readFile(dir_.file("larger.glb")).size(), before.size());
+  // Three keys fewer in every sampler: smaller, written.
+  const std::vector<SamplerEdit> fewer = {{0, 0, {0, 4}, Interpolation::kLinear},
+                                          {0, 1, {0, 4}, Interpolation::kLinear},
+                                          {0, 2, {0, 4}, Interpolation::kLinear}};
+  ASSERT_TRUE(saveFile(doc_, fewer, dir_.file("smaller.glb"), false, &stats, "", true).ok());
+  EXPECT_FALSE(stats.kept_input);
+  EXPECT_LT(readFile(dir_.file("smaller.glb")).size(), before.size());
 }
 
 TEST_F(SaveFileTest, FailureLeavesNothingBehind) {

@@ -87,8 +87,11 @@ void checkBound(const std::string& path, const animopt::OptimizeOptions& options
       *keys_before += original.keyCount();
       *keys_after += reduced.keyCount();
       if (!cb.core_path) continue;
+      // A channel keeps its first and last key time, or becomes one key at its first.
       EXPECT_EQ(original.times.front(), reduced.times.front()) << "animation " << a << " channel " << c;
-      EXPECT_EQ(original.times.back(), reduced.times.back()) << "animation " << a << " channel " << c;
+      if (reduced.keyCount() > 1) {
+        EXPECT_EQ(original.times.back(), reduced.times.back()) << "animation " << a << " channel " << c;
+      }
       const int subsamples = original.interpolation == animopt::Interpolation::kCubicSpline ? 3 : 0;
       const animopt::CurveError error = animopt::measureCurveError(original, reduced, subsamples);
       const double tolerance = o.result.report.channels[row].tolerance;
@@ -98,6 +101,15 @@ void checkBound(const std::string& path, const animopt::OptimizeOptions& options
   }
   EXPECT_EQ(*keys_before, o.result.report.keys_before);
   EXPECT_EQ(*keys_after, o.result.report.keys_after);
+  // Every animation keeps its time range (one-key channels do not shorten it).
+  auto range = [](const animopt::gltf::Animation& animation) {
+    float lo = HUGE_VALF, hi = -HUGE_VALF;
+    for (const auto& sampler : animation.samplers)
+      if (!sampler.curve.times.empty())
+        lo = std::min(lo, sampler.curve.times.front()), hi = std::max(hi, sampler.curve.times.back());
+    return std::make_pair(lo, hi);
+  };
+  for (size_t a = 0; a < before.size(); ++a) EXPECT_EQ(range(before[a]), range(after[a])) << "animation " << a;
 }
 
 bool anyChannelWithTenKeys(const std::string& path) {
@@ -350,10 +362,12 @@ struct QuantizedRun {
   double world_error = 0, bound = 0;
 };
 
-QuantizedRun runQuantized(const std::string& path, bool quantize) {
+QuantizedRun runQuantized(const std::string& path, bool quantize, bool cubic = false, size_t* cubic_samplers = nullptr,
+                          size_t* cubic_inputs = nullptr) {
   QuantizedRun run;
   animopt::OptimizeOptions options;
   options.quantize = quantize;
+  options.cubic = cubic;  // by default quantization alone
   bool ok = false;
   Optimized o = optimizeFile(path, options, &ok);
   if (!ok) return run;
@@ -369,6 +383,15 @@ QuantizedRun runQuantized(const std::string& path, bool quantize) {
       if (sampler.output_component == animopt::gltf::ComponentType::kFloat) ++run.float_rotations;
     }
   run.animation_bytes = out->animationBytes();
+  if (cubic_samplers) {
+    *cubic_samplers = *cubic_inputs = 0;
+    for (const auto& animation : out->animations())
+      for (const auto& sampler : animation.samplers)
+        *cubic_samplers += sampler.curve.interpolation == animopt::Interpolation::kCubicSpline;
+    for (const auto& animation : o.input.animations())
+      for (const auto& sampler : animation.samplers)
+        *cubic_inputs += sampler.curve.interpolation == animopt::Interpolation::kCubicSpline;
+  }
   animopt::CompareOptions compare;
   const animopt::CompareReport report = animopt::compareDocuments(o.input, out.value(), compare);
   EXPECT_TRUE(report.within);
@@ -399,6 +422,33 @@ TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
       EXPECT_LT(double(quantized.animation_bytes), 0.8 * double(plain.animation_bytes));
     }
   }
+}
+
+// CUBICSPLINE fitting (the default): channels become cubic where that takes fewer
+// bytes; the file holds the bound as written (animopt compare); --no-cubic writes
+// none but the input's own.
+TEST(Cubic, FittedChannelsHoldTheBoundAndSaveBytes) {
+  std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
+  for (const std::string& f : sharedAssets()) files.push_back(f);
+  uint64_t cubic_bytes = 0, linear_bytes = 0;
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    size_t fitted = 0, inputs = 0, plain_cubic = 0, plain_inputs = 0;
+    const QuantizedRun cubic = runQuantized(path, true, true, &fitted, &inputs);
+    const QuantizedRun plain = runQuantized(path, true, false, &plain_cubic, &plain_inputs);
+    EXPECT_LE(cubic.world_error, cubic.bound);
+    EXPECT_LE(plain.world_error, plain.bound);
+    EXPECT_LE(plain_cubic, plain_inputs);
+    if (path.find("walker") != std::string::npos) {
+      EXPECT_GT(fitted, 5u);
+      EXPECT_LT(double(cubic.animation_bytes), 0.85 * double(plain.animation_bytes));
+    }
+    cubic_bytes += cubic.animation_bytes;
+    linear_bytes += plain.animation_bytes;
+  }
+  std::printf("  animation bytes: %llu with cubic fitting, %llu without\n", (unsigned long long)cubic_bytes,
+              (unsigned long long)linear_bytes);
+  EXPECT_LT(cubic_bytes, linear_bytes);
 }
 
 // --method optimal (the default) under the world bound: never more keys than the recursive split

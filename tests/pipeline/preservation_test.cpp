@@ -400,11 +400,14 @@ TEST_F(Preservation, OptimizingAnOutputAgainChangesNothing) {
 TEST(Generator, NamesTheVersionAndTheBound) {
   OptimizeOptions options;
   EXPECT_EQ(animopt::optimizeGenerator(options), std::string("animopt ") + animopt::kVersion +
-                                                     " (max-error 0.1%, shell-distance 1%)");
+                                                     " (max-error 0.1%)");
   options.max_error = {0.002, false};
   options.joint_bounds.push_back({"Hand*", {0.05, true}});
   options.drop_rest_channels = true;
-  EXPECT_EQ(animopt::boundSpec(options), "max-error 0.002, shell-distance 1%, joint-error Hand*=0.05%, drop-rest-channels");
+  EXPECT_EQ(animopt::boundSpec(options), "max-error 0.002, joint-error Hand*=0.05%, drop-rest-channels");
+  options.shell_distance = {0.02, false};
+  EXPECT_EQ(animopt::boundSpec(options),
+            "max-error 0.002, shell-distance 0.02, joint-error Hand*=0.05%, drop-rest-channels");
   options.world_bound = false;
   EXPECT_EQ(animopt::boundSpec(options),
             "rotation 0.05deg, translation 0.01%, scale 0.01%, weights 0.001, drop-rest-channels");

@@ -166,7 +166,7 @@ struct SamplerEdit {
   // Remove the sampler and every channel that uses it (kept is then ignored). An
   // animation must keep at least one channel.
   bool drop = false;
-  // Write `replacement` (same path and dimension; LINEAR or STEP) instead of a
+  // Write `replacement` (same path and dimension; any interpolation) instead of a
   // subset of the original keys (kept is then ignored): new values, stored in the
   // output's component type.
   bool replace = false;

@@ -1,0 +1,182 @@
+// CUBICSPLINE fitting of a LINEAR curve: fewer keys where the motion is smooth.
+//
+// glTF 2.0 Appendix C: between keys k and k+1 (interval d, u in [0, 1]),
+// p(u) = h00 v_k + h10 d b_k + h01 v_k+1 + h11 d a_k+1, normalized for rotations; b_k
+// (out-tangent of k) and a_k+1 (in-tangent of k+1) belong to that interval alone. So
+// each span's two tangents can be chosen on their own: least squares against the
+// original keys inside the span, with the key values fixed. Spans are taken greedily,
+// the longest that holds the tolerance from each kept key (doubling, then bisection),
+// and every check evaluates the span exactly as the written curve will be evaluated
+// (sample.h on float values, tangents as stored).
+#include "animopt/simplify.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "animopt/sample.h"
+
+namespace animopt {
+namespace {
+
+constexpr int kSubsamples = 3;
+
+struct Fitter {
+  const Curve* curve = nullptr;
+  double tolerance = 0.0;
+  double quantum = 0.0;  // tangent storage step (0: float)
+  double limit = HUGE_VAL;  // largest tangent component storable
+  uint32_t dim = 0;
+  std::vector<float> values;  // key values, rotations sign-aligned
+  Curve span;                 // two-key CUBICSPLINE scratch
+  std::vector<double> r;      // residuals, scratch
+  double out[4 * 64] = {};
+
+  float stored(double tangent) const {
+    double t = std::max(-limit, std::min(limit, tangent));
+    if (quantum > 0) t = std::round(t / quantum) * quantum;
+    return float(t);
+  }
+
+  // Fits span [i, j] into `span` (tangents stored); true when every point checked is
+  // within tolerance. `measure`: every point is checked and the largest error goes to
+  // *error (else the check stops at the first point outside).
+  bool fit(size_t i, size_t j, double* error, double* error_time, bool measure = false) {
+    const Curve& c = *curve;
+    const double t0 = c.times[i], d = double(c.times[j]) - t0;
+    const float* vi = &values[i * dim];
+    const float* vj = &values[j * dim];
+    double s11 = 0, s12 = 0, s22 = 0;
+    double rhs1[64] = {}, rhs2[64] = {};
+    for (size_t k = i + 1; k < j; ++k) {
+      const double u = (double(c.times[k]) - t0) / d;
+      const double u2 = u * u, u3 = u2 * u;
+      const double h01 = -2.0 * u3 + 3.0 * u2, h10 = u3 - 2.0 * u2 + u, h11 = u3 - u2;
+      s11 += h10 * h10, s12 += h10 * h11, s22 += h11 * h11;
+      for (uint32_t x = 0; x < dim; ++x) {
+        const double res = double(values[k * dim + x]) - vi[x] - h01 * (double(vj[x]) - vi[x]);
+        rhs1[x] += h10 * res, rhs2[x] += h11 * res;
+      }
+    }
+    // A small pull towards the chord keeps the tangents tame where few keys decide them.
+    const double ridge = 1e-6 * (s11 + s22) + 1e-12;
+    const double m11 = s11 + ridge, m22 = s22 + ridge, det = m11 * m22 - s12 * s12;
+    float* key0 = span.values.data();
+    float* key1 = span.values.data() + 3 * dim;
+    for (uint32_t x = 0; x < dim; ++x) {
+      const double chord = double(vj[x]) - vi[x];
+      const double b1 = rhs1[x] + ridge * chord, b2 = rhs2[x] + ridge * chord;
+      const double out_scaled = (m22 * b1 - s12 * b2) / det, in_scaled = (m11 * b2 - s12 * b1) / det;
+      key0[x] = 0.0f;
+      key0[dim + x] = vi[x];
+      key0[2 * dim + x] = stored(out_scaled / d);
+      key1[x] = stored(in_scaled / d);
+      key1[dim + x] = vj[x];
+      key1[2 * dim + x] = 0.0f;
+    }
+    span.times[0] = c.times[i];
+    span.times[1] = c.times[j];
+    // Checked at every original key inside and at kSubsamples points between each two
+    // (the original is LINEAR there; a cubic is not), where a verification looks.
+    double worst = 0, worst_time = c.times[i];
+    double original[64];
+    for (size_t k = i; k < j; ++k) {
+      const double a = c.times[k], b = c.times[k + 1];
+      for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q) {
+        const double t = q == 0 ? a : a + (b - a) * double(q) / double(kSubsamples + 1);
+        evaluateCurveInInterval(span, 0, t, out);
+        evaluateCurveInInterval(c, k, t, original);
+        const double e = valueError(c.path, dim, out, original);
+        if (!(e <= tolerance) && !measure) return false;
+        if (!(e <= worst)) worst = e, worst_time = t;
+      }
+    }
+    *error = worst;
+    *error_time = worst_time;
+    return worst <= tolerance;
+  }
+};
+
+}  // namespace
+
+CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum, double tangent_limit) {
+  CubicFit result;
+  const size_t n = curve.keyCount();
+  const uint32_t dim = curve.dimension;
+  if (n < 2 || dim == 0 || dim > 64 || curve.interpolation != Interpolation::kLinear) return result;
+  Fitter f;
+  f.curve = &curve;
+  f.tolerance = tolerance;
+  f.quantum = tangent_quantum;
+  f.limit = tangent_limit;
+  f.dim = dim;
+  f.values.assign(curve.values.begin(), curve.values.end());
+  if (curve.path == Path::kRotation) {
+    // Component-wise Hermite needs neighbours on one hemisphere (q and -q are one
+    // rotation; a value negated reads back the same).
+    for (size_t k = 1; k < n; ++k) {
+      float* q = &f.values[k * 4];
+      const float* p = &f.values[(k - 1) * 4];
+      if (double(p[0]) * q[0] + double(p[1]) * q[1] + double(p[2]) * q[2] + double(p[3]) * q[3] < 0)
+        for (int x = 0; x < 4; ++x) q[x] = -q[x];
+    }
+  }
+  f.span.path = curve.path;
+  f.span.interpolation = Interpolation::kCubicSpline;
+  f.span.dimension = dim;
+  f.span.times.assign(2, 0.0f);
+  f.span.values.assign(6 * size_t(dim), 0.0f);
+
+  result.curve.path = curve.path;
+  result.curve.interpolation = Interpolation::kCubicSpline;
+  result.curve.dimension = dim;
+  std::vector<float> out_tangent, in_tangent;  // per kept span
+  result.kept.push_back(0);
+  size_t i = 0;
+  while (i + 1 < n) {
+    // The longest feasible span from i: doubling, then bisection. A span of two
+    // neighbouring keys is taken even where it does not hold (its chord tangents are
+    // the straight line, exact but for rounding; for rotations nlerp, not slerp): the
+    // result's max_error says so.
+    const size_t last = std::min(n - 1, i + size_t(kCubicSpan));
+    size_t good = i + 1, bad = last + 1;
+    double error = 0, error_time = 0, e = 0, et = 0;
+    for (size_t step = 2;; step *= 2) {
+      const size_t j = std::min(last, i + step);
+      if (j <= good) break;
+      if (f.fit(i, j, &e, &et)) {
+        good = j;
+        if (j == last) break;
+      } else {
+        bad = j;
+        break;
+      }
+    }
+    while (bad - good > 1) {
+      const size_t mid = good + (bad - good) / 2;
+      if (f.fit(i, mid, &e, &et)) good = mid;
+      else bad = mid;
+    }
+    f.fit(i, good, &error, &error_time, /*measure=*/true);
+    const float* key0 = f.span.values.data();
+    const float* key1 = f.span.values.data() + 3 * dim;
+    out_tangent.insert(out_tangent.end(), key0 + 2 * dim, key0 + 3 * dim);
+    in_tangent.insert(in_tangent.end(), key1, key1 + dim);
+    if (!(error <= result.max_error)) result.max_error = error, result.max_error_time = error_time;
+    result.kept.push_back(uint32_t(good));
+    i = good;
+  }
+  const size_t m = result.kept.size();
+  result.curve.times.resize(m);
+  result.curve.values.assign(m * 3 * dim, 0.0f);
+  for (size_t s = 0; s < m; ++s) {
+    float* key = result.curve.values.data() + s * 3 * dim;
+    result.curve.times[s] = curve.times[result.kept[s]];
+    std::copy_n(&f.values[size_t(result.kept[s]) * dim], dim, key + dim);
+    if (s > 0) std::copy_n(&in_tangent[(s - 1) * dim], dim, key);
+    if (s + 1 < m) std::copy_n(&out_tangent[s * dim], dim, key + 2 * dim);
+  }
+  result.ok = true;
+  return result;
+}
+
+}  // namespace animopt
