@@ -83,6 +83,9 @@ struct OptimizeOptions {
   // LINEAR channels may become CUBICSPLINE (fitted tangents, fewer keys) where that
   // takes fewer bytes. false (--no-cubic): LINEAR stays LINEAR.
   bool cubic = true;
+  // World bound: after the uniform split of the budget, channels just short of a
+  // step in their key count trade budget with channels that do not need theirs.
+  bool trade_budget = true;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"

@@ -8,6 +8,7 @@
 #include "animopt/world.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -73,6 +74,7 @@ std::string boundSpec(const OptimizeOptions& options) {
   if (!options.quantize) spec += ", no-quantize";
   if (!options.share_key_times) spec += ", keep-layout";
   if (!options.cubic) spec += ", no-cubic";
+  if (!options.trade_budget) spec += ", no-trade-budget";
   return spec;
 }
 
@@ -158,6 +160,14 @@ SimplifyResult droppedResult(double deviation) {
 // its error is at most kStorageShare of the channel's tolerance; the simplifier then
 // gets what is left (the error metric is a metric: the two add up at most).
 constexpr double kStorageShare = 0.25;
+
+// A channel constant within this share of its tolerance counts as static when
+// planWorld splits a chain's budget.
+constexpr double kStaticShare = 0.05;
+// Bisection steps of planWorld's balanced budget (step 5a).
+constexpr int kBalanceSteps = 10;
+// Channels planWorld tries to loosen one by one (step 5), the most bytes saved first.
+constexpr size_t kTradeTrials = 48;
 
 struct StorageChoice {
   gltf::ComponentType type = gltf::ComponentType::kFloat;
@@ -609,46 +619,69 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
 
   // Animated (non-weights) channels on the path from the root to each node, and the
   // largest such count and the smallest bound below each node: a joint's error
-  // budget is its share of the tightest chain it can move.
-  std::vector<int> own(nodes, 0);
-  for (const gltf::Channel& channel : animation.channels)
-    if (channel.core_path && channel.path != Path::kWeights) ++own[size_t(channel.node)];
-  std::vector<int> depth(nodes, 0), deepest(nodes, 0);
-  std::vector<double> tightest = node_bound;
-  for (int node : skeleton.order) {
-    const int parent = skeleton.parent[size_t(node)];
-    depth[size_t(node)] = own[size_t(node)] + (parent >= 0 ? depth[size_t(parent)] : 0);
-  }
-  for (size_t n = 0; n < nodes; ++n) deepest[n] = depth[n];
-  for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
-    const int parent = skeleton.parent[size_t(*it)];
-    if (parent < 0) continue;
-    deepest[size_t(parent)] = std::max(deepest[size_t(parent)], deepest[size_t(*it)]);
-    tightest[size_t(parent)] = std::min(tightest[size_t(parent)], tightest[size_t(*it)]);
-  }
-
+  // budget is its share of the tightest chain it can move. Only `live` samplers count.
   WorldPlan plan;
   const std::vector<int> rest_node = droppableSamplers(doc, a, options);
-  std::vector<double> base(samplers, -1.0);
-  for (const gltf::Channel& channel : animation.channels) {
-    if (!channel.core_path) continue;
-    const size_t n = size_t(channel.node);
-    const double share = tightest[n] / std::max(1, deepest[n]);
-    double t = 0;
-    switch (channel.path) {
-      case Path::kRotation: t = levers[n] > 0 ? std::min(share / levers[n], kPi / 4) : kPi / 4; break;
-      case Path::kTranslation: t = share / std::max(parent_scales[n], 1e-30); break;
-      case Path::kScale: t = levers[n] > 0 ? std::min(share / levers[n], 1.0) : 1.0; break;
-      case Path::kWeights: {
-        double sum = 0;
-        if (n < skeleton.morph_displacement.size())
-          for (double d : skeleton.morph_displacement[n]) sum += d;
-        t = sum > 0 ? tightest[n] / sum : options.weights_tolerance;
-        break;
+  std::vector<double> world_unit(samplers, 0.0);  // world-space error a unit of tolerance costs, about
+  auto baseTolerances = [&](const std::vector<uint8_t>& live) {
+    std::vector<int> own(nodes, 0);
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.core_path && channel.path != Path::kWeights && live[channel.sampler]) ++own[size_t(channel.node)];
+    std::vector<int> depth(nodes, 0), deepest(nodes, 0);
+    std::vector<double> tightest = node_bound;
+    for (int node : skeleton.order) {
+      const int parent = skeleton.parent[size_t(node)];
+      depth[size_t(node)] = own[size_t(node)] + (parent >= 0 ? depth[size_t(parent)] : 0);
+    }
+    for (size_t n = 0; n < nodes; ++n) deepest[n] = depth[n];
+    for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
+      const int parent = skeleton.parent[size_t(*it)];
+      if (parent < 0) continue;
+      deepest[size_t(parent)] = std::max(deepest[size_t(parent)], deepest[size_t(*it)]);
+      tightest[size_t(parent)] = std::min(tightest[size_t(parent)], tightest[size_t(*it)]);
+    }
+    std::vector<double> base(samplers, -1.0);
+    for (const gltf::Channel& channel : animation.channels) {
+      if (!channel.core_path) continue;
+      const size_t n = size_t(channel.node);
+      const double share = tightest[n] / std::max(1, deepest[n]);
+      double t = 0;
+      switch (channel.path) {
+        case Path::kRotation: t = levers[n] > 0 ? std::min(share / levers[n], kPi / 4) : kPi / 4; break;
+        case Path::kTranslation: t = share / std::max(parent_scales[n], 1e-30); break;
+        case Path::kScale: t = levers[n] > 0 ? std::min(share / levers[n], 1.0) : 1.0; break;
+        case Path::kWeights: {
+          double sum = 0;
+          if (n < skeleton.morph_displacement.size())
+            for (double d : skeleton.morph_displacement[n]) sum += d;
+          t = sum > 0 ? tightest[n] / sum : options.weights_tolerance;
+          break;
+        }
+      }
+      double& slot = base[channel.sampler];
+      if (slot < 0 || t < slot) {
+        slot = t;
+        world_unit[channel.sampler] = t > 0 ? share / t : 0.0;
       }
     }
-    double& slot = base[channel.sampler];
-    slot = slot < 0 ? t : std::min(slot, t);
+    return base;
+  };
+  // Channels constant within a small part of their share (bone lengths, unit scales)
+  // take almost none of the chain's budget: they keep that share, and the others
+  // split the chain among themselves.
+  std::vector<uint8_t> live(samplers, 1);
+  std::vector<double> base = baseTolerances(live);
+  bool any_static = false;
+  for (size_t s = 0; s < samplers; ++s) {
+    uint32_t key = 0;
+    double deviation = 0;
+    if (base[s] > 0 && constantKey(animation.samplers[s].curve, kStaticShare * base[s], &key, &deviation))
+      live[s] = 0, any_static = true;
+  }
+  if (any_static) {
+    const std::vector<double> live_base = baseTolerances(live);
+    for (size_t s = 0; s < samplers; ++s)
+      if (live[s]) base[s] = live_base[s];
   }
 
   const Skeleton& sk = skeleton;
@@ -702,6 +735,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // skipped: the derived tolerances, verified once, are kept. Deterministic.
   constexpr double kHeavyVerification = 4e6;
   bool heavy = false;
+  double found_factor = 0, failed_factor = 0;
   for (double factor : {1.0, 1.5, 2.25, 3.4, 5.0, 7.6, 11.4, 17.0}) {
     if (heavy && found) break;
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
@@ -710,12 +744,29 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     heavy = double(error.sample_count) * double(error.point_count) > kHeavyVerification;
     if (!failingNodes(error).empty()) {
       failed_error = std::move(error);
+      failed_factor = factor;
       break;
     }
     found = true;
+    found_factor = factor;
     best_results = results;
     best_tolerance = tolerance;
     best_error = error;
+  }
+  // Bisection (geometric) between the last factor that held and the first that failed.
+  for (int step = 0; found && failed_factor > 0 && !heavy && step < 2; ++step) {
+    const double factor = std::sqrt(found_factor * failed_factor);
+    for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
+    run(tolerance, &results);
+    WorldError error = verify(results, tolerance);
+    if (!failingNodes(error).empty()) {
+      failed_factor = factor;
+      continue;
+    }
+    found_factor = factor;
+    best_results = results;
+    best_tolerance = tolerance;
+    best_error = std::move(error);
   }
   // 2. Local refinement: channels whose whole subtree still has room are loosened by
   // that room; a round that breaks the bound is undone for the channels above the
@@ -808,7 +859,145 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       }
     }
   }
-  // 5. Shared key times where they cost fewer bytes, if the bound still holds.
+  // 5a. A budget balanced by cost: channel s at m times its tolerance takes B_s(m)
+  // bytes and about m t_s u_s of the world budget (u_s: world error a unit of its
+  // tolerance costs); for a price lambda each channel takes the m of least
+  // B_s(m) + lambda m t_s u_s: cheap channels tighten, expensive ones loosen. The
+  // lowest price whose plan verifies is searched (bisection on log lambda); the
+  // plan is kept where it takes fewer bytes.
+  if (found && !heavy && options.trade_budget) {
+    constexpr int kM = 7;
+    const double multiplier[kM] = {0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0};
+    std::vector<size_t> balanced;
+    for (size_t s = 0; s < samplers; ++s)
+      if (base[s] >= 0 && live[s] && best_tolerance[s] > 0 && world_unit[s] > 0) balanced.push_back(s);
+    std::vector<std::array<SimplifyResult, kM>> at(samplers);
+    std::vector<std::array<double, kM>> bytes_at(samplers);
+    double lo_rate = HUGE_VAL, hi_rate = 0;
+    for (size_t s : balanced) {
+      for (int m = 0; m < kM; ++m) {
+        const double t = best_tolerance[s] * multiplier[m];
+        at[s][m] = m == 3 ? best_results[s] : reduceSampler(doc, a, s, rest_node, storage, t, options);
+        const SimplifyResult& r = at[s][m];
+        const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
+        bytes_at[s][m] = double(r.kept.size()) *
+                         double(4 + uint64_t(animation.samplers[s].curve.dimension) *
+                                        (r.interpolation == Interpolation::kCubicSpline ? 3 : 1) *
+                                        gltf::componentBytes(type));
+        if (m > 0) {
+          const double rate = (bytes_at[s][m - 1] - bytes_at[s][m]) /
+                              (best_tolerance[s] * world_unit[s] * (multiplier[m] - multiplier[m - 1]));
+          if (rate > 0) lo_rate = std::min(lo_rate, rate), hi_rate = std::max(hi_rate, rate);
+        }
+      }
+    }
+    auto choose = [&](double lambda, std::vector<double>* t_out, std::vector<SimplifyResult>* r_out) {
+      *t_out = best_tolerance;
+      *r_out = best_results;
+      for (size_t s : balanced) {
+        int best_m = 3;
+        double best_cost = HUGE_VAL;
+        for (int m = 0; m < kM; ++m) {
+          // A channel that would become empty or one key here is left as it is.
+          if (at[s][m].kept.size() < 2 && m != 3) continue;
+          const double cost = bytes_at[s][m] + lambda * multiplier[m] * best_tolerance[s] * world_unit[s];
+          if (cost < best_cost) best_cost = cost, best_m = m;
+        }
+        (*t_out)[s] = best_tolerance[s] * multiplier[best_m];
+        (*r_out)[s] = at[s][best_m];
+      }
+    };
+    if (!balanced.empty() && hi_rate > 0) {
+      double lo = std::log(lo_rate * 0.5), hi = std::log(hi_rate * 2.0);  // lo: loosest, hi: tightest
+      uint64_t best_bytes = estimatedAnimationBytes(animation, storage, best_tolerance, best_results);
+      std::vector<double> trial;
+      std::vector<SimplifyResult> trial_results;
+      for (int step = 0; step < kBalanceSteps; ++step) {
+        const double lambda = std::exp(0.5 * (lo + hi));
+        choose(lambda, &trial, &trial_results);
+        WorldError error = verify(trial_results, trial);
+        if (!failingNodes(error).empty()) {
+          lo = std::log(lambda);  // too loose: a higher price
+          continue;
+        }
+        hi = std::log(lambda);
+        const uint64_t bytes = estimatedAnimationBytes(animation, storage, trial, trial_results);
+        if (bytes < best_bytes) {
+          best_bytes = bytes;
+          best_tolerance = trial;
+          best_results = trial_results;
+          best_error = std::move(error);
+        }
+      }
+    }
+  }
+  // 5b. Trading error budget for bytes, channel by channel: key counts fall in steps
+  // (a cubic fit that holds from some tolerance on, a span that starts to hold), so a
+  // uniform split leaves some channels just short of a step. First every channel
+  // that keeps the same bytes at half its tolerance takes the half (room for the
+  // others), then the channels that save most at twice theirs take it, one by one,
+  // each kept where the bound still holds. Skipped on heavy verifications.
+  if (found && !heavy && options.trade_budget) {
+    auto bytesOf = [&](size_t s, const SimplifyResult& r, double t) {
+      const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
+      const uint64_t per_key = uint64_t(animation.samplers[s].curve.dimension) *
+                               (r.interpolation == Interpolation::kCubicSpline ? 3 : 1) * gltf::componentBytes(type);
+      return uint64_t(r.kept.size()) * (4 + per_key);
+    };
+    auto tradable = [&](size_t s) { return base[s] >= 0 && best_tolerance[s] > 0 && best_results[s].kept.size() >= 2; };
+    std::vector<double> trial = best_tolerance;
+    std::vector<SimplifyResult> traded = best_results;
+    bool tightened = false;
+    for (size_t s = 0; s < samplers; ++s) {
+      if (!tradable(s)) continue;
+      SimplifyResult r = reduceSampler(doc, a, s, rest_node, storage, 0.5 * trial[s], options);
+      if (r.kept.size() >= 2 && bytesOf(s, r, 0.5 * trial[s]) <= bytesOf(s, traded[s], trial[s])) {
+        trial[s] *= 0.5;
+        traded[s] = std::move(r);
+        tightened = true;
+      }
+    }
+    if (tightened) {
+      WorldError error = verify(traded, trial);
+      if (failingNodes(error).empty()) {
+        best_tolerance = trial;
+        best_results = traded;
+        best_error = std::move(error);
+      }
+    }
+    struct Gain {
+      int64_t bytes;
+      size_t sampler;
+    };
+    for (const double scale : {2.0, 4.0}) {
+      std::vector<Gain> gains;
+      std::vector<SimplifyResult> looser(samplers);
+      for (size_t s = 0; s < samplers; ++s) {
+        if (!tradable(s)) continue;
+        looser[s] = reduceSampler(doc, a, s, rest_node, storage, scale * best_tolerance[s], options);
+        const int64_t gain = int64_t(bytesOf(s, best_results[s], best_tolerance[s])) -
+                             int64_t(bytesOf(s, looser[s], scale * best_tolerance[s]));
+        if (looser[s].kept.size() >= 2 && gain > 0) gains.push_back({gain, s});
+      }
+      std::sort(gains.begin(), gains.end(), [](const Gain& x, const Gain& y) {
+        return x.bytes != y.bytes ? x.bytes > y.bytes : x.sampler < y.sampler;
+      });
+      if (gains.size() > kTradeTrials) gains.resize(kTradeTrials);
+      for (const Gain& gain : gains) {
+        const size_t s = gain.sampler;
+        std::swap(best_results[s], looser[s]);
+        best_tolerance[s] *= scale;
+        WorldError error = verify(best_results, best_tolerance);
+        if (failingNodes(error).empty()) {
+          best_error = std::move(error);
+        } else {
+          std::swap(best_results[s], looser[s]);
+          best_tolerance[s] /= scale;
+        }
+      }
+    }
+  }
+  // 6. Shared key times where they cost fewer bytes, if the bound still holds.
   results = best_results;
   if (options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &results)) {
     WorldError error = verify(results, best_tolerance);
@@ -908,11 +1097,13 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
                                  Method::kRecursiveSplit);
       if (options.method == Method::kOptimal) {
         // Also the whole search with optimal spans: where errors pile up less, it
-        // goes further. The plan with fewer keys wins (the first on ties).
+        // goes further. The plan with fewer bytes (estimated) wins, the first on ties.
         WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
                                     Method::kOptimal);
         other.passes += plan.passes;
-        if (keptKeys(other.simplified) < keptKeys(plan.simplified)) plan = std::move(other);
+        if (estimatedAnimationBytes(animation, storage, other.tolerance, other.simplified) <
+            estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified))
+          plan = std::move(other);
         else plan.passes = other.passes;
       }
       tolerance = std::move(plan.tolerance);

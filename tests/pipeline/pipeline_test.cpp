@@ -362,12 +362,9 @@ struct QuantizedRun {
   double world_error = 0, bound = 0;
 };
 
-QuantizedRun runQuantized(const std::string& path, bool quantize, bool cubic = false, size_t* cubic_samplers = nullptr,
-                          size_t* cubic_inputs = nullptr) {
+QuantizedRun runWith(const std::string& path, const animopt::OptimizeOptions& options,
+                     size_t* cubic_samplers = nullptr, size_t* cubic_inputs = nullptr) {
   QuantizedRun run;
-  animopt::OptimizeOptions options;
-  options.quantize = quantize;
-  options.cubic = cubic;  // by default quantization alone
   bool ok = false;
   Optimized o = optimizeFile(path, options, &ok);
   if (!ok) return run;
@@ -401,6 +398,14 @@ QuantizedRun runQuantized(const std::string& path, bool quantize, bool cubic = f
 }
 
 }  // namespace
+
+QuantizedRun runQuantized(const std::string& path, bool quantize, bool cubic = false, size_t* cubic_samplers = nullptr,
+                          size_t* cubic_inputs = nullptr) {
+  animopt::OptimizeOptions options;
+  options.quantize = quantize;
+  options.cubic = cubic;  // by default quantization alone
+  return runWith(path, options, cubic_samplers, cubic_inputs);
+}
 
 // Quantized rotations (the default) hold the bound as written, and are smaller.
 TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
@@ -451,8 +456,31 @@ TEST(Cubic, FittedChannelsHoldTheBoundAndSaveBytes) {
   EXPECT_LT(cubic_bytes, linear_bytes);
 }
 
-// --method optimal (the default) under the world bound: never more keys than the recursive split
-// (both plans are searched; the one with fewer keys is kept), and the bound holds.
+// The budget balanced and traded by cost (the default): the bound holds as written,
+// and over these files the bytes go down.
+TEST(Budget, BalancingAndTradingSaveBytesOverall) {
+  std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
+  for (const std::string& f : sharedAssets()) files.push_back(f);
+  uint64_t traded_bytes = 0, uniform_bytes = 0;
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    animopt::OptimizeOptions options;
+    const QuantizedRun traded = runWith(path, options);
+    options.trade_budget = false;
+    const QuantizedRun uniform = runWith(path, options);
+    EXPECT_LE(traded.world_error, traded.bound);
+    EXPECT_LE(uniform.world_error, uniform.bound);
+    traded_bytes += traded.animation_bytes;
+    uniform_bytes += uniform.animation_bytes;
+  }
+  std::printf("  animation bytes: %llu with the budget traded, %llu split uniformly\n",
+              (unsigned long long)traded_bytes, (unsigned long long)uniform_bytes);
+  EXPECT_LT(double(traded_bytes), 0.99 * double(uniform_bytes));
+}
+
+// --method optimal (the default) under the world bound: per channel at the same tolerance never
+// more keys than the recursive split, nor per file (both world plans are searched, the one
+// with fewer bytes is kept), and the bound holds. LINEAR only (--no-cubic): keys are bytes.
 TEST(Methods, OptimalNeverKeepsMoreKeysAndHoldsTheBound) {
   std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
   for (const std::string& f : sharedAssets()) files.push_back(f);
@@ -462,11 +490,14 @@ TEST(Methods, OptimalNeverKeepsMoreKeysAndHoldsTheBound) {
     auto in = animopt::gltf::loadFile(path);
     ASSERT_TRUE(in.ok());
     animopt::OptimizeOptions options;
+    options.cubic = false;
     options.method = animopt::Method::kRecursiveSplit;
     const animopt::OptimizeResult split = animopt::optimizeDocument(in.value(), options);
     options.method = animopt::Method::kOptimal;  // the default
     options.compare_methods = true;
     const animopt::OptimizeResult optimal = animopt::optimizeDocument(in.value(), options);
+    std::printf("  %s: keys %llu optimal, %llu split\n", fs::path(path).filename().c_str(),
+                (unsigned long long)optimal.report.keys_after, (unsigned long long)split.report.keys_after);
     EXPECT_LE(optimal.report.keys_after, split.report.keys_after);
     split_total += split.report.keys_after;
     optimal_total += optimal.report.keys_after;
