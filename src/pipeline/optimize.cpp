@@ -167,7 +167,7 @@ constexpr double kStaticShare = 0.05;
 // Bisection steps of planWorld's balanced budget (step 5a).
 constexpr int kBalanceSteps = 10;
 // Channels planWorld tries to loosen one by one (step 5), the most bytes saved first.
-constexpr size_t kTradeTrials = 48;
+constexpr size_t kTradeTrials = 24;
 
 struct StorageChoice {
   gltf::ComponentType type = gltf::ComponentType::kFloat;
@@ -606,12 +606,14 @@ struct WorldPlan {
   std::vector<SimplifyResult> simplified;
   WorldError error;
   int passes = 0;
+  bool found = false;  // a plan that verifies (else every key, error 0)
+  bool heavy = false;  // verifications too costly for the budget steps
 };
 
 WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_t a, const OptimizeOptions& options,
                     const std::vector<SamplerStorage>& storage, const std::vector<double>& node_bound, double shell,
                     const std::vector<double>& levers, const std::vector<double>& parent_scales,
-                    Method search_method) {
+                    Method search_method, bool refine, const WorldPlan* start = nullptr) {
   constexpr double kPi = 3.14159265358979323846;
   const gltf::Animation& animation = doc.animations()[a];
   const size_t nodes = doc.nodes().size();
@@ -723,139 +725,149 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     runWith(split_options, tolerance, out);
   };
 
-  // 1. The largest global factor on the derived tolerances that verifies.
-  std::vector<double> tolerance(samplers);
   std::vector<SimplifyResult> results, best_results;
   std::vector<double> best_tolerance;
   WorldError best_error;
   bool found = false;
-  WorldError failed_error;  // of the first factor that failed
   // A verification costs sample times x measured points; on huge hierarchies (a
   // 100,000-node chain) the search for a looser factor and the refinement are
   // skipped: the derived tolerances, verified once, are kept. Deterministic.
   constexpr double kHeavyVerification = 4e6;
   bool heavy = false;
-  double found_factor = 0, failed_factor = 0;
-  for (double factor : {1.0, 1.5, 2.25, 3.4, 5.0, 7.6, 11.4, 17.0}) {
-    if (heavy && found) break;
-    for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
-    run(tolerance, &results);
-    WorldError error = verify(results, tolerance);
-    heavy = double(error.sample_count) * double(error.point_count) > kHeavyVerification;
-    if (!failingNodes(error).empty()) {
-      failed_error = std::move(error);
-      failed_factor = factor;
-      break;
-    }
-    found = true;
-    found_factor = factor;
-    best_results = results;
-    best_tolerance = tolerance;
-    best_error = error;
-  }
-  // Bisection (geometric) between the last factor that held and the first that failed.
-  for (int step = 0; found && failed_factor > 0 && !heavy && step < 2; ++step) {
-    const double factor = std::sqrt(found_factor * failed_factor);
-    for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
-    run(tolerance, &results);
-    WorldError error = verify(results, tolerance);
-    if (!failingNodes(error).empty()) {
-      failed_factor = factor;
-      continue;
-    }
-    found_factor = factor;
-    best_results = results;
-    best_tolerance = tolerance;
-    best_error = std::move(error);
-  }
-  // 2. Local refinement: channels whose whole subtree still has room are loosened by
-  // that room; a round that breaks the bound is undone for the channels above the
-  // failing nodes only, and kept for the rest when that verifies.
-  if (found && !heavy) {
-    std::vector<int> sampler_node(samplers, -1);
-    for (const gltf::Channel& channel : animation.channels)
-      if (channel.core_path) sampler_node[channel.sampler] = channel.node;  // shared samplers: any user
-    for (int round = 0; round < 6; ++round) {
-      std::vector<double> room(nodes);
-      for (size_t n = 0; n < nodes; ++n) room[n] = node_bound[n] / std::max(best_error.node_max_error[n], 1e-300);
-      for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
-        const int parent = skeleton.parent[size_t(*it)];
-        if (parent >= 0) room[size_t(parent)] = std::min(room[size_t(parent)], room[size_t(*it)]);
+  // Steps 1 to 4 search a plan; from `start` (a plan searched before), only the
+  // budget steps (5) and the shared key times (6) run.
+  if (start != nullptr) {
+    best_results = start->simplified;
+    best_tolerance = start->tolerance;
+    best_error = start->error;
+    found = start->found;
+    heavy = start->heavy;
+  } else {
+    // 1. The largest global factor on the derived tolerances that verifies.
+    std::vector<double> tolerance(samplers);
+    WorldError failed_error;  // of the first factor that failed
+    double found_factor = 0, failed_factor = 0;
+    for (double factor : {1.0, 1.5, 2.25, 3.4, 5.0, 7.6, 11.4, 17.0}) {
+      if (heavy && found) break;
+      for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
+      run(tolerance, &results);
+      WorldError error = verify(results, tolerance);
+      heavy = double(error.sample_count) * double(error.point_count) > kHeavyVerification;
+      if (!failingNodes(error).empty()) {
+        failed_error = std::move(error);
+        failed_factor = factor;
+        break;
       }
-      std::vector<double> trial = best_tolerance;
-      bool any = false;
-      for (size_t s = 0; s < samplers; ++s) {
-        if (base[s] < 0 || sampler_node[s] < 0) continue;
-        const double r = room[size_t(sampler_node[s])];
-        if (r < 1.25) continue;
-        trial[s] = best_tolerance[s] * std::min(std::pow(r, 0.75), 4.0);
-        any = true;
-      }
-      if (!any) break;
-      run(trial, &results);
-      WorldError error = verify(results, trial);
-      std::vector<size_t> failing = failingNodes(error);
-      if (!failing.empty()) {
-        const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
-        for (size_t s = 0; s < samplers; ++s)
-          if (sampler_node[s] >= 0 && above[size_t(sampler_node[s])]) trial[s] = best_tolerance[s];
-        run(trial, &results);
-        error = verify(results, trial);
-        if (!failingNodes(error).empty()) break;
-      }
+      found = true;
+      found_factor = factor;
       best_results = results;
-      best_tolerance = trial;
+      best_tolerance = tolerance;
       best_error = error;
     }
-  }
-  // 3. Factor 1 failed: tighten the channels above the failing nodes until it holds.
-  if (!found) {
-    for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s];
-    WorldError error = std::move(failed_error);  // results and error are those of factor 1
-    for (int round = 0; round < 24; ++round) {
-      const std::vector<size_t> failing = failingNodes(error);
-      if (failing.empty()) { found = true; break; }
-      const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
-      for (const gltf::Channel& channel : animation.channels)
-        if (channel.core_path && above[size_t(channel.node)]) tolerance[channel.sampler] *= round < 12 ? 0.5 : 0.0;
+    // Bisection (geometric) between the last factor that held and the first that failed.
+    for (int step = 0; found && failed_factor > 0 && !heavy && step < 2; ++step) {
+      const double factor = std::sqrt(found_factor * failed_factor);
+      for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
       run(tolerance, &results);
-      error = verify(results, tolerance);
-    }
-    if (!found && failingNodes(error).empty()) found = true;
-    if (!found) {
-      // Last resort: every key of every channel (the original itself: error 0).
-      for (size_t s = 0; s < samplers; ++s) {
-        if (base[s] < 0) continue;
-        const Curve& curve = animation.samplers[s].curve;
-        results[s] = SimplifyResult();
-        results[s].interpolation = curve.interpolation;
-        for (uint32_t k = 0; k < curve.keyCount(); ++k) results[s].kept.push_back(k);
-        tolerance[s] = 0;
+      WorldError error = verify(results, tolerance);
+      if (!failingNodes(error).empty()) {
+        failed_factor = factor;
+        continue;
       }
-      error = verify(results, tolerance);
+      found_factor = factor;
+      best_results = results;
+      best_tolerance = tolerance;
+      best_error = std::move(error);
     }
-    best_results = results;
-    best_tolerance = tolerance;
-    best_error = error;
-  }
-  for (size_t s = 0; s < samplers; ++s)
-    if (base[s] < 0) best_tolerance[s] = -1.0;
-  // 4. kOptimal: the fewest keys at the tolerances found (a little tighter where that
-  // does not verify, since optimal spans use the whole tolerance more often), kept
-  // where it verifies with fewer keys than the split.
-  if (options.method == Method::kOptimal && search_method == Method::kRecursiveSplit && found) {
-    const uint64_t split_keys = keptKeys(best_results);
-    for (double scale : {1.0, 0.8, 0.64, 0.5}) {
-      std::vector<double> trial = best_tolerance;
-      for (double& t : trial) t = t < 0 ? t : t * scale;
-      runWith(options, trial, &results);
-      if (keptKeys(results) >= split_keys) break;
-      WorldError error = verify(results, trial);
-      if (failingNodes(error).empty()) {
+    // 2. Local refinement: channels whose whole subtree still has room are loosened by
+    // that room; a round that breaks the bound is undone for the channels above the
+    // failing nodes only, and kept for the rest when that verifies.
+    if (found && !heavy) {
+      std::vector<int> sampler_node(samplers, -1);
+      for (const gltf::Channel& channel : animation.channels)
+        if (channel.core_path) sampler_node[channel.sampler] = channel.node;  // shared samplers: any user
+      for (int round = 0; round < 6; ++round) {
+        std::vector<double> room(nodes);
+        for (size_t n = 0; n < nodes; ++n) room[n] = node_bound[n] / std::max(best_error.node_max_error[n], 1e-300);
+        for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
+          const int parent = skeleton.parent[size_t(*it)];
+          if (parent >= 0) room[size_t(parent)] = std::min(room[size_t(parent)], room[size_t(*it)]);
+        }
+        std::vector<double> trial = best_tolerance;
+        bool any = false;
+        for (size_t s = 0; s < samplers; ++s) {
+          if (base[s] < 0 || sampler_node[s] < 0) continue;
+          const double r = room[size_t(sampler_node[s])];
+          if (r < 1.25) continue;
+          trial[s] = best_tolerance[s] * std::min(std::pow(r, 0.75), 4.0);
+          any = true;
+        }
+        if (!any) break;
+        run(trial, &results);
+        WorldError error = verify(results, trial);
+        std::vector<size_t> failing = failingNodes(error);
+        if (!failing.empty()) {
+          const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
+          for (size_t s = 0; s < samplers; ++s)
+            if (sampler_node[s] >= 0 && above[size_t(sampler_node[s])]) trial[s] = best_tolerance[s];
+          run(trial, &results);
+          error = verify(results, trial);
+          if (!failingNodes(error).empty()) break;
+        }
         best_results = results;
         best_tolerance = trial;
-        best_error = std::move(error);
-        break;
+        best_error = error;
+      }
+    }
+    // 3. Factor 1 failed: tighten the channels above the failing nodes until it holds.
+    if (!found) {
+      for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s];
+      WorldError error = std::move(failed_error);  // results and error are those of factor 1
+      for (int round = 0; round < 24; ++round) {
+        const std::vector<size_t> failing = failingNodes(error);
+        if (failing.empty()) { found = true; break; }
+        const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
+        for (const gltf::Channel& channel : animation.channels)
+          if (channel.core_path && above[size_t(channel.node)]) tolerance[channel.sampler] *= round < 12 ? 0.5 : 0.0;
+        run(tolerance, &results);
+        error = verify(results, tolerance);
+      }
+      if (!found && failingNodes(error).empty()) found = true;
+      if (!found) {
+        // Last resort: every key of every channel (the original itself: error 0).
+        for (size_t s = 0; s < samplers; ++s) {
+          if (base[s] < 0) continue;
+          const Curve& curve = animation.samplers[s].curve;
+          results[s] = SimplifyResult();
+          results[s].interpolation = curve.interpolation;
+          for (uint32_t k = 0; k < curve.keyCount(); ++k) results[s].kept.push_back(k);
+          tolerance[s] = 0;
+        }
+        error = verify(results, tolerance);
+      }
+      best_results = results;
+      best_tolerance = tolerance;
+      best_error = error;
+    }
+    for (size_t s = 0; s < samplers; ++s)
+      if (base[s] < 0) best_tolerance[s] = -1.0;
+    // 4. kOptimal: the fewest keys at the tolerances found (a little tighter where that
+    // does not verify, since optimal spans use the whole tolerance more often), kept
+    // where it verifies with fewer keys than the split.
+    if (options.method == Method::kOptimal && search_method == Method::kRecursiveSplit && found) {
+      const uint64_t split_keys = keptKeys(best_results);
+      for (double scale : {1.0, 0.8, 0.64, 0.5}) {
+        std::vector<double> trial = best_tolerance;
+        for (double& t : trial) t = t < 0 ? t : t * scale;
+        runWith(options, trial, &results);
+        if (keptKeys(results) >= split_keys) break;
+        WorldError error = verify(results, trial);
+        if (failingNodes(error).empty()) {
+          best_results = results;
+          best_tolerance = trial;
+          best_error = std::move(error);
+          break;
+        }
       }
     }
   }
@@ -865,9 +877,9 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // B_s(m) + lambda m t_s u_s: cheap channels tighten, expensive ones loosen. The
   // lowest price whose plan verifies is searched (bisection on log lambda); the
   // plan is kept where it takes fewer bytes.
-  if (found && !heavy && options.trade_budget) {
-    constexpr int kM = 7;
-    const double multiplier[kM] = {0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0};
+  if (refine && found && !heavy && options.trade_budget) {
+    constexpr int kM = 5, kOne = 2;  // kOne: the multiplier 1
+    const double multiplier[kM] = {0.25, 0.5, 1.0, 2.0, 4.0};
     std::vector<size_t> balanced;
     for (size_t s = 0; s < samplers; ++s)
       if (base[s] >= 0 && live[s] && best_tolerance[s] > 0 && world_unit[s] > 0) balanced.push_back(s);
@@ -877,7 +889,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     for (size_t s : balanced) {
       for (int m = 0; m < kM; ++m) {
         const double t = best_tolerance[s] * multiplier[m];
-        at[s][m] = m == 3 ? best_results[s] : reduceSampler(doc, a, s, rest_node, storage, t, options);
+        at[s][m] = m == kOne ? best_results[s] : reduceSampler(doc, a, s, rest_node, storage, t, options);
         const SimplifyResult& r = at[s][m];
         const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
         bytes_at[s][m] = double(r.kept.size()) *
@@ -895,11 +907,11 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       *t_out = best_tolerance;
       *r_out = best_results;
       for (size_t s : balanced) {
-        int best_m = 3;
+        int best_m = kOne;
         double best_cost = HUGE_VAL;
         for (int m = 0; m < kM; ++m) {
           // A channel that would become empty or one key here is left as it is.
-          if (at[s][m].kept.size() < 2 && m != 3) continue;
+          if (at[s][m].kept.size() < 2 && m != kOne) continue;
           const double cost = bytes_at[s][m] + lambda * multiplier[m] * best_tolerance[s] * world_unit[s];
           if (cost < best_cost) best_cost = cost, best_m = m;
         }
@@ -937,7 +949,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // that keeps the same bytes at half its tolerance takes the half (room for the
   // others), then the channels that save most at twice theirs take it, one by one,
   // each kept where the bound still holds. Skipped on heavy verifications.
-  if (found && !heavy && options.trade_budget) {
+  if (refine && found && !heavy && options.trade_budget) {
     auto bytesOf = [&](size_t s, const SimplifyResult& r, double t) {
       const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
       const uint64_t per_key = uint64_t(animation.samplers[s].curve.dimension) *
@@ -999,7 +1011,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   }
   // 6. Shared key times where they cost fewer bytes, if the bound still holds.
   results = best_results;
-  if (options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &results)) {
+  if (refine && options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &results)) {
     WorldError error = verify(results, best_tolerance);
     if (failingNodes(error).empty()) {
       best_results = std::move(results);
@@ -1009,6 +1021,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   plan.tolerance = best_tolerance;
   plan.simplified = best_results;
   plan.error = best_error;
+  plan.found = found;
+  plan.heavy = heavy;
   return plan;
 }
 
@@ -1094,18 +1108,23 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       keepEverything();
     } else if (options.world_bound) {
       WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
-                                 Method::kRecursiveSplit);
+                                 Method::kRecursiveSplit, /*refine=*/false);
       if (options.method == Method::kOptimal) {
         // Also the whole search with optimal spans: where errors pile up less, it
         // goes further. The plan with fewer bytes (estimated) wins, the first on ties.
         WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
-                                    Method::kOptimal);
+                                    Method::kOptimal, /*refine=*/false);
         other.passes += plan.passes;
         if (estimatedAnimationBytes(animation, storage, other.tolerance, other.simplified) <
             estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified))
           plan = std::move(other);
         else plan.passes = other.passes;
       }
+      // The budget steps and shared key times, on the winner only.
+      WorldPlan refined = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
+                                    options.method, /*refine=*/true, &plan);
+      refined.passes += plan.passes;
+      plan = std::move(refined);
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
       animation_report.world = worldReport(doc, plan.error);
