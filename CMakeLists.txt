@@ -18,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(draco REQUIRED)
+find_package(Threads REQUIRED)
 
 set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
@@ -35,6 +36,7 @@ target_include_directories(animopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
 # exports its symbols (see FIELD-NOTES); ours is compiled hidden in one TU anyway.
 target_link_libraries(animopt PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer Eigen3::Eigen
                       draco::draco_static)
+target_link_libraries(animopt PUBLIC Threads::Threads)
 target_compile_options(animopt PRIVATE ${ANIMOPT_WARNINGS})
 set_target_properties(animopt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # tinygltf is compiled here, in one translation unit with hidden visibility: Debian's

@@ -1,3 +1,8 @@
+# The reference input of the performance benchmarks (issue 7): make_mocap OUT.glb.
+add_executable(make_mocap make_mocap.cpp)
+target_link_libraries(make_mocap PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(make_mocap PRIVATE ${ANIMOPT_WARNINGS})
+
 # Google Benchmark suite (libbenchmark-dev). Built when the package is found.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

@@ -86,6 +86,9 @@ struct OptimizeOptions {
   // World bound: after the uniform split of the budget, channels just short of a
   // step in their key count trade budget with channels that do not need theirs.
   bool trade_budget = true;
+  // Threads for simplifying channels and verifying (0: one per core). The output is
+  // the same for every count.
+  int threads = 0;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"
@@ -179,6 +182,12 @@ struct OptimizeReport {
   std::vector<ChannelReport> channels;
   std::vector<std::string> warnings;
   double seconds = 0.0;
+  // Of `seconds` (world bound): simplifying channels, verifying plans.
+  double simplify_seconds = 0.0;
+  double verify_seconds = 0.0;
+  // Set by the caller that loads and writes (the CLI): seconds, or -1.
+  double load_seconds = -1.0;
+  double write_seconds = -1.0;
   OptimizeOptions options;
   bool already_optimized = false;  // the input came from optimize at the same bound: unchanged
 };

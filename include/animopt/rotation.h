@@ -33,4 +33,18 @@ double rotationAngle(const double* a, const double* b);
 // out is normalized. Inputs need not be unit length.
 void slerp(const double* a, const double* b, double u, double* out);
 
+// slerp(a, b, u) at many u: the part that depends on a and b alone (normalizing,
+// the angle, 1 / sin) done once. slerp() is this, so both give the same bits.
+class Slerp {
+ public:
+  Slerp() = default;  // the identity at every u
+  Slerp(const double* a, const double* b);
+  void at(double u, double* out) const;
+
+ private:
+  double a_[4] = {0, 0, 0, 1}, b_[4] = {0, 0, 0, 1};
+  double theta_ = 0.0, inv_sin_ = 0.0;
+  bool nlerp_ = true;
+};
+
 }  // namespace animopt

@@ -41,6 +41,7 @@ struct ChannelRef {
 struct WorldErrorOptions {
   double shell_distance = 0.0;  // model units (world space), >= 0; 0: joint positions only
   int subsamples = 3;           // evaluated points strictly between consecutive sample keys
+  int threads = 1;              // 0: one per core; the result is the same for every count
 };
 
 // Where the error is measured: a node's origin (axis -1) or its shell point along

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -40,6 +41,7 @@ struct OptimizeCli {
   bool draco = false;
   bool keep_layout = false;
   bool no_cubic = false;
+  int threads = 0;
   animopt::gltf::DracoOptions draco_options;
   std::string method;
   std::string criterion = "absolute";
@@ -205,6 +207,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   options.quantize = !cli.no_quantize;
   options.share_key_times = !cli.keep_layout;
   options.cubic = !cli.no_cubic;
+  options.threads = cli.threads;
   Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
   if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
@@ -218,8 +221,13 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   if (!cli.in_place && sameFile(cli.input, output))
     return fail(animopt::usageError(output + ": -o names the input; refusing to write over it (use --in-place)"));
 
+  auto since = [](std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto start = std::chrono::steady_clock::now();
   auto doc = load(cli.input);
   if (!doc.ok()) return fail(doc.status());
+  const double load_seconds = since(start);
   animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
   animopt::gltf::DracoStats draco;
   if (cli.draco) {
@@ -227,10 +235,13 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
     if (!status.ok()) return fail(status);
   }
   animopt::gltf::SaveStats stats;
+  start = std::chrono::steady_clock::now();
   status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
                                    animopt::optimizeGenerator(options), /*never_larger=*/true);
   if (!status.ok()) return fail(status);
   animopt::OptimizeReport& report = result.report;
+  report.load_seconds = load_seconds;
+  report.write_seconds = since(start);
   if (stats.kept_input) animopt::reportKeptInput(&report);
   animopt::applySaveStats(stats, output, &report);
   if (!cli.quiet) {
@@ -391,6 +402,10 @@ int main(int argc, char** argv) {
   optimize_cmd->add_flag("--keep-layout", optimize.keep_layout,
                          "Each channel keeps exactly the keys its simplification chose (by default channels that "
                          "keep most of their shared key times keep all and share one times accessor)");
+  optimize_cmd->add_option("-j,--threads", optimize.threads,
+                           "Threads for simplifying and verifying (0: one per core); the output is the same for "
+                           "every count")
+      ->check(CLI::Range(0, 1024))->capture_default_str();
   optimize_cmd->add_flag("--no-cubic", optimize.no_cubic,
                          "LINEAR channels stay LINEAR (by default one becomes CUBICSPLINE, with fitted tangents and "
                          "fewer keys, where that takes fewer bytes)");

@@ -175,20 +175,24 @@ double rotationAngle(const float* a, const float* b) {
   return rotationAngle(da, db);
 }
 
-void slerp(const double* a, const double* b, double u, double* out) {
-  double na[4];
-  double nb[4];
-  normalizeOnOneHemisphere(a, b, na, nb);
-  const double theta = vectorAngle(na, nb);
-  if (theta < kSlerpNlerpAngle) {
-    for (int i = 0; i < 4; ++i) out[i] = na[i] + u * (nb[i] - na[i]);
+Slerp::Slerp(const double* a, const double* b) {
+  normalizeOnOneHemisphere(a, b, a_, b_);
+  theta_ = vectorAngle(a_, b_);
+  nlerp_ = theta_ < kSlerpNlerpAngle;
+  if (!nlerp_) inv_sin_ = 1.0 / std::sin(theta_);
+}
+
+void Slerp::at(double u, double* out) const {
+  if (nlerp_) {
+    for (int i = 0; i < 4; ++i) out[i] = a_[i] + u * (b_[i] - a_[i]);
   } else {
-    const double inv_sin = 1.0 / std::sin(theta);
-    const double wa = std::sin((1.0 - u) * theta) * inv_sin;
-    const double wb = std::sin(u * theta) * inv_sin;
-    for (int i = 0; i < 4; ++i) out[i] = wa * na[i] + wb * nb[i];
+    const double wa = std::sin((1.0 - u) * theta_) * inv_sin_;
+    const double wb = std::sin(u * theta_) * inv_sin_;
+    for (int i = 0; i < 4; ++i) out[i] = wa * a_[i] + wb * b_[i];
   }
   normalize4(out);
 }
+
+void slerp(const double* a, const double* b, double u, double* out) { Slerp(a, b).at(u, out); }
 
 }  // namespace animopt

@@ -64,6 +64,8 @@ struct Workspace {
   std::vector<double> sample_times;   // reference: key times, plus subsamples for cubic
   std::vector<double> sample_values;  // reference values, dimension each
   std::vector<double> path_prefix;    // rotation: original path angle up to each sample
+  std::vector<double> sample_units;   // rotation: the reference values normalized
+  double tan2_quarter_tolerance = 0.0;  // rotation: tan^2(tolerance / 4)
   uint32_t candidate_dimension = 0;
   std::vector<double> candidates;     // raw values or continuous axis-angle
   std::vector<double> normalized;     // kLowe: (time, candidates) scaled, 1 + candidate_dimension each
@@ -95,6 +97,14 @@ void buildReference(Workspace& ws) {
     }
   }
   if (curve.path == Path::kRotation) {
+    ws.sample_units.resize(sample_count * 4);
+    for (size_t s = 0; s < sample_count; ++s) {
+      const double* v = &ws.sample_values[s * 4];
+      const double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+      for (int i = 0; i < 4; ++i) ws.sample_units[s * 4 + i] = length > 0 ? v[i] / length : (i == 3 ? 1.0 : 0.0);
+    }
+    const double quarter = 0.25 * std::min(ws.options.tolerance, kPi);
+    ws.tan2_quarter_tolerance = std::tan(quarter) * std::tan(quarter);
     ws.path_prefix.assign(sample_count, 0.0);
     for (size_t s = 1; s < sample_count; ++s) {
       ws.path_prefix[s] = ws.path_prefix[s - 1] + rotationAngle(&ws.sample_values[(s - 1) * 4], &ws.sample_values[s * 4]);
@@ -214,6 +224,28 @@ void findSplitOrPathMiddle(Workspace& ws, Segment& segment) {
   }
 }
 
+// valueError(rotation, sample s, rebuilt) <= tolerance for a unit `rebuilt`: the
+// rotation angle is 4 atan2(|a - b|, |a + b|) for unit a, b on one hemisphere (twice
+// the angle between the 4-vectors), so it is within tolerance exactly when
+// |a - b|^2 <= tan^2(tolerance / 4) |a + b|^2. Decided so
+// where the two sides differ by more than rounding can; the exact angle otherwise,
+// so that the answer is always valueError's.
+bool rotationWithin(const Workspace& ws, size_t s, const double* rebuilt) {
+  const double* a = &ws.sample_units[s * 4];
+  double d = 0.0, m = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    d += (a[i] - rebuilt[i]) * (a[i] - rebuilt[i]);
+    m += (a[i] + rebuilt[i]) * (a[i] + rebuilt[i]);
+  }
+  if (m < d) std::swap(d, m);  // the other hemisphere
+  if (ws.options.tolerance < kPi) {
+    const double bound = ws.tan2_quarter_tolerance * m;
+    if (d < bound * (1.0 - 1e-9)) return true;
+    if (d > bound * (1.0 + 1e-9) + 1e-300) return false;
+  }
+  return valueError(Path::kRotation, 4, &ws.sample_values[s * 4], rebuilt) <= ws.options.tolerance;
+}
+
 bool accept(Workspace& ws, const Segment& segment) {
   const size_t s0 = size_t(segment.first) * ws.samples_per_key;
   const size_t s1 = size_t(segment.last) * ws.samples_per_key;
@@ -225,6 +257,17 @@ bool accept(Workspace& ws, const Segment& segment) {
   const double ta = ws.key_times[segment.first];
   const double tb = ws.key_times[segment.last];
   const uint32_t dim = ws.dimension;
+  if (curve.path == Path::kRotation) {
+    // slerp's per-pair part once (the same bits as detail::interpolateLinear), and
+    // the angle test without atan2 where it is clear (exact: see rotationWithin).
+    const double da[4] = {va[0], va[1], va[2], va[3]}, db[4] = {vb[0], vb[1], vb[2], vb[3]};
+    const Slerp slerp(da, db);
+    for (size_t s = s0 + 1; s < s1; ++s) {
+      slerp.at(detail::intervalFraction(ta, tb, ws.sample_times[s]), ws.rebuilt.data());
+      if (!rotationWithin(ws, s, ws.rebuilt.data())) return false;
+    }
+    return true;
+  }
   for (size_t s = s0 + 1; s < s1; ++s) {
     const double u = detail::intervalFraction(ta, tb, ws.sample_times[s]);
     detail::interpolateLinear(curve.path, dim, va, vb, u, ws.rebuilt.data());

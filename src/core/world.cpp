@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
+#include "animopt/rotation.h"
 #include "animopt/sample.h"
+#include "core/curve_math.h"
+#include "core/parallel.h"
 
 namespace animopt {
 namespace {
@@ -53,7 +57,8 @@ double distance3(const double* a, const double* b) {
 class Poser {
  public:
   Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels)
-      : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0),
+      : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0), slerp_(channels.size()),
+        slerp_key_(channels.size(), SIZE_MAX),
         trs_(skeleton.nodeCount() * 10), rest_(restPose(skeleton)), world_(skeleton.nodeCount() * 16),
         weights_(skeleton.nodeCount()) {
     animated_.assign(skeleton.nodeCount(), 0);
@@ -76,7 +81,20 @@ class Poser {
       const Curve& curve = *channel.curve;
       size_t& k = cursor_[c];
       while (k + 2 < curve.keyCount() && curve.times[k + 1] <= t) ++k;
-      evaluateCurveInInterval(curve, k, t, value_.data());
+      if (channel.path == Path::kRotation && curve.interpolation == Interpolation::kLinear && k + 1 < curve.keyCount() &&
+          t > double(curve.times[k]) && t < double(curve.times[k + 1])) {
+        // What evaluateCurveInInterval computes (slerp), with the key pair's part once.
+        if (slerp_key_[c] != k) {
+          const float* a = curve.keyValue(k);
+          const float* b = curve.keyValue(k + 1);
+          const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
+          slerp_[c] = Slerp(da, db);
+          slerp_key_[c] = k;
+        }
+        slerp_[c].at(detail::intervalFraction(curve.times[k], curve.times[k + 1], t), value_.data());
+      } else {
+        evaluateCurveInInterval(curve, k, t, value_.data());
+      }
       double* p = &trs_[size_t(channel.node) * 10];
       switch (channel.path) {
         case Path::kTranslation: std::copy(value_.begin(), value_.begin() + 3, p); break;
@@ -103,6 +121,8 @@ class Poser {
   const Skeleton& skeleton_;
   const std::vector<ChannelRef>& channels_;
   std::vector<size_t> cursor_;
+  std::vector<Slerp> slerp_;       // per channel, of the key pair slerp_key_ (rotations)
+  std::vector<size_t> slerp_key_;
   std::vector<double> trs_;    // 10 per node: t, q, s
   std::vector<double> rest_;   // the same at rest
   std::vector<double> world_;  // 16 per node
@@ -223,40 +243,67 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       times.push_back(keys[k] + (keys[k + 1] - keys[k]) * double(s) / double(options.subsamples + 1));
   }
 
-  Poser pa(sa, a), pb(sb, b);
-  std::vector<float> all;  // every measured error, for the percentile
-  all.reserve(std::min<size_t>(times.size() * (measured.size() * 4 + weighted.size()), size_t(1) << 26));
-  double sum_squares = 0;
-  size_t count = 0;
-  auto record = [&](size_t node, int axis, double t, double error) {
-    sum_squares += error * error;
-    ++count;
-    if (all.size() < all.capacity()) all.push_back(float(error));
-    result.node_max_error[node] = std::max(result.node_max_error[node], error);
-    if (error > result.worst.error || result.worst.node < 0) result.worst = ErrorSite{int(node), axis, t, error};
+  // Fixed chunks of sample times, each posed from scratch and summed in chunk order:
+  // the result does not depend on the thread count.
+  constexpr size_t kChunk = 512;
+  const size_t chunks = (times.size() + kChunk - 1) / kChunk;
+  const size_t cap = std::min<size_t>(times.size() * (measured.size() * 4 + weighted.size()), size_t(1) << 26);
+  struct Part {
+    std::vector<float> all;  // measured errors, for the percentile
+    std::vector<double> node_max;
+    ErrorSite worst;
+    double sum_squares = 0;
+    size_t count = 0;
   };
-  for (double t : times) {
-    pa.pose(t);
-    pb.pose(t);
-    for (size_t i : measured) {
-      const size_t j = size_t(node_map[i]);
-      for (int axis = -1; axis < 3; ++axis) {
-        if (axis >= 0 && options.shell_distance <= 0) break;
-        double p[3], q[3];
-        pa.point(i, axis, options.shell_distance, p);
-        pb.point(j, axis, options.shell_distance, q);
-        record(i, axis, t, distance3(p, q));
+  std::vector<Part> parts(chunks);
+  detail::parallelFor(chunks, options.threads, [&](size_t c) {
+    Part& part = parts[c];
+    part.node_max.assign(n, 0.0);
+    part.all.reserve(std::min(cap, kChunk * (measured.size() * 4 + weighted.size())));
+    Poser pa(sa, a), pb(sb, b);
+    auto record = [&](size_t node, int axis, double t, double error) {
+      part.sum_squares += error * error;
+      ++part.count;
+      part.all.push_back(float(error));
+      part.node_max[node] = std::max(part.node_max[node], error);
+      if (error > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, error};
+    };
+    const size_t end = std::min(times.size(), (c + 1) * kChunk);
+    for (size_t ti = c * kChunk; ti < end; ++ti) {
+      const double t = times[ti];
+      pa.pose(t);
+      pb.pose(t);
+      for (size_t i : measured) {
+        const size_t j = size_t(node_map[i]);
+        for (int axis = -1; axis < 3; ++axis) {
+          if (axis >= 0 && options.shell_distance <= 0) break;
+          double p[3], q[3];
+          pa.point(i, axis, options.shell_distance, p);
+          pb.point(j, axis, options.shell_distance, q);
+          record(i, axis, t, distance3(p, q));
+        }
+      }
+      for (size_t i : weighted) {
+        const std::vector<double>& wa = pa.weights(i);
+        const std::vector<double>& wb = pb.weights(size_t(node_map[i]));
+        const std::vector<double>& d = sa.morph_displacement.size() > i ? sa.morph_displacement[i] : std::vector<double>();
+        double error = 0;
+        for (size_t k = 0; k < wa.size(); ++k)
+          error += std::fabs(wa[k] - (k < wb.size() ? wb[k] : 0.0)) * (k < d.size() ? d[k] : 0.0);
+        record(i, 3, t, error);
       }
     }
-    for (size_t i : weighted) {
-      const std::vector<double>& wa = pa.weights(i);
-      const std::vector<double>& wb = pb.weights(size_t(node_map[i]));
-      const std::vector<double>& d = sa.morph_displacement.size() > i ? sa.morph_displacement[i] : std::vector<double>();
-      double error = 0;
-      for (size_t k = 0; k < wa.size(); ++k)
-        error += std::fabs(wa[k] - (k < wb.size() ? wb[k] : 0.0)) * (k < d.size() ? d[k] : 0.0);
-      record(i, 3, t, error);
-    }
+  });
+  std::vector<float> all;
+  all.reserve(cap);
+  double sum_squares = 0;
+  size_t count = 0;
+  for (Part& part : parts) {
+    sum_squares += part.sum_squares;
+    count += part.count;
+    all.insert(all.end(), part.all.begin(), part.all.begin() + ptrdiff_t(std::min(part.all.size(), cap - all.size())));
+    for (size_t node = 0; node < n; ++node) result.node_max_error[node] = std::max(result.node_max_error[node], part.node_max[node]);
+    if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
   }
   result.sample_count = times.size();
   result.point_count = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();

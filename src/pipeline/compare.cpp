@@ -95,6 +95,7 @@ CompareReport compareDocuments(const gltf::Document& first, const gltf::Document
   const Skeleton s1 = gltf::skeletonOf(first), s2 = gltf::skeletonOf(second);
   const std::vector<int> map = matchNodes(first, second);
   WorldErrorOptions world_options;
+  world_options.threads = 0;  // one per core: the result is the same
   world_options.shell_distance = report.shell_distance;
 
   std::map<std::string, size_t> second_by_name;

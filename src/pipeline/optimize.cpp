@@ -6,14 +6,18 @@
 #include "animopt/sample.h"
 #include "animopt/version.h"
 #include "animopt/world.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <set>
+#include <tuple>
 #include <cstdio>
+#include <cstring>
 
 namespace animopt {
 namespace {
@@ -444,9 +448,53 @@ const float* restValueOf(const gltf::Document& doc, uint32_t a, size_t s) {
   return nullptr;
 }
 
+// The results of one animation's simplifications by (sampler, tolerance, method):
+// the world plans ask for the same ones many times (about half of them, measured).
+// A pure function's memo: the output is the same with or without it. Bounded by the
+// keys it holds.
+class SimplifyCache {
+ public:
+  // Thread-safe; a found result is copied out.
+  bool find(size_t sampler, double tolerance, Method method, SimplifyResult* out) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = results_.find(key(sampler, tolerance, method));
+    if (it == results_.end()) return false;
+    *out = it->second;
+    return true;
+  }
+  void insert(size_t sampler, double tolerance, Method method, const SimplifyResult& result, double seconds) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    simplify_seconds += seconds;
+    const size_t keys = result.kept.size() + result.curve.keyCount();
+    if (held_ + keys > kMaxKeys) return;
+    if (results_.emplace(key(sampler, tolerance, method), result).second) held_ += keys;
+  }
+
+ private:
+  static constexpr size_t kMaxKeys = size_t(1) << 24;
+  using Key = std::tuple<size_t, uint64_t, int>;
+  static Key key(size_t sampler, double tolerance, Method method) {
+    uint64_t bits;
+    std::memcpy(&bits, &tolerance, sizeof(bits));
+    return Key(sampler, bits, int(method));
+  }
+  mutable std::mutex mutex_;
+  std::map<Key, SimplifyResult> results_;
+  size_t held_ = 0;
+
+ public:
+  // Time spent simplifying (misses only; thread time summed) and verifying, seconds.
+  double simplify_seconds = 0.0;
+  double verify_seconds = 0.0;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, const std::vector<int>& rest_node,
                              const std::vector<SamplerStorage>& storage, double tolerance,
-                             const OptimizeOptions& options) {
+                             const OptimizeOptions& options, SimplifyCache* cache = nullptr) {
   const gltf::Animation& animation = doc.animations()[a];
   if (rest_node[s] >= 0) {
     Path path = Path::kTranslation;
@@ -455,7 +503,12 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
     const double deviation = restDeviation(animation.samplers[s], doc.nodes()[size_t(rest_node[s])], path);
     if (deviation <= tolerance) return droppedResult(deviation);
   }
-  return simplifySampler(animation.samplers[s], storage[s], tolerance, options, restValueOf(doc, a, s));
+  SimplifyResult result;
+  if (cache != nullptr && cache->find(s, tolerance, options.method, &result)) return result;
+  const auto start = std::chrono::steady_clock::now();
+  result = simplifySampler(animation.samplers[s], storage[s], tolerance, options, restValueOf(doc, a, s));
+  if (cache != nullptr) cache->insert(s, tolerance, options.method, result, secondsSince(start));
+  return result;
 }
 
 // An animation keeps at least one channel: when every sampler was dropped, the
@@ -613,7 +666,7 @@ struct WorldPlan {
 WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_t a, const OptimizeOptions& options,
                     const std::vector<SamplerStorage>& storage, const std::vector<double>& node_bound, double shell,
                     const std::vector<double>& levers, const std::vector<double>& parent_scales,
-                    Method search_method, bool refine, const WorldPlan* start = nullptr) {
+                    Method search_method, bool refine, SimplifyCache* cache, const WorldPlan* start = nullptr) {
   constexpr double kPi = 3.14159265358979323846;
   const gltf::Animation& animation = doc.animations()[a];
   const size_t nodes = doc.nodes().size();
@@ -692,6 +745,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   const std::vector<ChannelRef> original = gltf::channelsOf(doc, a);
   WorldErrorOptions world_options;
   world_options.shell_distance = shell;
+  world_options.threads = options.threads;
   std::vector<Curve> reduced(samplers);
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
     for (size_t s = 0; s < samplers; ++s)
@@ -702,7 +756,10 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       if (channel.core_path && !results[channel.sampler].kept.empty())
         candidate.push_back(ChannelRef{channel.node, channel.path, &reduced[channel.sampler]});
     ++plan.passes;
-    return measureWorldError(sk, original, sk, candidate, identity, world_options);
+    const auto start = std::chrono::steady_clock::now();
+    WorldError error = measureWorldError(sk, original, sk, candidate, identity, world_options);
+    cache->verify_seconds += secondsSince(start);
+    return error;
   };
   auto failingNodes = [&](const WorldError& error) {
     std::vector<size_t> failing;
@@ -716,8 +773,9 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   split_options.method = search_method;
   auto runWith = [&](const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     out->assign(samplers, SimplifyResult());
-    for (size_t s = 0; s < samplers; ++s)
-      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with);
+    detail::parallelFor(samplers, options.threads, [&](size_t s) {
+      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with, cache);
+    });
     keepOneChannel(doc, a, rest_node, storage, tolerance, with, out);
     keepDuration(doc, a, storage, tolerance, with, out);
   };
@@ -886,10 +944,15 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     std::vector<std::array<SimplifyResult, kM>> at(samplers);
     std::vector<std::array<double, kM>> bytes_at(samplers);
     double lo_rate = HUGE_VAL, hi_rate = 0;
+    detail::parallelFor(balanced.size() * kM, options.threads, [&](size_t i) {
+      const size_t s = balanced[i / kM];
+      const int m = int(i % kM);
+      at[s][m] = m == kOne ? best_results[s]
+                           : reduceSampler(doc, a, s, rest_node, storage, best_tolerance[s] * multiplier[m], options, cache);
+    });
     for (size_t s : balanced) {
       for (int m = 0; m < kM; ++m) {
         const double t = best_tolerance[s] * multiplier[m];
-        at[s][m] = m == kOne ? best_results[s] : reduceSampler(doc, a, s, rest_node, storage, t, options);
         const SimplifyResult& r = at[s][m];
         const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
         bytes_at[s][m] = double(r.kept.size()) *
@@ -960,9 +1023,13 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     std::vector<double> trial = best_tolerance;
     std::vector<SimplifyResult> traded = best_results;
     bool tightened = false;
+    std::vector<SimplifyResult> tighter(samplers);
+    detail::parallelFor(samplers, options.threads, [&](size_t s) {
+      if (tradable(s)) tighter[s] = reduceSampler(doc, a, s, rest_node, storage, 0.5 * trial[s], options, cache);
+    });
     for (size_t s = 0; s < samplers; ++s) {
       if (!tradable(s)) continue;
-      SimplifyResult r = reduceSampler(doc, a, s, rest_node, storage, 0.5 * trial[s], options);
+      SimplifyResult& r = tighter[s];
       if (r.kept.size() >= 2 && bytesOf(s, r, 0.5 * trial[s]) <= bytesOf(s, traded[s], trial[s])) {
         trial[s] *= 0.5;
         traded[s] = std::move(r);
@@ -984,9 +1051,11 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     for (const double scale : {2.0, 4.0}) {
       std::vector<Gain> gains;
       std::vector<SimplifyResult> looser(samplers);
+      detail::parallelFor(samplers, options.threads, [&](size_t s) {
+        if (tradable(s)) looser[s] = reduceSampler(doc, a, s, rest_node, storage, scale * best_tolerance[s], options, cache);
+      });
       for (size_t s = 0; s < samplers; ++s) {
         if (!tradable(s)) continue;
-        looser[s] = reduceSampler(doc, a, s, rest_node, storage, scale * best_tolerance[s], options);
         const int64_t gain = int64_t(bytesOf(s, best_results[s], best_tolerance[s])) -
                              int64_t(bytesOf(s, looser[s], scale * best_tolerance[s]));
         if (looser[s].kept.size() >= 2 && gain > 0) gains.push_back({gain, s});
@@ -1107,13 +1176,14 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     if (report.already_optimized) {
       keepEverything();
     } else if (options.world_bound) {
+      SimplifyCache cache;
       WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
-                                 Method::kRecursiveSplit, /*refine=*/false);
+                                 Method::kRecursiveSplit, /*refine=*/false, &cache);
       if (options.method == Method::kOptimal) {
         // Also the whole search with optimal spans: where errors pile up less, it
         // goes further. The plan with fewer bytes (estimated) wins, the first on ties.
         WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
-                                    Method::kOptimal, /*refine=*/false);
+                                    Method::kOptimal, /*refine=*/false, &cache);
         other.passes += plan.passes;
         if (estimatedAnimationBytes(animation, storage, other.tolerance, other.simplified) <
             estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified))
@@ -1122,9 +1192,11 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       }
       // The budget steps and shared key times, on the winner only.
       WorldPlan refined = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
-                                    options.method, /*refine=*/true, &plan);
+                                    options.method, /*refine=*/true, &cache, &plan);
       refined.passes += plan.passes;
       plan = std::move(refined);
+      report.simplify_seconds += cache.simplify_seconds;
+      report.verify_seconds += cache.verify_seconds;
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
       animation_report.world = worldReport(doc, plan.error);
@@ -1138,9 +1210,10 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
         slot = slot < 0 ? t : std::min(slot, t);
       }
       const std::vector<int> rest_node = droppableSamplers(doc, a, options);
-      for (uint32_t s = 0; s < animation.samplers.size(); ++s)
+      detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
         if (animation.samplers[s].simplifiable)
           simplified[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], options);
+      });
       keepOneChannel(doc, a, rest_node, storage, tolerance, options, &simplified);
       keepDuration(doc, a, storage, tolerance, options, &simplified);
       if (options.share_key_times) shareFullKeySets(animation, storage, tolerance, &simplified);

@@ -94,6 +94,11 @@ std::string reportSummary(const OptimizeReport& r) {
 
 std::string reportTable(const OptimizeReport& r) {
   std::string out = format("  reference size %.6g (%s)\n", r.reference_size, r.reference_basis.c_str());
+  out += format("  time: optimize %.3f s (simplify %.3f s, verify %.3f s)", r.seconds, r.simplify_seconds,
+                r.verify_seconds);
+  if (r.load_seconds >= 0) out += format(", load %.3f s", r.load_seconds);
+  if (r.write_seconds >= 0) out += format(", write %.3f s", r.write_seconds);
+  out += "\n";
   if (r.world_bound) {
     out += format("  world bound %.6g, shell distance %.6g\n", r.max_error, r.shell_distance);
     for (const AnimationReport& a : r.animations)
@@ -219,6 +224,11 @@ std::string reportJson(const OptimizeReport& r) {
   j["sizes"] = {{"before", splitJson(r.split_before)}, {"after", splitJson(r.split_after)}};
   j["warnings"] = r.warnings;
   j["seconds"] = r.seconds;
+  // Per stage; load and write where the caller measured them (else null).
+  j["stages"] = {{"load", r.load_seconds >= 0 ? Json(r.load_seconds) : Json()},
+                 {"simplify", r.simplify_seconds},
+                 {"verify", r.verify_seconds},
+                 {"write", r.write_seconds >= 0 ? Json(r.write_seconds) : Json()}};
   return j.dump(2) + "\n";
 }
 

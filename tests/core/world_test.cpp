@@ -66,6 +66,40 @@ TEST(World, RootRotationErrorMovesTheTipByLeverTimesAngle) {
   EXPECT_EQ(measureWorldError(s, {{0, Path::kRotation, &a}}, s, {{0, Path::kRotation, &a}}, identity, options).max_error, 0.0);
 }
 
+// Many sample times (more than one chunk of 512) on several threads: every field the
+// same as on one.
+TEST(World, TheSameResultOnEveryThreadCount) {
+  const Skeleton s = smallChain();
+  std::vector<float> times, a_angles, b_angles;
+  for (int k = 0; k < 3000; ++k) {
+    times.push_back(float(k) / 120.0f);
+    a_angles.push_back(float(std::sin(k * 0.01)));
+    b_angles.push_back(float(std::sin(k * 0.01) + 0.001 * std::sin(k * 0.37)));
+  }
+  const Curve a = rotationCurve(times, a_angles), b = rotationCurve(times, b_angles);
+  const Curve c = rotationCurve({0, 25}, {0, 1});
+  const std::vector<int> identity = {0, 1, 2};
+  WorldErrorOptions options;
+  options.shell_distance = 0.1;
+  const std::vector<ChannelRef> first = {{0, Path::kRotation, &a}, {1, Path::kRotation, &c}};
+  const std::vector<ChannelRef> second = {{0, Path::kRotation, &b}, {1, Path::kRotation, &c}};
+  const WorldError one = measureWorldError(s, first, s, second, identity, options);
+  EXPECT_GT(one.sample_count, 512u * 4);
+  EXPECT_GT(one.max_error, 0.0);
+  for (int threads : {2, 3, 8, 0}) {
+    options.threads = threads;
+    const WorldError many = measureWorldError(s, first, s, second, identity, options);
+    EXPECT_EQ(many.max_error, one.max_error) << threads;
+    EXPECT_EQ(many.rms_error, one.rms_error) << threads;
+    EXPECT_EQ(many.p99_error, one.p99_error) << threads;
+    EXPECT_EQ(many.node_max_error, one.node_max_error) << threads;
+    EXPECT_EQ(many.worst.node, one.worst.node) << threads;
+    EXPECT_EQ(many.worst.axis, one.worst.axis) << threads;
+    EXPECT_EQ(many.worst.time, one.worst.time) << threads;
+    EXPECT_EQ(many.sample_count, one.sample_count) << threads;
+  }
+}
+
 TEST(World, ShellPointsSeeALeafTurn) {
   const Skeleton s = smallChain();
   const Curve turn = rotationCurve({0, 1}, {0, 0.5f});

@@ -331,21 +331,32 @@ TEST_F(Preservation, OptimizeKeepsWhatItDoesNotOwn) {
   }
 }
 
-TEST_F(Preservation, SameInputSameBytes) {
+// Fresh runs give the same bytes, whatever the thread count (1, 2, 5, one per core).
+TEST_F(Preservation, SameInputSameBytesForEveryThreadCount) {
   for (const std::string& path : testFiles()) {
     SCOPED_TRACE(path);
     auto in = animopt::gltf::loadFile(path);
     ASSERT_TRUE(in.ok()) << in.status().message();
     std::vector<uint8_t> first;
-    for (int run = 0; run < 2; ++run) {
+    std::string first_report;
+    for (int threads : {1, 2, 5, 0}) {
       auto again = animopt::gltf::loadFile(path);  // a fresh load: nothing cached
       ASSERT_TRUE(again.ok());
-      const OptimizeOptions options;
-      const animopt::OptimizeResult result = animopt::optimizeDocument(again.value(), options);
+      OptimizeOptions options;
+      options.threads = threads;
+      animopt::OptimizeResult result = animopt::optimizeDocument(again.value(), options);
       auto files_out = animopt::gltf::saveMemory(again.value(), result.edits, FileFormat::kGlb, "out.glb");
       ASSERT_TRUE(files_out.ok());
-      if (run == 0) first = files_out.value()[0].bytes;
-      else EXPECT_TRUE(first == files_out.value()[0].bytes) << "two runs differ";
+      // The report too, but for its clocks.
+      result.report.seconds = result.report.simplify_seconds = result.report.verify_seconds = 0;
+      const std::string report = animopt::reportJson(result.report);
+      if (threads == 1) {
+        first = files_out.value()[0].bytes;
+        first_report = report;
+      } else {
+        EXPECT_TRUE(first == files_out.value()[0].bytes) << "threads " << threads << ": the bytes differ";
+        EXPECT_EQ(first_report, report) << "threads " << threads;
+      }
     }
   }
 }
