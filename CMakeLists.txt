@@ -45,7 +45,7 @@ set_source_files_properties(src/gltf/tinygltf_impl.cpp PROPERTIES COMPILE_OPTION
 
 add_executable(animopt_cli src/cli/main.cpp)
 set_target_properties(animopt_cli PROPERTIES OUTPUT_NAME animopt)
-target_link_libraries(animopt_cli PRIVATE animopt::animopt CLI11::CLI11)
+target_link_libraries(animopt_cli PRIVATE animopt::animopt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(animopt_cli PRIVATE ${ANIMOPT_WARNINGS})
 
 if(ANIMOPT_BUILD_SAMPLES)

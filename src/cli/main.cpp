@@ -3,8 +3,10 @@
 // (0 done, 1 usage, 2 unreadable or invalid input, 3 unsupported input, 4 output failure,
 // 5 compare: above the bound).
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -12,6 +14,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <cstring>
+#include <algorithm>
+#include <map>
+#include <filesystem>
 #include <string>
 
 #include "animopt/gltf/gltf_io.h"
@@ -31,8 +37,10 @@ struct OptimizeCli {
   std::string shell_distance;
   std::string preset;
   std::vector<std::string> joint_errors;
-  std::string input;
+  std::vector<std::string> inputs;  // files, or folders (searched for .gltf/.glb)
   std::string output;
+  std::string out_dir;
+  bool continue_on_error = false;
   bool in_place = false;
   bool drop_rest_channels = false;
   bool reoptimize = false;
@@ -186,6 +194,207 @@ Status worldOptions(const OptimizeCli& cli, bool per_channel_given, animopt::Opt
   return Status();
 }
 
+// A progress line on stderr, only when stderr is a terminal (and not --quiet).
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled) {}
+  void show(const std::string& text) {
+    if (!enabled_) return;
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void clear() {
+    if (enabled_ && shown_) std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+};
+
+// One file: load, optimize, (Draco), write; prints its summary unless quiet. The
+// report (with load and write times) goes to *report when the file was written.
+Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& options, const std::string& input,
+                   const std::string& output, bool print, Progress* progress, const std::string& prefix,
+                   animopt::OptimizeReport* out_report) {
+  if (!animopt::gltf::formatFromPath(output).ok())
+    return animopt::usageError(output + ": the output must end in .gltf or .glb");
+  if (!cli.in_place && sameFile(input, output))
+    return animopt::usageError(output + ": names the input; refusing to write over it (use --in-place)");
+  auto since = [](std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto start = std::chrono::steady_clock::now();
+  progress->show(prefix + input + ": loading");
+  auto doc = load(input);
+  if (!doc.ok()) return doc.status();
+  const double load_seconds = since(start);
+  progress->show(prefix + input + ": simplifying and verifying");
+  animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
+  animopt::gltf::DracoStats draco;
+  if (cli.draco) {
+    progress->show(prefix + input + ": Draco");
+    ANIMOPT_RETURN_IF_ERROR(animopt::gltf::applyDraco(doc.value(), cli.draco_options, &draco));
+  }
+  animopt::gltf::SaveStats stats;
+  progress->show(prefix + input + ": writing");
+  start = std::chrono::steady_clock::now();
+  Status status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
+                                          animopt::optimizeGenerator(options), /*never_larger=*/true);
+  if (!status.ok()) return status;
+  animopt::OptimizeReport& report = result.report;
+  report.load_seconds = load_seconds;
+  report.write_seconds = since(start);
+  if (stats.kept_input) animopt::reportKeptInput(&report);
+  animopt::applySaveStats(stats, output, &report);
+  progress->clear();
+  if (!cli.quiet) {
+    for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", input.c_str(), warning.c_str());
+    if (print) {
+      std::printf("%s\n", animopt::reportSummary(report).c_str());
+      if (cli.draco)
+        std::printf("draco: %llu primitives, mesh data %llu -> %llu bytes\n",
+                    static_cast<unsigned long long>(draco.primitives),
+                    static_cast<unsigned long long>(draco.mesh_bytes_before),
+                    static_cast<unsigned long long>(draco.draco_bytes));
+      if (cli.verbose) std::printf("%s", animopt::reportTable(report).c_str());
+    }
+  }
+  *out_report = std::move(report);
+  return Status();
+}
+
+bool hasGltfExtension(const std::string& path) {
+  auto ends = [&](const char* e) {
+    const size_t n = std::strlen(e);
+    return path.size() > n && path.compare(path.size() - n, n, e) == 0;
+  };
+  return ends(".gltf") || ends(".glb");
+}
+
+// The files to optimize, each with its output path (relative to --out-dir: the file
+// name, or for a folder input the path below that folder). Folders are searched
+// recursively in name order.
+Status collectInputs(const OptimizeCli& cli, std::vector<std::pair<std::string, std::string>>* out) {
+  namespace fs = std::filesystem;
+  for (const std::string& input : cli.inputs) {
+    std::error_code ec;
+    if (fs::is_directory(input, ec)) {
+      std::vector<std::string> found;
+      for (fs::recursive_directory_iterator it(input, ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file(ec) && hasGltfExtension(it->path().string())) found.push_back(it->path().string());
+      if (ec) return Status(StatusCode::kInvalidInput, input + ": cannot list the folder: " + ec.message());
+      std::sort(found.begin(), found.end());
+      for (const std::string& f : found) out->emplace_back(f, fs::relative(f, input, ec).string());
+      if (found.empty()) return Status(StatusCode::kInvalidInput, input + ": no .gltf or .glb file in the folder");
+    } else {
+      out->emplace_back(input, fs::path(input).filename().string());
+    }
+  }
+  return Status();
+}
+
+int runOptimizeFiles(const OptimizeCli& cli, const animopt::OptimizeOptions& options) {
+  std::vector<std::pair<std::string, std::string>> files;
+  Status status = collectInputs(cli, &files);
+  if (!status.ok()) return fail(status);
+  const bool batch = files.size() > 1 || !cli.out_dir.empty() || std::filesystem::is_directory(cli.inputs[0]);
+  if (batch && !cli.output.empty())
+    return fail(animopt::usageError("optimize: -o names one output; with several inputs or a folder use --out-dir DIR"));
+  if (!batch) {
+    std::string output = cli.output;
+    if (output.empty() && !cli.in_place)
+      return fail(animopt::usageError("optimize: -o OUT, --out-dir DIR or --in-place is required"));
+    if (output.empty()) output = files[0].first;
+    Progress progress(!cli.quiet && isatty(2));
+    animopt::OptimizeReport report;
+    status = optimizeOne(cli, options, files[0].first, output, true, &progress, "", &report);
+    progress.clear();
+    if (!status.ok()) return fail(Status(status.code(), status.message()));
+    if (!cli.report_path.empty()) {
+      status = writeText(cli.report_path, animopt::reportJson(report));
+      if (!status.ok()) return fail(status);
+    }
+    return 0;
+  }
+  // Batch: each file to --out-dir (or over itself with --in-place), one summary.
+  std::map<std::string, std::string> output_of;  // output -> input, to refuse collisions
+  std::vector<std::string> outputs;
+  for (const auto& [input, relative] : files) {
+    std::string output = cli.out_dir.empty() ? input : (std::filesystem::path(cli.out_dir) / relative).string();
+    if (cli.out_dir.empty() && !cli.in_place)
+      return fail(animopt::usageError("optimize: several inputs need --out-dir DIR (or --in-place)"));
+    if (!output_of.emplace(output, input).second)
+      return fail(animopt::usageError(output + ": two inputs (" + output_of[output] + ", " + input +
+                                      ") would be written there"));
+    outputs.push_back(output);
+  }
+  Progress progress(!cli.quiet && isatty(2));
+  nlohmann::ordered_json batch_json = {{"schema", "animopt-batch-report"}, {"version", 1}};
+  nlohmann::ordered_json file_rows = nlohmann::ordered_json::array();
+  std::vector<std::string> failed;
+  std::string table = "file\tstatus\tfile bytes\tanimation bytes\tkeys\tworld error\n";
+  uint64_t file_before = 0, file_after = 0, anim_before = 0, anim_after = 0, keys_before = 0, keys_after = 0;
+  int first_code = 0;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const std::string& input = files[i].first;
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(outputs[i]).parent_path(), ec);
+    animopt::OptimizeReport report;
+    status = optimizeOne(cli, options, input, outputs[i], false, &progress,
+                         "[" + std::to_string(i + 1) + "/" + std::to_string(files.size()) + "] ", &report);
+    progress.clear();
+    nlohmann::ordered_json row = {{"input", input}, {"output", outputs[i]}, {"ok", status.ok()}};
+    if (!status.ok()) {
+      std::fprintf(stderr, "error: %s\n", status.message().c_str());
+      failed.push_back(input);
+      if (first_code == 0) first_code = int(status.code());
+      row["error"] = status.message();
+      table += input + "\tfailed\t-\t-\t-\t-\n";
+      file_rows.push_back(std::move(row));
+      if (!cli.continue_on_error) break;
+      continue;
+    }
+    row["report"] = nlohmann::ordered_json::parse(animopt::reportJson(report));
+    file_rows.push_back(std::move(row));
+    file_before += report.file_bytes_before, file_after += report.file_bytes_after;
+    anim_before += report.animation_bytes_before, anim_after += report.animation_bytes_after;
+    keys_before += report.keys_before, keys_after += report.keys_after;
+    char line[512];
+    std::snprintf(line, sizeof(line), "%s\tok\t%llu -> %llu\t%llu -> %llu\t%llu -> %llu\t%s\n", input.c_str(),
+                  (unsigned long long)report.file_bytes_before, (unsigned long long)report.file_bytes_after,
+                  (unsigned long long)report.animation_bytes_before, (unsigned long long)report.animation_bytes_after,
+                  (unsigned long long)report.keys_before, (unsigned long long)report.keys_after,
+                  report.world_bound ? (std::to_string(100.0 * report.world.max_error / report.reference_size) + "%").c_str()
+                                     : "-");
+    table += line;
+  }
+  char total[256];
+  std::snprintf(total, sizeof(total), "total (%zu of %zu files)\t%s\t%llu -> %llu\t%llu -> %llu\t%llu -> %llu\t-\n",
+                files.size() - failed.size(), files.size(), failed.empty() ? "ok" : "failed",
+                (unsigned long long)file_before, (unsigned long long)file_after, (unsigned long long)anim_before,
+                (unsigned long long)anim_after, (unsigned long long)keys_before, (unsigned long long)keys_after);
+  table += total;
+  if (!cli.quiet) std::printf("%s", table.c_str());
+  batch_json["files"] = std::move(file_rows);
+  batch_json["totals"] = {{"files", files.size()},     {"failed", failed.size()},  {"file_bytes_before", file_before},
+                          {"file_bytes_after", file_after}, {"animation_bytes_before", anim_before},
+                          {"animation_bytes_after", anim_after}, {"keys_before", keys_before}, {"keys_after", keys_after}};
+  if (!cli.report_path.empty()) {
+    status = writeText(cli.report_path, batch_json.dump(2) + "\n");
+    if (!status.ok()) return fail(status);
+  }
+  if (!failed.empty()) {
+    std::string names;
+    for (const std::string& f : failed) names += (names.empty() ? "" : ", ") + f;
+    std::fprintf(stderr, "error: %zu of %zu files failed: %s\n", failed.size(), files.size(), names.c_str());
+    return first_code != 0 ? first_code : 1;
+  }
+  return 0;
+}
+
 int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   animopt::OptimizeOptions options;
   options.rotation_tolerance_deg = cli.rotation_deg;
@@ -213,52 +422,7 @@ int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
   if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
   if (status.ok()) status = animopt::validateOptions(options);
   if (!status.ok()) return fail(status);
-  std::string output = cli.output;
-  if (output.empty() && !cli.in_place) return fail(animopt::usageError("optimize: -o OUT or --in-place is required"));
-  if (output.empty()) output = cli.input;
-  if (!animopt::gltf::formatFromPath(output).ok())
-    return fail(animopt::usageError(output + ": the output must end in .gltf or .glb"));
-  if (!cli.in_place && sameFile(cli.input, output))
-    return fail(animopt::usageError(output + ": -o names the input; refusing to write over it (use --in-place)"));
-
-  auto since = [](std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  auto start = std::chrono::steady_clock::now();
-  auto doc = load(cli.input);
-  if (!doc.ok()) return fail(doc.status());
-  const double load_seconds = since(start);
-  animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
-  animopt::gltf::DracoStats draco;
-  if (cli.draco) {
-    status = animopt::gltf::applyDraco(doc.value(), cli.draco_options, &draco);
-    if (!status.ok()) return fail(status);
-  }
-  animopt::gltf::SaveStats stats;
-  start = std::chrono::steady_clock::now();
-  status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
-                                   animopt::optimizeGenerator(options), /*never_larger=*/true);
-  if (!status.ok()) return fail(status);
-  animopt::OptimizeReport& report = result.report;
-  report.load_seconds = load_seconds;
-  report.write_seconds = since(start);
-  if (stats.kept_input) animopt::reportKeptInput(&report);
-  animopt::applySaveStats(stats, output, &report);
-  if (!cli.quiet) {
-    for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", cli.input.c_str(), warning.c_str());
-    std::printf("%s\n", animopt::reportSummary(report).c_str());
-    if (cli.draco)
-      std::printf("draco: %llu primitives, mesh data %llu -> %llu bytes\n",
-                  static_cast<unsigned long long>(draco.primitives),
-                  static_cast<unsigned long long>(draco.mesh_bytes_before),
-                  static_cast<unsigned long long>(draco.draco_bytes));
-    if (cli.verbose) std::printf("%s", animopt::reportTable(report).c_str());
-  }
-  if (!cli.report_path.empty()) {
-    status = writeText(cli.report_path, animopt::reportJson(report));
-    if (!status.ok()) return fail(status);
-  }
-  return 0;
+  return runOptimizeFiles(cli, options);
 }
 
 int runCopy(const CopyCli& cli) {
@@ -374,8 +538,13 @@ int main(int argc, char** argv) {
 
   OptimizeCli optimize;
   CLI::App* optimize_cmd = app.add_subcommand("optimize", "Simplify every animation channel and write a smaller glTF");
-  optimize_cmd->add_option("input", optimize.input, "Input .gltf or .glb")->required();
-  optimize_cmd->add_option("-o,--output", optimize.output, "Output .gltf (with a .bin beside it) or .glb");
+  optimize_cmd->add_option("input", optimize.inputs, "Input .gltf or .glb files, or folders (searched recursively)")
+      ->required();
+  optimize_cmd->add_option("-o,--output", optimize.output, "Output .gltf (with a .bin beside it) or .glb (one input)");
+  optimize_cmd->add_option("--out-dir", optimize.out_dir,
+                           "Batch: write each output there, under its file name (or its path below an input folder)");
+  optimize_cmd->add_flag("--continue-on-error", optimize.continue_on_error,
+                         "Batch: go on after a file fails (the exit status still says so, and names it)");
   optimize_cmd->add_flag("--in-place", optimize.in_place, "Allow writing over the input (without -o: write to it)");
   optimize_cmd->add_flag("--drop-rest-channels", optimize.drop_rest_channels,
                          "Remove translation/rotation/scale channels equal to the node's rest value within the "

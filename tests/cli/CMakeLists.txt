@@ -25,10 +25,11 @@ cli_test(negative_tolerance 1 "^error: --translation-tolerance: '-1%'" --absent 
 cli_test(rotation_range 1 "^error: --rotation-tolerance" --absent ${WORK}/t3.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/t3.glb --rotation-tolerance 200)
 cli_test(nan_tolerance 1 "^error: " --absent ${WORK}/t4.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/t4.glb --rotation-tolerance nan)
 cli_test(bad_criterion 1 "^error: .*criterion" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/t5.glb --criterion best)
-cli_test(no_output 1 "^error: optimize: -o OUT or --in-place is required" -- ${TOOL} optimize ${SAMPLES}/walker.glb)
+cli_test(no_output 1 "^error: optimize: -o OUT, --out-dir DIR or --in-place is required" -- ${TOOL} optimize ${SAMPLES}/walker.glb)
 cli_test(bad_extension 1 "must end in .gltf or .glb" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/x.obj)
 cli_test(missing_file 2 "^error: .*missing.glb: cannot open: No such file" --absent ${WORK}/m.glb -- ${TOOL} optimize ${WORK}/missing.glb -o ${WORK}/m.glb)
-cli_test(directory 2 "^error: .*: is a directory" --absent ${WORK}/d.glb -- ${TOOL} optimize ${WORK} -o ${WORK}/d.glb)
+cli_test(directory 1 "^error: optimize: -o names one output; with several inputs or a folder use --out-dir DIR" --absent ${WORK}/d.glb -- ${TOOL} optimize ${WORK} -o ${WORK}/d.glb)
+cli_test(directory_as_file 2 "^error: .*: is a directory" --absent ${WORK}/d.glb -- ${TOOL} inspect ${WORK})
 cli_test(not_json 2 "^error: .*not_json.gltf: invalid JSON" --absent ${WORK}/nj.glb -- ${TOOL} optimize ${WORK}/not_json.gltf -o ${WORK}/nj.glb)
 cli_test(empty 2 "^error: .*empty.glb: the file is empty" --absent ${WORK}/e.glb -- ${TOOL} optimize ${WORK}/empty.glb -o ${WORK}/e.glb)
 cli_test(no_asset 2 "^error: .*no_asset.gltf: " --absent ${WORK}/na.glb -- ${TOOL} inspect ${WORK}/no_asset.gltf)
@@ -126,3 +127,6 @@ add_test(NAME cli.threads_same_bytes
     grep -q 'time: optimize .* s (simplify .* s, verify .* s), load .* s, write .* s' '${WORK}/threads/v.txt'
     grep -q '\"stages\"' '${WORK}/threads/r.json'
     if '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/x.glb' -j -1 2>/dev/null; then exit 1; fi")
+
+# Batch mode: folders, --out-dir, --continue-on-error, the aggregate report, progress.
+add_test(NAME cli.batch COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.sh ${TOOL} ${SAMPLES} ${WORK})
