@@ -247,7 +247,12 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   // the result does not depend on the thread count.
   constexpr size_t kChunk = 512;
   const size_t chunks = (times.size() + kChunk - 1) / kChunk;
-  const size_t cap = std::min<size_t>(times.size() * (measured.size() * 4 + weighted.size()), size_t(1) << 26);
+  // The percentile from every value, or from every stride-th (by time, then point)
+  // where there are more than kPercentileValues: bounded memory on long clips.
+  constexpr size_t kPercentileValues = size_t(1) << 22;
+  const size_t per_time = measured.size() * 4 + weighted.size();
+  const size_t total = times.size() * per_time;
+  const size_t stride = std::max<size_t>(1, (total + kPercentileValues - 1) / kPercentileValues);
   struct Part {
     std::vector<float> all;  // measured errors, for the percentile
     std::vector<double> node_max;
@@ -259,18 +264,20 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   detail::parallelFor(chunks, options.threads, [&](size_t c) {
     Part& part = parts[c];
     part.node_max.assign(n, 0.0);
-    part.all.reserve(std::min(cap, kChunk * (measured.size() * 4 + weighted.size())));
+    part.all.reserve(kChunk * per_time / stride + 1);
     Poser pa(sa, a), pb(sb, b);
+    size_t index = 0;  // of the value: time index * per_time + point
     auto record = [&](size_t node, int axis, double t, double error) {
       part.sum_squares += error * error;
       ++part.count;
-      part.all.push_back(float(error));
+      if (index++ % stride == 0) part.all.push_back(float(error));
       part.node_max[node] = std::max(part.node_max[node], error);
       if (error > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, error};
     };
     const size_t end = std::min(times.size(), (c + 1) * kChunk);
     for (size_t ti = c * kChunk; ti < end; ++ti) {
       const double t = times[ti];
+      index = ti * per_time;
       pa.pose(t);
       pb.pose(t);
       for (size_t i : measured) {
@@ -294,14 +301,17 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       }
     }
   });
+  size_t sampled = 0;
+  for (const Part& part : parts) sampled += part.all.size();
   std::vector<float> all;
-  all.reserve(cap);
+  all.reserve(sampled);
   double sum_squares = 0;
   size_t count = 0;
   for (Part& part : parts) {
     sum_squares += part.sum_squares;
     count += part.count;
-    all.insert(all.end(), part.all.begin(), part.all.begin() + ptrdiff_t(std::min(part.all.size(), cap - all.size())));
+    all.insert(all.end(), part.all.begin(), part.all.end());
+    std::vector<float>().swap(part.all);
     for (size_t node = 0; node < n; ++node) result.node_max_error[node] = std::max(result.node_max_error[node], part.node_max[node]);
     if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
   }
