@@ -574,6 +574,21 @@ std::vector<uint8_t> ancestorsOf(const Skeleton& skeleton, const std::vector<siz
   return marked;
 }
 
+// Bytes of one kept key's values as stored at `tolerance` (three values a key for
+// CUBICSPLINE).
+uint64_t valueBytesPerKey(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
+                          const SimplifyResult& r) {
+  const gltf::ComponentType type = storage.choices[storage.pick(tolerance)].type;
+  return uint64_t(sampler.curve.dimension) * (r.interpolation == Interpolation::kCubicSpline ? 3 : 1) *
+         gltf::componentBytes(type);
+}
+
+// Bytes of a sampler's keys with times of their own: 4 a key, plus the values.
+uint64_t ownKeyBytes(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
+                     const SimplifyResult& r) {
+  return uint64_t(r.kept.size()) * (4 + valueBytesPerKey(sampler, storage, tolerance, r));
+}
+
 // Bytes the animation's samplers will take as written: each distinct kept key set's
 // times once (the writer stores identical accessors once), the values in their
 // stored types, and the samplers that are not simplified as they are.
@@ -590,9 +605,7 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
     const SimplifyResult& r = results[s];
     if (r.kept.empty()) continue;
     if (time_sets.insert(keptTimes(sampler, r)).second) bytes += 4 * r.kept.size();
-    const gltf::ComponentType type = storage[s].choices[storage[s].pick(tolerance[s])].type;
-    const uint64_t per_key = uint64_t(sampler.curve.dimension) * (r.interpolation == Interpolation::kCubicSpline ? 3 : 1);
-    bytes += r.kept.size() * per_key * gltf::componentBytes(type);
+    bytes += r.kept.size() * valueBytesPerKey(sampler, storage[s], tolerance[s], r);
   }
   return bytes;
 }
@@ -953,12 +966,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     for (size_t s : balanced) {
       for (int m = 0; m < kM; ++m) {
         const double t = best_tolerance[s] * multiplier[m];
-        const SimplifyResult& r = at[s][m];
-        const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
-        bytes_at[s][m] = double(r.kept.size()) *
-                         double(4 + uint64_t(animation.samplers[s].curve.dimension) *
-                                        (r.interpolation == Interpolation::kCubicSpline ? 3 : 1) *
-                                        gltf::componentBytes(type));
+        bytes_at[s][m] = double(ownKeyBytes(animation.samplers[s], storage[s], t, at[s][m]));
         if (m > 0) {
           const double rate = (bytes_at[s][m - 1] - bytes_at[s][m]) /
                               (best_tolerance[s] * world_unit[s] * (multiplier[m] - multiplier[m - 1]));
@@ -1014,10 +1022,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // each kept where the bound still holds. Skipped on heavy verifications.
   if (refine && found && !heavy && options.trade_budget) {
     auto bytesOf = [&](size_t s, const SimplifyResult& r, double t) {
-      const gltf::ComponentType type = storage[s].choices[storage[s].pick(t)].type;
-      const uint64_t per_key = uint64_t(animation.samplers[s].curve.dimension) *
-                               (r.interpolation == Interpolation::kCubicSpline ? 3 : 1) * gltf::componentBytes(type);
-      return uint64_t(r.kept.size()) * (4 + per_key);
+      return ownKeyBytes(animation.samplers[s], storage[s], t, r);
     };
     auto tradable = [&](size_t s) { return base[s] >= 0 && best_tolerance[s] > 0 && best_results[s].kept.size() >= 2; };
     std::vector<double> trial = best_tolerance;
