@@ -82,7 +82,8 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
 constexpr uint32_t kCubicSpan = 256;
 
 struct CubicFit {
-  bool ok = false;             // false: not a LINEAR curve of >= 2 keys (nothing else is set)
+  bool ok = false;             // false: not a LINEAR curve of >= 2 keys, or exceeded (nothing else is set)
+  bool exceeded = false;       // stopped: more than max_keys keys
   std::vector<uint32_t> kept;  // ascending indices of the keys kept; first and last always
   Curve curve;                 // CUBICSPLINE, one key per kept key, tangents as stored
   double max_error = 0.0;      // largest error at the original keys, path's error units
@@ -102,8 +103,10 @@ struct CubicFit {
 // is checked. Spans are greedy, the longest that holds from each kept key (at most
 // kCubicSpan keys; found by doubling, then bisection): O(n log kCubicSpan) span fits
 // of O(kCubicSpan) each. Fewer keys than the linear reduction where the curve is
-// smooth, but each key stores three values.
+// smooth, but each key stores three values. Stops (exceeded) as soon as it would keep
+// more than max_keys keys: a caller that only wants a fit below some size is spared
+// the rest.
 CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum = 0.0,
-                        double tangent_limit = HUGE_VAL);
+                        double tangent_limit = HUGE_VAL, size_t max_keys = SIZE_MAX);
 
 }  // namespace animopt

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "animopt/sample.h"
+#include "core/curve_math.h"
 
 namespace animopt {
 namespace {
@@ -27,6 +28,11 @@ struct Fitter {
   double limit = HUGE_VAL;  // largest tangent component storable
   uint32_t dim = 0;
   std::vector<float> values;  // key values, rotations sign-aligned
+  // The original at every point a span checks: point 4k + q is key k's interval at
+  // q / 4 of the way (q = 0: key k itself). Evaluated once, with the arithmetic of
+  // every later check; rotations also as unit 4-vectors, for the quick test.
+  std::vector<double> point_times, point_values, point_units;
+  double tan2_quarter = 0.0;  // rotations: tan^2(tolerance / 4); 0: no quick test
   Curve span;                 // two-key CUBICSPLINE scratch
   std::vector<double> r;      // residuals, scratch
   double out[4 * 64] = {};
@@ -78,13 +84,23 @@ struct Fitter {
     // Checked at every original key inside and at kSubsamples points between each two
     // (the original is LINEAR there; a cubic is not), where a verification looks.
     double worst = 0, worst_time = c.times[i];
-    double original[64];
+    const bool quick = tan2_quarter > 0 && !measure;
+    double unit[4];
     for (size_t k = i; k < j; ++k) {
-      const double a = c.times[k], b = c.times[k + 1];
       for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q) {
-        const double t = q == 0 ? a : a + (b - a) * double(q) / double(kSubsamples + 1);
+        const size_t p = k * (kSubsamples + 1) + size_t(q);
+        const double t = point_times[p];
+        const double* original = &point_values[p * dim];
         evaluateCurveInInterval(span, 0, t, out);
-        evaluateCurveInInterval(c, k, t, original);
+        if (quick) {
+          const double length = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
+          if (length > 0) {
+            for (int x = 0; x < 4; ++x) unit[x] = out[x] / length;
+            const int within = detail::rotationWithinQuick(&point_units[p * 4], unit, tan2_quarter);
+            if (within == 0) return false;
+            if (within == 1) continue;
+          }
+        }
         const double e = valueError(c.path, dim, out, original);
         if (!(e <= tolerance) && !measure) return false;
         if (!(e <= worst)) worst = e, worst_time = t;
@@ -98,7 +114,8 @@ struct Fitter {
 
 }  // namespace
 
-CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum, double tangent_limit) {
+CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum, double tangent_limit,
+                        size_t max_keys) {
   CubicFit result;
   const size_t n = curve.keyCount();
   const uint32_t dim = curve.dimension;
@@ -119,6 +136,30 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
       if (double(p[0]) * q[0] + double(p[1]) * q[1] + double(p[2]) * q[2] + double(p[3]) * q[3] < 0)
         for (int x = 0; x < 4; ++x) q[x] = -q[x];
     }
+  }
+  // The points spans are checked at (see Fitter::point_times).
+  constexpr size_t kPoints = kSubsamples + 1;
+  f.point_times.resize((n - 1) * kPoints + 1);
+  f.point_values.resize(f.point_times.size() * dim);
+  for (size_t k = 0; k < n; ++k) {
+    const double a = curve.times[k];
+    for (size_t q = 0; q < kPoints && (q == 0 || k + 1 < n); ++q) {
+      const size_t p = k * kPoints + q;
+      const double t = q == 0 ? a : a + (double(curve.times[k + 1]) - a) * double(q) / double(kSubsamples + 1);
+      f.point_times[p] = t;
+      evaluateCurveInInterval(curve, k, t, &f.point_values[p * dim]);
+    }
+  }
+  if (curve.path == Path::kRotation && tolerance < 3.14159265358979323846) {
+    const double quarter_tan = std::tan(0.25 * tolerance);
+    f.tan2_quarter = quarter_tan * quarter_tan;
+    f.point_units.resize(f.point_times.size() * 4);
+    for (size_t p = 0; p < f.point_times.size(); ++p) {
+      const double* v = &f.point_values[p * 4];
+      const double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+      for (int x = 0; x < 4; ++x) f.point_units[p * 4 + x] = length > 0 ? v[x] / length : (x == 3 ? 1.0 : 0.0);
+    }
+    if (!(f.tan2_quarter > 0)) f.tan2_quarter = 0.0;
   }
   f.span.path = curve.path;
   f.span.interpolation = Interpolation::kCubicSpline;
@@ -163,6 +204,11 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
     in_tangent.insert(in_tangent.end(), key1, key1 + dim);
     if (!(error <= result.max_error)) result.max_error = error, result.max_error_time = error_time;
     result.kept.push_back(uint32_t(good));
+    if (result.kept.size() > max_keys) {
+      result.kept.clear();
+      result.exceeded = true;
+      return result;
+    }
     i = good;
   }
   const size_t m = result.kept.size();

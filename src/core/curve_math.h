@@ -18,6 +18,28 @@ inline double subsampleTime(double t0, double t1, int j, int count) {
   return t0 + (t1 - t0) * double(j) / double(count + 1);
 }
 
+// For unit 4-vectors a and b (rotations): 1 when the angle between the rotations, as
+// valueError computes it (4 atan2(|a - b|, |a + b|), with b or -b, whichever is
+// nearer), is clearly within the tolerance whose tan^2(tolerance / 4) is given
+// (tolerance < pi), 0 when clearly beyond it, -1 when rounding could decide it (then
+// valueError must). |a - b|^2 <= tan^2(tolerance / 4) |a + b|^2, without atan2.
+inline int rotationWithinQuick(const double* a, const double* b, double tan2_quarter_tolerance) {
+  double d = 0.0, m = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    d += (a[i] - b[i]) * (a[i] - b[i]);
+    m += (a[i] + b[i]) * (a[i] + b[i]);
+  }
+  if (m < d) {  // the other hemisphere
+    const double swap = d;
+    d = m;
+    m = swap;
+  }
+  const double bound = tan2_quarter_tolerance * m;
+  if (d < bound * (1.0 - 1e-9)) return 1;
+  if (d > bound * (1.0 + 1e-9) + 1e-300) return 0;
+  return -1;
+}
+
 // glTF LINEAR between two key values at fraction u: lerp, slerp for rotations.
 void interpolateLinear(Path path, uint32_t dimension, const float* a, const float* b, double u, double* out);
 

@@ -231,17 +231,9 @@ void findSplitOrPathMiddle(Workspace& ws, Segment& segment) {
 // where the two sides differ by more than rounding can; the exact angle otherwise,
 // so that the answer is always valueError's.
 bool rotationWithin(const Workspace& ws, size_t s, const double* rebuilt) {
-  const double* a = &ws.sample_units[s * 4];
-  double d = 0.0, m = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    d += (a[i] - rebuilt[i]) * (a[i] - rebuilt[i]);
-    m += (a[i] + rebuilt[i]) * (a[i] + rebuilt[i]);
-  }
-  if (m < d) std::swap(d, m);  // the other hemisphere
   if (ws.options.tolerance < kPi) {
-    const double bound = ws.tan2_quarter_tolerance * m;
-    if (d < bound * (1.0 - 1e-9)) return true;
-    if (d > bound * (1.0 + 1e-9) + 1e-300) return false;
+    const int quick = detail::rotationWithinQuick(&ws.sample_units[s * 4], rebuilt, ws.tan2_quarter_tolerance);
+    if (quick >= 0) return quick == 1;
   }
   return valueError(Path::kRotation, 4, &ws.sample_values[s * 4], rebuilt) <= ws.options.tolerance;
 }

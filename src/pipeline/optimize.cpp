@@ -406,10 +406,15 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
     const double quantum = choice.type == gltf::ComponentType::kShort  ? 1.0 / 32767
                            : choice.type == gltf::ComponentType::kByte ? 1.0 / 127
                                                                        : 0.0;
-    CubicFit fit = fitCubicSpline(source, simplify_options.tolerance, quantum, quantum > 0 ? 1.0 : HUGE_VAL);
+    // Only a fit of fewer bytes than the linear reduction is of use: the fit stops
+    // past that many keys.
     const uint64_t value_bytes = uint64_t(d) * gltf::componentBytes(choice.type);
+    const uint64_t linear_bytes = result.kept.size() * (4 + value_bytes);
+    const size_t max_keys = size_t((linear_bytes - 1) / (4 + 3 * value_bytes));
+    CubicFit fit =
+        fitCubicSpline(source, simplify_options.tolerance, quantum, quantum > 0 ? 1.0 : HUGE_VAL, max_keys);
     if (fit.ok && fit.max_error <= simplify_options.tolerance &&
-        fit.kept.size() * (4 + 3 * value_bytes) < result.kept.size() * (4 + value_bytes)) {
+        fit.kept.size() * (4 + 3 * value_bytes) < linear_bytes) {
       SimplifyResult cubic;
       cubic.kept = std::move(fit.kept);
       cubic.interpolation = Interpolation::kCubicSpline;
