@@ -74,9 +74,40 @@ struct SimplifyResult {
 // segment never spans 180 degrees or more of the original path.
 // LINEAR: recursive split. STEP: only exact repeats go. CUBICSPLINE: becomes LINEAR
 // when that holds the tolerance with fewer bytes, else is kept whole.
-// Never recursive (no stack depth limit); worst case O(n^2) time for n keys,
-// O(n) extra memory. Lossy within tolerance.
+// Never recursive (no stack depth limit). Segments deeper in the split tree than
+// 2 log2(n) + 8 (balanced trees never are) split at their largest deviation among
+// their middle three quarters of keys, so a curve that would peel one key at a time
+// still takes O(n log n) time; O(n) extra memory. Lossy within tolerance.
 SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options);
+
+// simplifyCurve for one curve at many tolerances. The key that splits a segment does
+// not depend on the tolerance, only whether the segment is accepted; so the whole
+// split tree is built once, each segment with its largest error (it is accepted
+// exactly where that is within the tolerance), and then cut at any tolerance in time
+// linear in the keys kept (kOptimal and CUBICSPLINE originals: plus their own work).
+// simplify(t, m) returns what simplifyCurve returns for tolerance t, method m and
+// this criterion, but for split_order (empty) and, with measure false, max_error and
+// max_error_time (0). Building: O(n log n) time; it holds 16 bytes a key and refers
+// to `curve`, which must outlive it. simplify() may run on several threads at once.
+class CurveSimplifier {
+ public:
+  explicit CurveSimplifier(const Curve& curve, Criterion criterion = Criterion::kAbsolute,
+                           double lowe_threshold = 0.005);
+  SimplifyResult simplify(double tolerance, Method method = Method::kRecursiveSplit, bool measure = true) const;
+  // Levels of the split tree (the whole curve: 1; none: 0).
+  uint32_t depth() const { return depth_; }
+
+ private:
+  const Curve* curve_;
+  Criterion criterion_;
+  double lowe_threshold_;
+  bool trivial_ = false;              // STEP, one key or constant: simplifyCurve's answer
+  uint32_t root_ = UINT32_MAX;        // split key of the whole curve (none: UINT32_MAX)
+  std::vector<uint32_t> left_, right_;  // per split key: those of its two halves
+  std::vector<double> max_error_;     // per split key: its segment's largest error
+  std::vector<double> pair_error_;    // CUBICSPLINE originals: each two neighbouring keys'
+  uint32_t depth_ = 0;
+};
 
 // Longest span (in keys) fitCubicSpline tests.
 constexpr uint32_t kCubicSpan = 256;

@@ -42,6 +42,7 @@ constexpr int kCubicSubsamples = 3;
 struct Segment {
   uint32_t first = 0;
   uint32_t last = 0;
+  uint32_t depth = 0;        // in the split tree (the root: 0)
   uint32_t split = 0;        // interior key of largest deviation
   double deviation = 0.0;    // at `split`: vertical (kAbsolute) or perpendicular (kLowe)
   double significance = 0.0;  // kLowe: largest perpendicular distance / chord length
@@ -72,6 +73,8 @@ struct Workspace {
   std::vector<double> rebuilt;        // dimension
   std::vector<double> direction;      // kLowe chord, 1 + candidate_dimension
   std::vector<Segment> heap;
+  uint32_t balanced_depth = 0;
+  std::vector<double> ratios;         // scratch of maxDeviation
 };
 
 void buildReference(Workspace& ws) {
@@ -150,18 +153,31 @@ void buildCandidates(Workspace& ws) {
   }
 }
 
-// Fills split, deviation and significance of a segment with interior keys.
+// Split-tree depth past which long segments split within their middle (see
+// findSplit): 2 log2(n) + 8. Balanced trees never get there.
+uint32_t balancedDepth(size_t n) {
+  uint32_t log2 = 0;
+  while ((size_t(1) << log2) < n) ++log2;
+  return 2 * log2 + 8;
+}
+
+// Fills split, deviation and significance of a segment with interior keys. Deeper
+// than balancedDepth, a segment of 16 keys or more splits at its largest deviation
+// among its middle three quarters of keys: a curve that would peel one key at a time
+// (O(n^2)) then halves its segments at least by 7/8 per level, O(n log n) in all.
 void findSplit(Workspace& ws, Segment& segment) {
   const uint32_t a = segment.first;
   const uint32_t b = segment.last;
-  segment.split = a + 1;
+  const uint32_t margin = segment.depth > ws.balanced_depth && b - a >= 16 ? (b - a) / 8 : 0;
+  const uint32_t from = a + 1 + margin, to = b - margin;  // interior keys [from, to)
+  segment.split = from;
   segment.deviation = -1.0;
   segment.significance = 0.0;
   if (ws.options.criterion == Criterion::kAbsolute) {
     const uint32_t cdim = ws.candidate_dimension;
     const double* ca = &ws.candidates[size_t(a) * cdim];
     const double* cb = &ws.candidates[size_t(b) * cdim];
-    for (uint32_t k = a + 1; k < b; ++k) {
+    for (uint32_t k = from; k < to; ++k) {
       const double u = detail::intervalFraction(ws.key_times[a], ws.key_times[b], ws.key_times[k]);
       const double* ck = &ws.candidates[size_t(k) * cdim];
       double sum = 0.0;
@@ -188,7 +204,7 @@ void findSplit(Workspace& ws, Segment& segment) {
   }
   const double chord = std::sqrt(chord2);  // > 0: times strictly increase
   for (uint32_t i = 0; i < ndim; ++i) e[i] /= chord;
-  for (uint32_t k = a + 1; k < b; ++k) {
+  for (uint32_t k = from; k < to; ++k) {
     const double* pk = &ws.normalized[size_t(k) * ndim];
     double along = 0.0;
     for (uint32_t i = 0; i < ndim; ++i) along += (pk[i] - pa[i]) * e[i];
@@ -238,34 +254,99 @@ bool rotationWithin(const Workspace& ws, size_t s, const double* rebuilt) {
   return valueError(Path::kRotation, 4, &ws.sample_values[s * 4], rebuilt) <= ws.options.tolerance;
 }
 
-bool accept(Workspace& ws, const Segment& segment) {
+// A segment no tolerance accepts: its original rotation path spans pi or more, or
+// (kLowe) its significance is above the threshold.
+bool neverAccepted(const Workspace& ws, const Segment& segment) {
   const size_t s0 = size_t(segment.first) * ws.samples_per_key;
   const size_t s1 = size_t(segment.last) * ws.samples_per_key;
-  if (!ws.path_prefix.empty() && ws.path_prefix[s1] - ws.path_prefix[s0] >= kPi) return false;
-  if (ws.options.criterion == Criterion::kLowe && segment.significance > ws.options.lowe_threshold) return false;
+  if (!ws.path_prefix.empty() && ws.path_prefix[s1] - ws.path_prefix[s0] >= kPi) return true;
+  return ws.options.criterion == Criterion::kLowe && segment.significance > ws.options.lowe_threshold;
+}
+
+// A segment's end keys: their reference samples, values and times.
+struct SegmentEnds {
+  SegmentEnds(const Workspace& ws, const Segment& segment)
+      : s0(size_t(segment.first) * ws.samples_per_key), s1(size_t(segment.last) * ws.samples_per_key),
+        va(ws.curve->keyValue(segment.first)), vb(ws.curve->keyValue(segment.last)),
+        ta(ws.key_times[segment.first]), tb(ws.key_times[segment.last]) {}
+  size_t s0, s1;
+  const float* va;
+  const float* vb;
+  double ta, tb;
+};
+
+bool accept(Workspace& ws, const Segment& segment) {
+  if (neverAccepted(ws, segment)) return false;
+  const SegmentEnds e(ws, segment);
   const Curve& curve = *ws.curve;
-  const float* va = curve.keyValue(segment.first);
-  const float* vb = curve.keyValue(segment.last);
-  const double ta = ws.key_times[segment.first];
-  const double tb = ws.key_times[segment.last];
   const uint32_t dim = ws.dimension;
   if (curve.path == Path::kRotation) {
     // slerp's per-pair part once (the same bits as detail::interpolateLinear), and
     // the angle test without atan2 where it is clear (exact: see rotationWithin).
-    const double da[4] = {va[0], va[1], va[2], va[3]}, db[4] = {vb[0], vb[1], vb[2], vb[3]};
+    const double da[4] = {e.va[0], e.va[1], e.va[2], e.va[3]}, db[4] = {e.vb[0], e.vb[1], e.vb[2], e.vb[3]};
     const Slerp slerp(da, db);
-    for (size_t s = s0 + 1; s < s1; ++s) {
-      slerp.at(detail::intervalFraction(ta, tb, ws.sample_times[s]), ws.rebuilt.data());
+    for (size_t s = e.s0 + 1; s < e.s1; ++s) {
+      slerp.at(detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]), ws.rebuilt.data());
       if (!rotationWithin(ws, s, ws.rebuilt.data())) return false;
     }
     return true;
   }
-  for (size_t s = s0 + 1; s < s1; ++s) {
-    const double u = detail::intervalFraction(ta, tb, ws.sample_times[s]);
-    detail::interpolateLinear(curve.path, dim, va, vb, u, ws.rebuilt.data());
+  for (size_t s = e.s0 + 1; s < e.s1; ++s) {
+    const double u = detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]);
+    detail::interpolateLinear(curve.path, dim, e.va, e.vb, u, ws.rebuilt.data());
     if (valueError(curve.path, dim, &ws.sample_values[s * dim], ws.rebuilt.data()) > ws.options.tolerance) return false;
   }
   return true;
+}
+
+// For unit 4-vectors a and b: |a - b|^2 / |a + b|^2 with b or -b, whichever is
+// nearer; the rotation angle between them is 4 atan(sqrt of it), so it orders
+// rotation errors without atan2.
+double halfAngleRatio(const double* a, const double* b) {
+  double d = 0.0, m = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    d += (a[i] - b[i]) * (a[i] - b[i]);
+    m += (a[i] + b[i]) * (a[i] + b[i]);
+  }
+  return std::min(d, m) / std::max(std::max(d, m), 1e-300);
+}
+
+// The largest error of a segment rebuilt from its end keys, over the reference
+// samples strictly inside it (what accept compares with the tolerance, sample by
+// sample: accept holds exactly when this is within it); infinity where no tolerance
+// is accepted (a path of pi or more, kLowe's significance). Rotations: the angle
+// itself (atan2) only at the samples whose |a - b|^2 / |a + b|^2 comes within
+// rounding of the largest.
+double maxDeviation(Workspace& ws, const Segment& segment) {
+  if (neverAccepted(ws, segment)) return HUGE_VAL;
+  const SegmentEnds e(ws, segment);
+  const Curve& curve = *ws.curve;
+  const uint32_t dim = ws.dimension;
+  double largest = 0.0;
+  if (curve.path == Path::kRotation) {
+    const double da[4] = {e.va[0], e.va[1], e.va[2], e.va[3]}, db[4] = {e.vb[0], e.vb[1], e.vb[2], e.vb[3]};
+    const Slerp slerp(da, db);
+    ws.ratios.resize(std::max<size_t>(ws.ratios.size(), 4 * (e.s1 - e.s0)));
+    double* rebuilt = ws.ratios.data();  // 4 a sample, then their ratios in place
+    double top = 0.0;
+    for (size_t s = e.s0 + 1; s < e.s1; ++s) {
+      double* r = rebuilt + 4 * (s - e.s0 - 1);
+      slerp.at(detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]), r);
+      top = std::max(top, halfAngleRatio(&ws.sample_units[s * 4], r));
+    }
+    const double near_top = top * (1.0 - 1e-6);
+    for (size_t s = e.s0 + 1; s < e.s1; ++s) {
+      const double* r = rebuilt + 4 * (s - e.s0 - 1);
+      if (halfAngleRatio(&ws.sample_units[s * 4], r) >= near_top) largest = std::max(largest, valueError(Path::kRotation, 4, &ws.sample_values[s * 4], r));
+    }
+    return largest;
+  }
+  for (size_t s = e.s0 + 1; s < e.s1; ++s) {
+    const double u = detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]);
+    detail::interpolateLinear(curve.path, dim, e.va, e.vb, u, ws.rebuilt.data());
+    largest = std::max(largest, valueError(curve.path, dim, &ws.sample_values[s * dim], ws.rebuilt.data()));
+  }
+  return largest;
 }
 
 // True when every key holds the first key's value bit-exactly (cubic: with zero tangents).
@@ -456,48 +537,86 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
   return true;
 }
 
+// The reference, candidates and scratch of one curve (keyCount() >= 2, not constant).
+void prepare(Workspace& ws, const Curve& curve, const SimplifyOptions& options) {
+  const size_t n = curve.keyCount();
+  ws.curve = &curve;
+  ws.options = options;
+  ws.key_count = n;
+  ws.dimension = curve.dimension;
+  ws.samples_per_key = curve.interpolation == Interpolation::kCubicSpline ? kCubicSubsamples + 1 : 1;
+  ws.balanced_depth = balancedDepth(n);
+  buildReference(ws);
+  buildCandidates(ws);
+  ws.rebuilt.resize(curve.dimension);
+}
+
+// Where the recursive split kept `kept` (flags): the result, with kOptimal's keys
+// where asked, CUBICSPLINE originals kept whole where that is not larger, measured
+// where asked.
+SimplifyResult finishKept(Workspace& ws, const std::vector<uint8_t>& kept, Method method, bool measure) {
+  const Curve& curve = *ws.curve;
+  const size_t n = ws.key_count;
+  SimplifyResult result;
+  result.interpolation = Interpolation::kLinear;
+  for (size_t k = 0; k < n; ++k) {
+    if (kept[k]) result.kept.push_back(uint32_t(k));
+  }
+  result.split_keys = uint32_t(result.kept.size());
+  if (method == Method::kOptimal && ws.options.criterion == Criterion::kAbsolute && result.kept.size() > 2) {
+    std::vector<uint32_t> optimal;
+    if (optimalKeys(ws, kept, &optimal) && optimal.size() <= result.kept.size()) result.kept = std::move(optimal);
+  }
+  if (curve.interpolation == Interpolation::kCubicSpline) {
+    const size_t linear_bytes = result.kept.size() * (4 + 4 * size_t(curve.dimension));
+    const size_t cubic_bytes = n * (4 + 12 * size_t(curve.dimension));
+    if (linear_bytes >= cubic_bytes) return keepCubic(curve);
+  }
+  if (measure) measureInto(curve, result);
+  return result;
+}
+
+// One key, or every key the same: the first and last keys.
+SimplifyResult trivialResult(const Curve& curve) {
+  SimplifyResult result;
+  result.interpolation = Interpolation::kLinear;
+  result.kept.push_back(0);
+  if (curve.keyCount() > 1) result.kept.push_back(uint32_t(curve.keyCount() - 1));
+  result.split_order = result.kept;
+  result.split_keys = uint32_t(result.kept.size());
+  measureInto(curve, result);
+  return result;
+}
+
+constexpr uint32_t kNoNode = UINT32_MAX;
+
 }  // namespace
 
 SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options) {
   const size_t n = curve.keyCount();
   if (n == 0) return SimplifyResult();
   if (curve.interpolation == Interpolation::kStep) return simplifyStep(curve);
+  if (n == 1 || isConstant(curve)) return trivialResult(curve);
   const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
 
-  SimplifyResult result;
-  result.interpolation = Interpolation::kLinear;
-  if (n == 1 || isConstant(curve)) {
-    result.kept.push_back(0);
-    if (n > 1) result.kept.push_back(uint32_t(n - 1));
-    result.split_order = result.kept;
-    result.split_keys = uint32_t(result.kept.size());
-    measureInto(curve, result);
-    return result;
-  }
-
   Workspace ws;
-  ws.curve = &curve;
-  ws.options = options;
-  ws.key_count = n;
-  ws.dimension = curve.dimension;
-  ws.samples_per_key = cubic ? kCubicSubsamples + 1 : 1;
-  buildReference(ws);
-  buildCandidates(ws);
-  ws.rebuilt.resize(curve.dimension);
+  prepare(ws, curve, options);
   ws.heap.reserve(n);
   std::vector<uint8_t> kept(n, 0);
   kept[0] = kept[n - 1] = 1;
-  result.split_order.reserve(n);
-  result.split_order.push_back(0);
-  result.split_order.push_back(uint32_t(n - 1));
+  std::vector<uint32_t> split_order;
+  split_order.reserve(n);
+  split_order.push_back(0);
+  split_order.push_back(uint32_t(n - 1));
 
   // A segment without interior keys cannot split: it is checked at once, and failing
   // (only cubic originals have samples inside it) means LINEAR cannot hold the bound.
   bool holds = true;
-  auto enqueue = [&](uint32_t first, uint32_t last) {
+  auto enqueue = [&](uint32_t first, uint32_t last, uint32_t depth) {
     Segment segment;
     segment.first = first;
     segment.last = last;
+    segment.depth = depth;
     if (last - first < 2) {
       if (cubic && !accept(ws, segment)) holds = false;
       return;
@@ -506,34 +625,126 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
     ws.heap.push_back(segment);
     std::push_heap(ws.heap.begin(), ws.heap.end(), lowerPriority);
   };
-  enqueue(0, uint32_t(n - 1));
+  enqueue(0, uint32_t(n - 1), 0);
   while (holds && !ws.heap.empty()) {
     std::pop_heap(ws.heap.begin(), ws.heap.end(), lowerPriority);
     const Segment segment = ws.heap.back();
     ws.heap.pop_back();
     if (accept(ws, segment)) continue;
     kept[segment.split] = 1;
-    result.split_order.push_back(segment.split);
-    enqueue(segment.first, segment.split);
-    enqueue(segment.split, segment.last);
+    split_order.push_back(segment.split);
+    enqueue(segment.first, segment.split, segment.depth + 1);
+    enqueue(segment.split, segment.last, segment.depth + 1);
   }
   if (!holds) return keepCubic(curve);
-
-  for (size_t k = 0; k < n; ++k) {
-    if (kept[k]) result.kept.push_back(uint32_t(k));
-  }
-  result.split_keys = uint32_t(result.kept.size());
-  if (options.method == Method::kOptimal && options.criterion == Criterion::kAbsolute && result.kept.size() > 2) {
-    std::vector<uint32_t> optimal;
-    if (optimalKeys(ws, kept, &optimal) && optimal.size() <= result.kept.size()) result.kept = std::move(optimal);
-  }
-  if (cubic) {
-    const size_t linear_bytes = result.kept.size() * (4 + 4 * size_t(curve.dimension));
-    const size_t cubic_bytes = n * (4 + 12 * size_t(curve.dimension));
-    if (linear_bytes >= cubic_bytes) return keepCubic(curve);
-  }
-  measureInto(curve, result);
+  SimplifyResult result = finishKept(ws, kept, options.method, true);
+  if (result.interpolation == Interpolation::kLinear) result.split_order = std::move(split_order);
   return result;
+}
+
+CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double lowe_threshold)
+    : curve_(&curve), criterion_(criterion), lowe_threshold_(lowe_threshold) {
+  const size_t n = curve.keyCount();
+  if (n == 0 || curve.interpolation == Interpolation::kStep || n == 1 || isConstant(curve)) {
+    trivial_ = true;
+    return;
+  }
+  SimplifyOptions options;
+  options.criterion = criterion;
+  options.lowe_threshold = lowe_threshold;
+  Workspace ws;
+  prepare(ws, curve, options);
+  left_.assign(n, kNoNode);
+  right_.assign(n, kNoNode);
+  max_error_.assign(n, 0.0);
+  if (curve.interpolation == Interpolation::kCubicSpline) {
+    pair_error_.resize(n - 1);
+    for (uint32_t k = 0; k + 1 < n; ++k) {
+      Segment pair;
+      pair.first = k;
+      pair.last = k + 1;
+      pair_error_[k] = maxDeviation(ws, pair);
+    }
+  }
+  // Every segment of two keys or more apart, parents first (an explicit stack: no
+  // recursion depth limit); `slot` is where its split key is linked from.
+  struct Pending {
+    Segment segment;
+    uint32_t* slot;
+  };
+  std::vector<Pending> stack;
+  auto push = [&](uint32_t first, uint32_t last, uint32_t depth, uint32_t* slot) {
+    if (last - first < 2) return;
+    Pending p;
+    p.segment.first = first;
+    p.segment.last = last;
+    p.segment.depth = depth;
+    p.slot = slot;
+    stack.push_back(p);
+  };
+  push(0, uint32_t(n - 1), 0, &root_);
+  while (!stack.empty()) {
+    Pending p = stack.back();
+    stack.pop_back();
+    findSplitOrPathMiddle(ws, p.segment);
+    const uint32_t k = p.segment.split;
+    *p.slot = k;
+    depth_ = std::max(depth_, p.segment.depth + 1);
+    max_error_[k] = maxDeviation(ws, p.segment);
+    push(p.segment.first, k, p.segment.depth + 1, &left_[k]);
+    push(k, p.segment.last, p.segment.depth + 1, &right_[k]);
+  }
+}
+
+SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool measure) const {
+  const Curve& curve = *curve_;
+  SimplifyOptions options;
+  options.tolerance = tolerance;
+  options.criterion = criterion_;
+  options.lowe_threshold = lowe_threshold_;
+  options.method = method;
+  if (trivial_) {
+    SimplifyResult result = simplifyCurve(curve, options);
+    result.split_order.clear();
+    return result;
+  }
+  const size_t n = curve.keyCount();
+  const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
+  std::vector<uint8_t> kept(n, 0);
+  kept[0] = kept[n - 1] = 1;
+  if (cubic && n == 2 && pair_error_[0] > tolerance) return keepCubic(curve);
+  // The cut: a segment within tolerance keeps no interior key, else its split key,
+  // and its two halves are looked at in turn (halves of two keys: cubic originals
+  // only, checked on their own).
+  struct Cut {
+    uint32_t first, last, split;
+  };
+  std::vector<Cut> stack;
+  if (root_ != kNoNode) stack.push_back(Cut{0, uint32_t(n - 1), root_});
+  while (!stack.empty()) {
+    const Cut c = stack.back();
+    stack.pop_back();
+    if (max_error_[c.split] <= tolerance) continue;
+    kept[c.split] = 1;
+    const uint32_t halves[2][3] = {{c.first, c.split, left_[c.split]}, {c.split, c.last, right_[c.split]}};
+    for (const auto& half : halves) {
+      if (half[2] != kNoNode) stack.push_back(Cut{half[0], half[1], half[2]});
+      else if (cubic && half[1] - half[0] == 1 && pair_error_[half[0]] > tolerance) return keepCubic(curve);
+    }
+  }
+  if (method == Method::kRecursiveSplit && !(cubic)) {
+    // No workspace needed: finishKept's optimal and cubic parts do not apply.
+    SimplifyResult result;
+    result.interpolation = Interpolation::kLinear;
+    for (size_t k = 0; k < n; ++k)
+      if (kept[k]) result.kept.push_back(uint32_t(k));
+    result.split_keys = uint32_t(result.kept.size());
+    if (measure) measureInto(curve, result);
+    return result;
+  }
+  Workspace ws;
+  prepare(ws, curve, options);
+  return finishKept(ws, kept, method, measure);
 }
 
 }  // namespace animopt

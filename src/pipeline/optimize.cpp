@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <tuple>
@@ -350,9 +351,13 @@ Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, 
 // - the linear reduction (options.method);
 // - options.cubic: a CUBICSPLINE fit of a LINEAR curve (fitCubicSpline), where it
 //   takes fewer bytes, its tangents stored in the values' type (signed types only).
+// - tree: the split tree of the stored curve at this tolerance (see CurveSimplifier),
+//   or null (simplifyCurve then);
+// - measure false: max_error and max_error_time are left 0 (see measureResult).
 SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
                                const OptimizeOptions& options, const float* rest = nullptr,
-                               bool allow_constant = true) {
+                               bool allow_constant = true, const CurveSimplifier* tree = nullptr,
+                               bool measure = true) {
   const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
   SimplifyOptions simplify_options;
   simplify_options.tolerance = std::max(0.0, tolerance - choice.error);
@@ -364,7 +369,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
   const uint32_t d = input.dimension;
   SimplifyResult result;
   auto finish = [&](SimplifyResult r) {
-    if (!r.kept.empty() && (!choice.original || r.curve.keyCount() > 0)) {
+    if (measure && !r.kept.empty() && (!choice.original || r.curve.keyCount() > 0)) {
       // The error against the input's values, as it will be stored.
       const CurveError error = measureCurveError(input, reducedCurve(sampler, storage, tolerance, r));
       r.max_error = error.max_error;
@@ -398,7 +403,8 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
       return finish(std::move(result));
     }
   }
-  result = simplifyCurve(source, simplify_options);
+  result = tree != nullptr ? tree->simplify(simplify_options.tolerance, options.method, measure)
+                           : simplifyCurve(source, simplify_options);
   const bool signed_type = choice.type == gltf::ComponentType::kFloat || choice.type == gltf::ComponentType::kShort ||
                            choice.type == gltf::ComponentType::kByte;
   if (options.cubic && signed_type && source.interpolation == Interpolation::kLinear && source.keyCount() > 2 &&
@@ -426,6 +432,23 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
     }
   }
   return finish(std::move(result));
+}
+
+// Measures a result simplifySampler left unmeasured: its error against the input's
+// values, as it will be stored (dropped samplers keep theirs).
+void measureResult(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
+                   SimplifyResult* r) {
+  if (r->kept.empty() || !sampler.simplifiable) return;
+  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
+  CurveError error;
+  if (!choice.original || r->curve.keyCount() > 0) {
+    error = measureCurveError(sampler.curve, reducedCurve(sampler, storage, tolerance, *r));
+  } else {
+    const bool cubic = sampler.curve.interpolation == Interpolation::kCubicSpline;
+    error = measureCurveError(sampler.curve, selectKeys(sampler.curve, r->kept, r->interpolation), cubic ? 3 : 0);
+  }
+  r->max_error = error.max_error;
+  r->max_error_time = error.time;
 }
 
 // Per sampler of animation a: the node whose rest value it may be dropped to, or -1
@@ -460,32 +483,52 @@ const float* restValueOf(const gltf::Document& doc, uint32_t a, size_t s) {
 class SimplifyCache {
  public:
   // Thread-safe; a found result is copied out.
-  bool find(size_t sampler, double tolerance, Method method, SimplifyResult* out) const {
+  bool find(size_t sampler, double tolerance, Method method, bool cubic, SimplifyResult* out) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = results_.find(key(sampler, tolerance, method));
+    const auto it = results_.find(key(sampler, tolerance, method, cubic));
     if (it == results_.end()) return false;
     *out = it->second;
     return true;
   }
-  void insert(size_t sampler, double tolerance, Method method, const SimplifyResult& result, double seconds) {
+  void insert(size_t sampler, double tolerance, Method method, bool cubic, const SimplifyResult& result,
+              double seconds) {
     std::lock_guard<std::mutex> lock(mutex_);
     simplify_seconds += seconds;
     const size_t keys = result.kept.size() + result.curve.keyCount();
     if (held_ + keys > kMaxKeys) return;
-    if (results_.emplace(key(sampler, tolerance, method), result).second) held_ += keys;
+    if (results_.emplace(key(sampler, tolerance, method, cubic), result).second) held_ += keys;
   }
 
  private:
   static constexpr size_t kMaxKeys = size_t(1) << 24;
-  using Key = std::tuple<size_t, uint64_t, int>;
-  static Key key(size_t sampler, double tolerance, Method method) {
+  using Key = std::tuple<size_t, uint64_t, int, bool>;
+  static Key key(size_t sampler, double tolerance, Method method, bool cubic) {
     uint64_t bits;
     std::memcpy(&bits, &tolerance, sizeof(bits));
-    return Key(sampler, bits, int(method));
+    return Key(sampler, bits, int(method), cubic);
   }
   mutable std::mutex mutex_;
   std::map<Key, SimplifyResult> results_;
   size_t held_ = 0;
+  std::map<std::pair<size_t, size_t>, std::unique_ptr<CurveSimplifier>> trees_;
+
+ public:
+  // The split tree of sampler s's stored curve `source` (storage choice `choice`),
+  // built on first use. Thread-safe; the tree lives as long as the cache.
+  const CurveSimplifier& tree(size_t s, size_t choice, const Curve& source, const OptimizeOptions& options) {
+    const auto key = std::make_pair(s, choice);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto it = trees_.find(key);
+      if (it != trees_.end()) return *it->second;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    auto built = std::make_unique<CurveSimplifier>(source, options.criterion, options.lowe_threshold);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::lock_guard<std::mutex> lock(mutex_);
+    simplify_seconds += seconds;
+    return *trees_.emplace(key, std::move(built)).first->second;
+  }
 
  public:
   // Time spent simplifying (misses only; thread time summed) and verifying, seconds.
@@ -509,10 +552,18 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
     if (deviation <= tolerance) return droppedResult(deviation);
   }
   SimplifyResult result;
-  if (cache != nullptr && cache->find(s, tolerance, options.method, &result)) return result;
+  if (cache == nullptr)
+    return simplifySampler(animation.samplers[s], storage[s], tolerance, options, restValueOf(doc, a, s));
+  if (cache->find(s, tolerance, options.method, options.cubic, &result)) return result;
+  const gltf::Sampler& sampler = animation.samplers[s];
+  const size_t choice = storage[s].pick(tolerance);
+  const CurveSimplifier& tree =
+      cache->tree(s, choice, storage[s].choices[choice].original ? sampler.curve : storage[s].choices[choice].curve,
+                  options);
   const auto start = std::chrono::steady_clock::now();
-  result = simplifySampler(animation.samplers[s], storage[s], tolerance, options, restValueOf(doc, a, s));
-  if (cache != nullptr) cache->insert(s, tolerance, options.method, result, secondsSince(start));
+  result = simplifySampler(sampler, storage[s], tolerance, options, restValueOf(doc, a, s), true, &tree,
+                           /*measure=*/false);
+  cache->insert(s, tolerance, options.method, options.cubic, result, secondsSince(start));
   return result;
 }
 
@@ -613,12 +664,6 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
     bytes += r.kept.size() * valueBytesPerKey(sampler, storage[s], tolerance[s], r);
   }
   return bytes;
-}
-
-uint64_t keptKeys(const std::vector<SimplifyResult>& results) {
-  uint64_t keys = 0;
-  for (const SimplifyResult& r : results) keys += r.kept.size();
-  return keys;
 }
 
 // Shared key times: samplers whose inputs hold the same key times (often the same
@@ -785,6 +830,14 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       if (error.node_max_error[n] > node_bound[n]) failing.push_back(n);
     return failing;
   };
+  // The largest share of its bound any node's error takes.
+  auto worstShare = [&](const WorldError& error) {
+    double worst = 0;
+    for (size_t n = 0; n < nodes; ++n)
+      if (node_bound[n] > 0) worst = std::max(worst, error.node_max_error[n] / node_bound[n]);
+    return worst;
+  };
+  double guided_power = 1.0;  // see the guided steps
   // The search runs search_method; with the split, kOptimal is then tried on its
   // result (step 4).
   OptimizeOptions split_options = options;
@@ -809,6 +862,10 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // 100,000-node chain) the search for a looser factor and the refinement are
   // skipped: the derived tolerances, verified once, are kept. Deterministic.
   constexpr double kHeavyVerification = 4e6;
+  // Heavy, but not so heavy that a few more verifications cost too much (the
+  // 10-minute reference input: 7.5e7): guided factor steps (below).
+  constexpr double kGuidedVerification = 2e8;
+  constexpr int kGuidedSteps = 3;
   bool heavy = false;
   // Steps 1 to 4 search a plan; from `start` (a plan searched before), only the
   // budget steps (5) and the shared key times (6) run.
@@ -839,6 +896,47 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       best_results = results;
       best_tolerance = tolerance;
       best_error = error;
+    }
+    // Heavy verifications: instead of the factor list, a few steps guided by the
+    // measure. The tightest node's share of its bound grows about as a power of the
+    // factor (error ~ factor^power; power 1 until two factors measure it, then the
+    // secant in log-log), so the next factor aims at 90% of it (at most 8 times
+    // further; after a failure, between the two, aiming at 95%). Each step verified
+    // like any other. These steps reduce with the split alone and no cubic fits, the
+    // quick parts; step 4 then runs the chosen method with fits at the factor found.
+    const double verification_cost = double(best_error.sample_count) * double(best_error.point_count);
+    const bool guided = found && heavy && verification_cost <= kGuidedVerification;
+    if (guided) {
+      split_options.method = Method::kRecursiveSplit;
+      split_options.cubic = false;
+    }
+    double found_share = worstShare(best_error), failed_share = 0;
+    for (int step = 0; guided && step < kGuidedSteps; ++step) {
+      double factor = 0;
+      if (failed_factor > 0) {
+        if (failed_share > found_share && found_share > 0)
+          guided_power = std::log(failed_share / found_share) / std::log(failed_factor / found_factor);
+        factor = found_factor * std::pow(0.95 / std::max(found_share, 1e-300), 1.0 / guided_power);
+        factor = std::min(failed_factor / 1.02, std::max(found_factor * 1.02, factor));
+      } else {
+        factor = found_factor * std::min(8.0, std::max(1.25, std::pow(0.9 / std::max(found_share, 1e-300),
+                                                                       1.0 / guided_power)));
+      }
+      for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
+      run(tolerance, &results);
+      WorldError error = verify(results, tolerance);
+      const double share = worstShare(error);
+      if (!failingNodes(error).empty()) {
+        failed_factor = factor;
+        failed_share = share;
+        continue;
+      }
+      if (share > found_share && found_share > 0) guided_power = std::log(share / found_share) / std::log(factor / found_factor);
+      found_factor = factor;
+      found_share = share;
+      best_results = results;
+      best_tolerance = tolerance;
+      best_error = std::move(error);
     }
     // Bisection (geometric) between the last factor that held and the first that failed.
     for (int step = 0; found && failed_factor > 0 && !heavy && step < 2; ++step) {
@@ -927,16 +1025,24 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     }
     for (size_t s = 0; s < samplers; ++s)
       if (base[s] < 0) best_tolerance[s] = -1.0;
-    // 4. kOptimal: the fewest keys at the tolerances found (a little tighter where that
-    // does not verify, since optimal spans use the whole tolerance more often), kept
-    // where it verifies with fewer keys than the split.
-    if (options.method == Method::kOptimal && search_method == Method::kRecursiveSplit && found) {
-      const uint64_t split_keys = keptKeys(best_results);
-      for (double scale : {1.0, 0.8, 0.64, 0.5}) {
+    // 4. kOptimal (and the cubic fits, where the search ran without them): the fewest
+    // keys at the tolerances found (a little tighter where that does not verify, since
+    // optimal spans use the whole tolerance more often), kept where it verifies with
+    // fewer bytes than the split.
+    if (((options.method == Method::kOptimal && search_method == Method::kRecursiveSplit) ||
+         (options.cubic && !split_options.cubic)) &&
+        found) {
+      const uint64_t split_bytes = estimatedAnimationBytes(animation, storage, best_tolerance, best_results);
+      // Guided (heavy): once at the factor found, then once at the scale the measure
+      // points to.
+      std::vector<double> scales = {1.0, 0.8, 0.64, 0.5};
+      if (guided) scales = {1.0};
+      for (size_t attempt = 0; attempt < scales.size(); ++attempt) {
+        const double scale = scales[attempt];
         std::vector<double> trial = best_tolerance;
         for (double& t : trial) t = t < 0 ? t : t * scale;
         runWith(options, trial, &results);
-        if (keptKeys(results) >= split_keys) break;
+        if (estimatedAnimationBytes(animation, storage, trial, results) >= split_bytes) break;
         WorldError error = verify(results, trial);
         if (failingNodes(error).empty()) {
           best_results = results;
@@ -944,6 +1050,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           best_error = std::move(error);
           break;
         }
+        if (guided && scales.size() == 1)
+          scales.push_back(std::min(0.95, std::max(0.5, std::pow(0.95 / worstShare(error), 1.0 / guided_power))));
       }
     }
   }
@@ -1189,9 +1297,10 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       SimplifyCache cache;
       WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
                                  Method::kRecursiveSplit, /*refine=*/false, &cache);
-      if (options.method == Method::kOptimal) {
+      if (options.method == Method::kOptimal && !plan.heavy) {
         // Also the whole search with optimal spans: where errors pile up less, it
         // goes further. The plan with fewer bytes (estimated) wins, the first on ties.
+        // Not on heavy verifications (step 4 of the first plan tries optimal spans).
         WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
                                     Method::kOptimal, /*refine=*/false, &cache);
         other.passes += plan.passes;
@@ -1209,6 +1318,10 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       report.verify_seconds += cache.verify_seconds;
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
+      // The plan's results come unmeasured (see reduceSampler).
+      detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
+        if (tolerance[s] >= 0) measureResult(animation.samplers[s], storage[s], tolerance[s], &simplified[s]);
+      });
       animation_report.world = worldReport(doc, plan.error);
       animation_report.verify_passes = plan.passes;
     } else {

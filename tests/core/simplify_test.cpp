@@ -370,10 +370,30 @@ void checkLadder(const Curve& curve, const std::vector<double>& ladder, Criterio
   const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
   const bool step = curve.interpolation == Interpolation::kStep;
   std::vector<uint32_t> previous;
+  // The split tree built once answers every tolerance as simplifyCurve does.
+  const CurveSimplifier simplifier(curve, criterion, SimplifyOptions().lowe_threshold);
   for (size_t level = 0; level < ladder.size(); ++level) {
     const double tolerance = ladder[level];
     SCOPED_TRACE(testing::Message() << "tolerance " << tolerance << ", " << n << " keys");
     const SimplifyResult result = simplify(curve, tolerance, criterion);
+    SimplifyResult optimal_direct;
+    if (!step && criterion == Criterion::kAbsolute) {
+      SimplifyOptions options;
+      options.tolerance = tolerance;
+      options.method = Method::kOptimal;
+      optimal_direct = simplifyCurve(curve, options);
+    }
+    for (const Method method : {Method::kRecursiveSplit, Method::kOptimal}) {
+      if (method == Method::kOptimal && (step || criterion != Criterion::kAbsolute)) continue;
+      const SimplifyResult& direct = method == Method::kRecursiveSplit ? result : optimal_direct;
+      const SimplifyResult tree = simplifier.simplify(tolerance, method);
+      ASSERT_EQ(tree.kept, direct.kept) << "method " << int(method);
+      ASSERT_EQ(tree.interpolation, direct.interpolation);
+      ASSERT_EQ(tree.max_error, direct.max_error);
+      ASSERT_EQ(tree.split_keys, direct.split_keys);
+      const SimplifyResult unmeasured = simplifier.simplify(tolerance, method, /*measure=*/false);
+      ASSERT_EQ(unmeasured.kept, direct.kept);
+    }
     const std::vector<uint32_t>& kept = result.kept;
     ASSERT_FALSE(kept.empty());
     ASSERT_EQ(kept.front(), 0u);
@@ -421,10 +441,7 @@ void checkLadder(const Curve& curve, const std::vector<double>& ladder, Criterio
     // The optimal method: never more keys, the same bound, and (below) the brute-force minimum.
     SimplifyResult optimal_result;
     if (!step && criterion == Criterion::kAbsolute) {
-      SimplifyOptions options;
-      options.tolerance = tolerance;
-      options.method = Method::kOptimal;
-      optimal_result = simplifyCurve(curve, options);
+      optimal_result = optimal_direct;
       const std::vector<uint32_t>& best = optimal_result.kept;
       ASSERT_EQ(optimal_result.interpolation, result.interpolation);
       ASSERT_LE(best.size(), kept.size());
@@ -592,6 +609,31 @@ TEST(SimplifyCurve, HundredThousandKeysWithoutRecursion) {
   EXPECT_LE(result.max_error, 0.01);
 }
 
+
+TEST(SimplifyCurve, PeelingCurveIsNotQuadratic) {
+  // A zigzag of growing amplitude, (-1)^k k, on 100,000 keys: every chord's largest
+  // deviation sits next to its end, so a plain recursive split peels one key at a
+  // time: a split tree n deep and about n^2 / 2 = 5e9 key visits. Past the balanced
+  // depth (2 log2 n + 8 = 42), long segments split among their middle three quarters:
+  // the tree stays about 42 + log(n) / log(8 / 7) deep, O(n log n) work. Counted in
+  // depth, not time.
+  const size_t n = 100000;
+  std::vector<float> times(n), values(3 * n, 0.0f);
+  for (size_t k = 0; k < n; ++k) {
+    times[k] = float(k) / 120.0f;
+    values[3 * k] = float(k % 2 ? -double(k) : double(k));
+  }
+  const Curve curve = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, values);
+  const double tolerance = 0.5;
+  const SimplifyResult result = simplify(curve, tolerance);
+  EXPECT_EQ(result.kept.size(), n);  // every key departs from its neighbours' chord
+  EXPECT_LE(result.max_error, tolerance);
+  const CurveSimplifier simplifier(curve);
+  EXPECT_EQ(simplifier.simplify(tolerance).kept, result.kept);
+  EXPECT_GT(simplifier.depth(), 42u);   // it does peel, down to the balanced depth
+  EXPECT_LE(simplifier.depth(), 142u);  // then no longer
+  std::printf("  zigzag on %zu keys: split tree %u deep\n", n, simplifier.depth());
+}
 
 // ---- fitCubicSpline ---------------------------------------------------------------
 
