@@ -43,7 +43,7 @@ class Slerp {
 
  private:
   double a_[4] = {0, 0, 0, 1}, b_[4] = {0, 0, 0, 1};
-  double theta_ = 0.0, inv_sin_ = 0.0;
+  double theta_ = 0.0, inv_sin_ = 0.0, cot_ = 0.0;
   bool nlerp_ = true;
 };
 

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <malloc.h>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -531,6 +532,11 @@ int runInspect(const InspectCli& cli) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Scratch buffers of a few MB come and go per channel: kept on the heap and not
+  // returned to the system between uses, they are not page-faulted in again each
+  // time (glibc would map and unmap each one). Peak memory is unchanged.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, onTerminatingSignal);
   CLI::App app{"animopt: makes glTF 2.0 animations small without making them look different"};
   app.require_subcommand(1);

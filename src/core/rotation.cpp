@@ -179,15 +179,21 @@ Slerp::Slerp(const double* a, const double* b) {
   normalizeOnOneHemisphere(a, b, a_, b_);
   theta_ = vectorAngle(a_, b_);
   nlerp_ = theta_ < kSlerpNlerpAngle;
-  if (!nlerp_) inv_sin_ = 1.0 / std::sin(theta_);
+  if (!nlerp_) {
+    inv_sin_ = 1.0 / std::sin(theta_);
+    cot_ = std::cos(theta_) * inv_sin_;
+  }
 }
 
 void Slerp::at(double u, double* out) const {
   if (nlerp_) {
     for (int i = 0; i < 4; ++i) out[i] = a_[i] + u * (b_[i] - a_[i]);
   } else {
-    const double wa = std::sin((1.0 - u) * theta_) * inv_sin_;
-    const double wb = std::sin(u * theta_) * inv_sin_;
+    // sin((1 - u) theta) / sin(theta) = cos(u theta) - cot(theta) sin(u theta): one
+    // sine and cosine of the same angle (theta <= pi / 2: the keys share a hemisphere).
+    const double s = std::sin(u * theta_), c = std::cos(u * theta_);
+    const double wa = c - cot_ * s;
+    const double wb = s * inv_sin_;
     for (int i = 0; i < 4; ++i) out[i] = wa * a_[i] + wb * b_[i];
   }
   normalize4(out);

@@ -73,6 +73,7 @@ struct Workspace {
   std::vector<double> rebuilt;        // dimension
   std::vector<double> direction;      // kLowe chord, 1 + candidate_dimension
   std::vector<Segment> heap;
+  std::vector<uint32_t> best, previous, split_next;  // optimalKeys
   uint32_t balanced_depth = 0;
   std::vector<double> ratios;         // scratch of maxDeviation
 };
@@ -285,10 +286,16 @@ bool accept(Workspace& ws, const Segment& segment) {
     // the angle test without atan2 where it is clear (exact: see rotationWithin).
     const double da[4] = {e.va[0], e.va[1], e.va[2], e.va[3]}, db[4] = {e.vb[0], e.vb[1], e.vb[2], e.vb[3]};
     const Slerp slerp(da, db);
-    for (size_t s = e.s0 + 1; s < e.s1; ++s) {
+    auto within = [&](size_t s) {
       slerp.at(detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]), ws.rebuilt.data());
-      if (!rotationWithin(ws, s, ws.rebuilt.data())) return false;
-    }
+      return rotationWithin(ws, s, ws.rebuilt.data());
+    };
+    // The middle first: where a smooth curve departs most from the chord, so a
+    // span that fails mostly fails at once (the answer is the same in any order).
+    const size_t middle = (e.s0 + e.s1) / 2;
+    if (middle > e.s0 && !within(middle)) return false;
+    for (size_t s = e.s0 + 1; s < e.s1; ++s)
+      if (s != middle && !within(s)) return false;
     return true;
   }
   for (size_t s = e.s0 + 1; s < e.s1; ++s) {
@@ -445,9 +452,13 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
   const bool rotation = curve.path == Path::kRotation;
   const double tolerance = ws.options.tolerance;
   constexpr uint32_t kUnreached = UINT32_MAX;
-  std::vector<uint32_t> best(n, kUnreached), previous(n, 0);
+  std::vector<uint32_t>& best = ws.best;
+  std::vector<uint32_t>& previous = ws.previous;
+  best.assign(n, kUnreached);
+  previous.assign(n, 0);
   // The recursive split's spans: from each kept key to the next.
-  std::vector<uint32_t> split_next(n, 0);
+  std::vector<uint32_t>& split_next = ws.split_next;
+  split_next.assign(n, 0);
   for (uint32_t k = 0, last = 0; k < n; ++k)
     if (split_kept[k]) {
       if (k > 0) split_next[last] = k;
@@ -537,9 +548,24 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
   return true;
 }
 
+// One workspace a thread, reused by every call on it: its buffers keep their
+// capacity, so the per-key loops of later calls allocate nothing. prepare() resets
+// what a call reads. (No call nests another on the same thread.)
+Workspace& threadWorkspace() {
+  thread_local Workspace ws;
+  return ws;
+}
+
 // The reference, candidates and scratch of one curve (keyCount() >= 2, not constant).
 void prepare(Workspace& ws, const Curve& curve, const SimplifyOptions& options) {
   const size_t n = curve.keyCount();
+  // What only some curves fill (an empty path_prefix means "not a rotation").
+  ws.path_prefix.clear();
+  ws.sample_units.clear();
+  ws.normalized.clear();
+  ws.direction.clear();
+  ws.heap.clear();
+  ws.tan2_quarter_tolerance = 0.0;
   ws.curve = &curve;
   ws.options = options;
   ws.key_count = n;
@@ -599,8 +625,9 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
   if (n == 1 || isConstant(curve)) return trivialResult(curve);
   const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
 
-  Workspace ws;
+  Workspace& ws = threadWorkspace();
   prepare(ws, curve, options);
+  ws.heap.clear();
   ws.heap.reserve(n);
   std::vector<uint8_t> kept(n, 0);
   kept[0] = kept[n - 1] = 1;
@@ -652,7 +679,7 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
   SimplifyOptions options;
   options.criterion = criterion;
   options.lowe_threshold = lowe_threshold;
-  Workspace ws;
+  Workspace& ws = threadWorkspace();
   prepare(ws, curve, options);
   left_.assign(n, kNoNode);
   right_.assign(n, kNoNode);
@@ -742,7 +769,7 @@ SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool m
     if (measure) measureInto(curve, result);
     return result;
   }
-  Workspace ws;
+  Workspace& ws = threadWorkspace();
   prepare(ws, curve, options);
   return finishKept(ws, kept, method, measure);
 }

@@ -58,22 +58,50 @@ class Poser {
  public:
   Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels)
       : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0), slerp_(channels.size()),
-        slerp_key_(channels.size(), SIZE_MAX),
-        trs_(skeleton.nodeCount() * 10), rest_(restPose(skeleton)), world_(skeleton.nodeCount() * 16),
+        slerp_key_(channels.size(), SIZE_MAX), trs_(restPose(skeleton)), world_(skeleton.nodeCount() * 16),
         weights_(skeleton.nodeCount()) {
-    animated_.assign(skeleton.nodeCount(), 0);
+    const size_t n = skeleton.nodeCount();
+    animated_.assign(n, 0);
     for (const ChannelRef& c : channels)
-      if (c.node >= 0 && size_t(c.node) < skeleton.nodeCount() && c.curve && c.curve->keyCount() > 0)
-        animated_[size_t(c.node)] = 1;
+      if (animated(c)) animated_[size_t(c.node)] = 1;
     size_t widest = 4;
     for (const ChannelRef& c : channels)
       if (c.curve) widest = std::max<size_t>(widest, c.curve->dimension);
     value_.resize(widest);
+    // Nodes neither animated nor below an animated one keep their rest world matrix:
+    // computed once; each pose recomputes the others only (parents first).
+    poseToWorld(skeleton_, trs_.data(), animated_.data(), world_.data());
+    std::vector<uint8_t> moving(n, 0), scaled(n, 0);
+    for (const ChannelRef& c : channels)
+      if (animated(c) && c.path == Path::kScale) scaled[size_t(c.node)] = 1;
+    unit_axes_.assign(n, 0);
+    for (int node : skeleton.order) {
+      const size_t i = size_t(node);
+      const int parent = skeleton.parent[i];
+      moving[i] = animated_[i] || (parent >= 0 && moving[size_t(parent)]);
+      if (moving[i]) moving_order_.push_back(i);
+      const float* rest_scale = &skeleton.rest_scale[i * 3];
+      unit_axes_[i] = !scaled[i] && !skeleton.has_matrix[i] && rest_scale[0] == 1.0f && rest_scale[1] == 1.0f &&
+                      rest_scale[2] == 1.0f && (parent < 0 || unit_axes_[size_t(parent)]);
+    }
   }
 
-  // Poses at time t (t never decreases between calls).
+  // Cursors at the key interval holding t; pose() then walks forward from there.
+  void seek(double t) {
+    for (size_t c = 0; c < channels_.size(); ++c) {
+      if (!animated(channels_[c])) continue;
+      const std::vector<float>& times = channels_[c].curve->times;
+      const size_t after = size_t(std::upper_bound(times.begin(), times.end(), t,
+                                                   [](double value, float time) { return value < double(time); }) -
+                                  times.begin());
+      cursor_[c] = after > 0 ? std::min(after - 1, times.size() >= 2 ? times.size() - 2 : 0) : 0;
+      slerp_key_[c] = SIZE_MAX;
+    }
+  }
+
+  // Poses at time t (t never decreases between calls, nor is before a seek's).
+  // Channels write their own parts of the pose; the other parts stay at rest.
   void pose(double t) {
-    std::copy(rest_.begin(), rest_.end(), trs_.begin());
     for (auto& w : weights_) w.clear();
     for (size_t c = 0; c < channels_.size(); ++c) {
       const ChannelRef& channel = channels_[c];
@@ -105,11 +133,32 @@ class Poser {
           break;
       }
     }
-    poseToWorld(skeleton_, trs_.data(), animated_.data(), world_.data());
+    // poseToWorld's arithmetic, on the moving nodes only.
+    double local[16];
+    for (size_t i : moving_order_) {
+      if (skeleton_.has_matrix[i] && !animated_[i]) {
+        std::copy(&skeleton_.rest_matrix[i * 16], &skeleton_.rest_matrix[i * 16] + 16, local);
+      } else {
+        const double* p = &trs_[i * 10];
+        composeTrs(p, p + 3, p + 7, local);
+      }
+      const int parent = skeleton_.parent[i];
+      if (parent < 0) std::copy(local, local + 16, &world_[i * 16]);
+      else multiplyAffine(&world_[size_t(parent) * 16], local, &world_[i * 16]);
+    }
   }
 
   // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z) of node i, world space.
-  void point(size_t i, int axis, double shell, double* out) const { worldPoint(&world_[i * 16], axis, shell, out); }
+  // Where no scale applies to the node or its ancestors, its axes are unit vectors
+  // (products of rotations, to rounding) and are not normalized again.
+  void point(size_t i, int axis, double shell, double* out) const {
+    const double* m = &world_[i * 16];
+    if (axis < 0 || !unit_axes_[i]) {
+      worldPoint(m, axis, shell, out);
+      return;
+    }
+    for (int k = 0; k < 3; ++k) out[k] = m[12 + k] + shell * m[axis * 4 + k];
+  }
 
   const std::vector<double>& weights(size_t i) const { return weights_[i]; }
 
@@ -123,9 +172,10 @@ class Poser {
   std::vector<size_t> cursor_;
   std::vector<Slerp> slerp_;       // per channel, of the key pair slerp_key_ (rotations)
   std::vector<size_t> slerp_key_;
-  std::vector<double> trs_;    // 10 per node: t, q, s
-  std::vector<double> rest_;   // the same at rest
+  std::vector<double> trs_;    // 10 per node: t, q, s (at rest where no channel writes)
   std::vector<double> world_;  // 16 per node
+  std::vector<size_t> moving_order_;  // animated nodes and their descendants, parents first
+  std::vector<uint8_t> unit_axes_;    // per node: no scale on it or above it
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
   std::vector<double> value_;
@@ -228,9 +278,16 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       weighted.push_back(size_t(c.node));
 
   std::vector<double> keys;
+  std::vector<const std::vector<float>*> added;  // distinct time arrays (channels often share one)
   for (const auto* channels : {&a, &b})
-    for (const ChannelRef& c : *channels)
-      if (c.curve) keys.insert(keys.end(), c.curve->times.begin(), c.curve->times.end());
+    for (const ChannelRef& c : *channels) {
+      if (!c.curve) continue;
+      const std::vector<float>& times = c.curve->times;
+      if (std::any_of(added.begin(), added.end(), [&](const std::vector<float>* other) { return *other == times; }))
+        continue;
+      added.push_back(&times);
+      keys.insert(keys.end(), times.begin(), times.end());
+    }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.empty()) keys.push_back(0.0);
@@ -250,11 +307,13 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   // The percentile from every value, or from every stride-th (by time, then point)
   // where there are more than kPercentileValues: bounded memory on long clips.
   constexpr size_t kPercentileValues = size_t(1) << 22;
-  const size_t per_time = measured.size() * 4 + weighted.size();
+  const size_t per_time = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();
   const size_t total = times.size() * per_time;
   const size_t stride = std::max<size_t>(1, (total + kPercentileValues - 1) / kPercentileValues);
+  // Value `index` (time index * per_time + point) goes to all[index / stride] when
+  // stride divides it: each slot written once, by whichever chunk holds it.
+  std::vector<float> all((total + stride - 1) / stride);
   struct Part {
-    std::vector<float> all;  // measured errors, for the percentile
     std::vector<double> node_max;
     ErrorSite worst;
     double sum_squares = 0;
@@ -264,15 +323,19 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   detail::parallelFor(chunks, options.threads, [&](size_t c) {
     Part& part = parts[c];
     part.node_max.assign(n, 0.0);
-    part.all.reserve(kChunk * per_time / stride + 1);
     Poser pa(sa, a), pb(sb, b);
+    pa.seek(times[c * kChunk]);
+    pb.seek(times[c * kChunk]);
     size_t index = 0;  // of the value: time index * per_time + point
-    auto record = [&](size_t node, int axis, double t, double error) {
-      part.sum_squares += error * error;
+    // Errors are kept squared (max, percentile and the mean square do not need the
+    // root; it is taken once at the end).
+    auto record = [&](size_t node, int axis, double t, double squared) {
+      part.sum_squares += squared;
       ++part.count;
-      if (index++ % stride == 0) part.all.push_back(float(error));
-      part.node_max[node] = std::max(part.node_max[node], error);
-      if (error > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, error};
+      if (index % stride == 0) all[index / stride] = float(squared);
+      ++index;
+      part.node_max[node] = std::max(part.node_max[node], squared);
+      if (squared > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, squared};
     };
     const size_t end = std::min(times.size(), (c + 1) * kChunk);
     for (size_t ti = c * kChunk; ti < end; ++ti) {
@@ -287,7 +350,8 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
           double p[3], q[3];
           pa.point(i, axis, options.shell_distance, p);
           pb.point(j, axis, options.shell_distance, q);
-          record(i, axis, t, distance3(p, q));
+          const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+          record(i, axis, t, dx * dx + dy * dy + dz * dz);
         }
       }
       for (size_t i : weighted) {
@@ -297,24 +361,20 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
         double error = 0;
         for (size_t k = 0; k < wa.size(); ++k)
           error += std::fabs(wa[k] - (k < wb.size() ? wb[k] : 0.0)) * (k < d.size() ? d[k] : 0.0);
-        record(i, 3, t, error);
+        record(i, 3, t, error * error);
       }
     }
   });
-  size_t sampled = 0;
-  for (const Part& part : parts) sampled += part.all.size();
-  std::vector<float> all;
-  all.reserve(sampled);
   double sum_squares = 0;
   size_t count = 0;
   for (Part& part : parts) {
     sum_squares += part.sum_squares;
     count += part.count;
-    all.insert(all.end(), part.all.begin(), part.all.end());
-    std::vector<float>().swap(part.all);
     for (size_t node = 0; node < n; ++node) result.node_max_error[node] = std::max(result.node_max_error[node], part.node_max[node]);
     if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
   }
+  for (double& e : result.node_max_error) e = std::sqrt(e);
+  result.worst.error = std::sqrt(result.worst.error);
   result.sample_count = times.size();
   result.point_count = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();
   result.max_error = result.worst.node >= 0 ? result.worst.error : 0.0;
@@ -322,7 +382,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   if (!all.empty()) {
     const size_t rank = std::min(all.size() - 1, size_t(std::ceil(0.99 * double(all.size()))) - 1);
     std::nth_element(all.begin(), all.begin() + ptrdiff_t(rank), all.end());
-    result.p99_error = std::min(double(all[rank]), result.max_error);  // stored as float
+    result.p99_error = std::min(std::sqrt(double(all[rank])), result.max_error);  // stored as float
   }
   return result;
 }

@@ -173,6 +173,12 @@ constexpr double kStaticShare = 0.05;
 constexpr int kBalanceSteps = 10;
 // Channels planWorld tries to loosen one by one (step 5), the most bytes saved first.
 constexpr size_t kTradeTrials = 24;
+// The refinement steps (2, 5a, 5b) stop trying once an animation's verifications
+// have measured this many sample times x points in all: a 10-second take of 65
+// joints at 120 Hz measures 1.25e6 a verification, the shared test files at most
+// 1.2e5. Counted, not timed: the same result on every machine.
+constexpr double kRefineWork = 4e7;
+constexpr double kBudgetStepWork = 1e6;
 
 struct StorageChoice {
   gltf::ComponentType type = gltf::ComponentType::kFloat;
@@ -534,6 +540,8 @@ class SimplifyCache {
   // Time spent simplifying (misses only; thread time summed) and verifying, seconds.
   double simplify_seconds = 0.0;
   double verify_seconds = 0.0;
+  // Sample times x points measured by every verification so far (see kRefineWork).
+  double verified_work = 0.0;
 };
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -822,6 +830,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     const auto start = std::chrono::steady_clock::now();
     WorldError error = measureWorldError(sk, original, sk, candidate, identity, world_options);
     cache->verify_seconds += secondsSince(start);
+    cache->verified_work += double(error.sample_count) * double(error.point_count);
     return error;
   };
   auto failingNodes = [&](const WorldError& error) {
@@ -960,7 +969,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       std::vector<int> sampler_node(samplers, -1);
       for (const gltf::Channel& channel : animation.channels)
         if (channel.core_path) sampler_node[channel.sampler] = channel.node;  // shared samplers: any user
-      for (int round = 0; round < 6; ++round) {
+      for (int round = 0; round < 6 && cache->verified_work < kRefineWork; ++round) {
         std::vector<double> room(nodes);
         for (size_t n = 0; n < nodes; ++n) room[n] = node_bound[n] / std::max(best_error.node_max_error[n], 1e-300);
         for (auto it = skeleton.order.rbegin(); it != skeleton.order.rend(); ++it) {
@@ -1055,13 +1064,18 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       }
     }
   }
+  // The budget steps re-simplify every channel at several tolerances (with the
+  // chosen method and fits) and verify many times: skipped where one verification
+  // measures more than kBudgetStepWork sample times x points (a 10-second take of 65
+  // joints at 120 Hz: 1.25e6; the shared test files: at most 1.2e5).
+  const bool costly = double(best_error.sample_count) * double(best_error.point_count) > kBudgetStepWork;
   // 5a. A budget balanced by cost: channel s at m times its tolerance takes B_s(m)
   // bytes and about m t_s u_s of the world budget (u_s: world error a unit of its
   // tolerance costs); for a price lambda each channel takes the m of least
   // B_s(m) + lambda m t_s u_s: cheap channels tighten, expensive ones loosen. The
   // lowest price whose plan verifies is searched (bisection on log lambda); the
   // plan is kept where it takes fewer bytes.
-  if (refine && found && !heavy && options.trade_budget) {
+  if (refine && found && !heavy && !costly && options.trade_budget) {
     constexpr int kM = 5, kOne = 2;  // kOne: the multiplier 1
     const double multiplier[kM] = {0.25, 0.5, 1.0, 2.0, 4.0};
     std::vector<size_t> balanced;
@@ -1108,7 +1122,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       uint64_t best_bytes = estimatedAnimationBytes(animation, storage, best_tolerance, best_results);
       std::vector<double> trial;
       std::vector<SimplifyResult> trial_results;
-      for (int step = 0; step < kBalanceSteps; ++step) {
+      for (int step = 0; step < kBalanceSteps && cache->verified_work < kRefineWork; ++step) {
         const double lambda = std::exp(0.5 * (lo + hi));
         choose(lambda, &trial, &trial_results);
         WorldError error = verify(trial_results, trial);
@@ -1133,7 +1147,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // that keeps the same bytes at half its tolerance takes the half (room for the
   // others), then the channels that save most at twice theirs take it, one by one,
   // each kept where the bound still holds. Skipped on heavy verifications.
-  if (refine && found && !heavy && options.trade_budget) {
+  if (refine && found && !heavy && !costly && options.trade_budget) {
     auto bytesOf = [&](size_t s, const SimplifyResult& r, double t) {
       return ownKeyBytes(animation.samplers[s], storage[s], t, r);
     };
@@ -1183,6 +1197,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       });
       if (gains.size() > kTradeTrials) gains.resize(kTradeTrials);
       for (const Gain& gain : gains) {
+        if (cache->verified_work >= kRefineWork) break;
         const size_t s = gain.sampler;
         std::swap(best_results[s], looser[s]);
         best_tolerance[s] *= scale;
@@ -1297,10 +1312,12 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       SimplifyCache cache;
       WorldPlan plan = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
                                  Method::kRecursiveSplit, /*refine=*/false, &cache);
-      if (options.method == Method::kOptimal && !plan.heavy) {
+      const bool costly = double(plan.error.sample_count) * double(plan.error.point_count) > kBudgetStepWork;
+      if (options.method == Method::kOptimal && !plan.heavy && !costly) {
         // Also the whole search with optimal spans: where errors pile up less, it
         // goes further. The plan with fewer bytes (estimated) wins, the first on ties.
-        // Not on heavy verifications (step 4 of the first plan tries optimal spans).
+        // Not where verifications are costly (step 4 of the first plan tries optimal
+        // spans).
         WorldPlan other = planWorld(doc, skeleton, a, options, storage, node_bound, shell, levers, parent_scales,
                                     Method::kOptimal, /*refine=*/false, &cache);
         other.passes += plan.passes;
