@@ -1,5 +1,6 @@
 # The reference input of the performance benchmarks (issue 7): make_mocap OUT.glb.
-add_executable(make_mocap make_mocap.cpp)
+# The generator itself (mocap.cpp, makeMocapGlb) is compiled into animopt_bench too.
+add_executable(make_mocap make_mocap.cpp mocap.cpp)
 target_link_libraries(make_mocap PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(make_mocap PRIVATE ${ANIMOPT_WARNINGS})
 
@@ -9,6 +10,7 @@ if(NOT benchmark_FOUND)
   message(STATUS "animopt: Google Benchmark not found; bench/ skipped")
   return()
 endif()
-add_executable(animopt_bench simplify_bench.cpp)
-target_link_libraries(animopt_bench PRIVATE animopt::animopt benchmark::benchmark benchmark::benchmark_main)
+add_executable(animopt_bench simplify_bench.cpp world_bench.cpp pipeline_bench.cpp mocap.cpp)
+target_link_libraries(animopt_bench PRIVATE animopt::animopt nlohmann_json::nlohmann_json benchmark::benchmark
+                      benchmark::benchmark_main)
 target_compile_options(animopt_bench PRIVATE ${ANIMOPT_WARNINGS})

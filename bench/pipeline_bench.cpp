@@ -1,0 +1,81 @@
+// The whole pipeline in memory on the generated motion capture of bench/mocap.h (65
+// joints at 120 Hz for 10 and 60 s): gltf::loadMemory, animopt::optimizeDocument
+// under the world-space bound (`optimize --max-error 0.1%`, the defaults otherwise,
+// 1 thread), gltf::saveMemory with the edits (GLB, the optimizer's asset.generator,
+// as the CLI writes). PipelineCopy is the I/O baseline: loadMemory and saveMemory with
+// no edits (`animopt copy`). Reported: bone_samples (frames x joints), items_per_second
+// = bone-samples through the pipeline a second, output_bytes and (optimize) kept_keys
+// of all channels. The input is generated once, outside the timed loop; the pipeline
+// itself allocates.
+//
+//   build/bench/animopt_bench --benchmark_filter=Pipeline
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "animopt/gltf/gltf_io.h"
+#include "animopt/optimize.h"
+#include "mocap.h"
+
+namespace {
+
+constexpr int kJoints = 65;
+constexpr double kRate = 120.0;
+
+// The GLB of `seconds`, generated once per length for every benchmark here.
+const std::string& mocapGlb(int seconds) {
+  static std::map<int, std::string> cache;
+  auto it = cache.find(seconds);
+  if (it == cache.end()) it = cache.emplace(seconds, makeMocapGlb(kJoints, kRate, double(seconds), 1)).first;
+  return it->second;
+}
+
+void runPipeline(benchmark::State& state, bool optimize) {
+  const int seconds = int(state.range(0));
+  const std::string& glb = mocapGlb(seconds);
+  const auto* data = reinterpret_cast<const uint8_t*>(glb.data());
+  animopt::OptimizeOptions options;
+  options.world_bound = true;
+  options.max_error = animopt::Tolerance{0.1, true};  // --max-error 0.1%
+  options.threads = 1;
+  const std::string generator = animopt::optimizeGenerator(options);
+  const std::vector<animopt::gltf::SamplerEdit> no_edits;
+  uint64_t output_bytes = 0, kept_keys = 0;
+  for (auto _ : state) {
+    auto doc = animopt::gltf::loadMemory(data, glb.size(), "", "mocap.glb");
+    if (!doc.ok()) {
+      state.SkipWithError(doc.status().message().c_str());
+      return;
+    }
+    animopt::OptimizeResult result;
+    if (optimize) result = animopt::optimizeDocument(doc.value(), options);
+    auto files = animopt::gltf::saveMemory(doc.value(), optimize ? result.edits : no_edits,
+                                           animopt::gltf::FileFormat::kGlb, "out.glb", nullptr,
+                                           optimize ? generator : std::string());
+    if (!files.ok()) {
+      state.SkipWithError(files.status().message().c_str());
+      return;
+    }
+    output_bytes = 0;
+    for (const animopt::gltf::OutputFile& file : files.value()) output_bytes += file.bytes.size();
+    kept_keys = result.report.keys_after;
+    benchmark::DoNotOptimize(output_bytes);
+  }
+  const int64_t bone_samples = int64_t(mocapFrames(kRate, double(seconds))) * kJoints;
+  state.counters["bone_samples"] = double(bone_samples);
+  state.counters["input_bytes"] = double(glb.size());
+  state.counters["output_bytes"] = double(output_bytes);
+  if (optimize) state.counters["kept_keys"] = double(kept_keys);
+  state.SetItemsProcessed(int64_t(state.iterations()) * bone_samples);
+}
+
+void PipelineOptimize(benchmark::State& state) { runPipeline(state, true); }
+void PipelineCopy(benchmark::State& state) { runPipeline(state, false); }
+
+BENCHMARK(PipelineOptimize)->Arg(10)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK(PipelineCopy)->Arg(10)->Arg(60)->Unit(benchmark::kMillisecond);
+
+}  // namespace
