@@ -885,6 +885,40 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     found = start->found;
     heavy = start->heavy;
   } else {
+    // What one verification will measure (sample times x points), known before any:
+    // a reduction's key times are among the original's. Where that makes the search
+    // guided (below), it reduces with the split alone and no cubic fits from the start.
+    {
+      std::vector<const std::vector<float>*> distinct;
+      std::vector<float> keys;
+      for (const ChannelRef& c : original) {
+        if (!c.curve || std::any_of(distinct.begin(), distinct.end(),
+                                    [&](const std::vector<float>* d) { return *d == c.curve->times; }))
+          continue;
+        distinct.push_back(&c.curve->times);
+        keys.insert(keys.end(), c.curve->times.begin(), c.curve->times.end());
+      }
+      std::sort(keys.begin(), keys.end());
+      const size_t unique = size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+      std::vector<uint8_t> moved(nodes, 0);
+      size_t points = 0;
+      for (const ChannelRef& c : original)
+        if (c.node >= 0 && size_t(c.node) < nodes) {
+          if (c.path == Path::kWeights) ++points;
+          else moved[size_t(c.node)] = 1;
+        }
+      for (int node : skeleton.order) {
+        const int parent = skeleton.parent[size_t(node)];
+        if (parent >= 0 && moved[size_t(parent)]) moved[size_t(node)] = 1;
+      }
+      for (uint8_t m : moved) points += m ? (shell > 0 ? 4 : 1) : 0;
+      const double times = unique > 0 ? double(unique - 1) * 4 + 1 : 1;
+      const double expected = times * double(points);
+      if (expected > kHeavyVerification && expected <= kGuidedVerification) {
+        split_options.method = Method::kRecursiveSplit;
+        split_options.cubic = false;
+      }
+    }
     // 1. The largest global factor on the derived tolerances that verifies.
     std::vector<double> tolerance(samplers);
     WorldError failed_error;  // of the first factor that failed
@@ -1042,8 +1076,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
          (options.cubic && !split_options.cubic)) &&
         found) {
       const uint64_t split_bytes = estimatedAnimationBytes(animation, storage, best_tolerance, best_results);
-      // Guided (heavy): once at the factor found, then once at the scale the measure
-      // points to.
+      // Guided (heavy): once at the factor found, then once more (below).
       std::vector<double> scales = {1.0, 0.8, 0.64, 0.5};
       if (guided) scales = {1.0};
       for (size_t attempt = 0; attempt < scales.size(); ++attempt) {
@@ -1059,8 +1092,25 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           best_error = std::move(error);
           break;
         }
-        if (guided && scales.size() == 1)
-          scales.push_back(std::min(0.95, std::max(0.5, std::pow(0.95 / worstShare(error), 1.0 / guided_power))));
+        if (guided && attempt == 0) {
+          // Once more, tighter by the scale the measure points to, on the channels
+          // above the failing nodes only (the others' results are at hand).
+          const double tighter = std::min(0.95, std::max(0.5, std::pow(0.95 / worstShare(error), 1.0 / guided_power)));
+          const std::vector<uint8_t> above = ancestorsOf(skeleton, failingNodes(error));
+          std::vector<double> retry = trial;
+          for (const gltf::Channel& channel : animation.channels)
+            if (channel.core_path && above[size_t(channel.node)] && retry[channel.sampler] > 0)
+              retry[channel.sampler] = trial[channel.sampler] * tighter;
+          runWith(options, retry, &results);
+          if (estimatedAnimationBytes(animation, storage, retry, results) >= split_bytes) break;
+          error = verify(results, retry);
+          if (failingNodes(error).empty()) {
+            best_results = results;
+            best_tolerance = retry;
+            best_error = std::move(error);
+          }
+          break;
+        }
       }
     }
   }
