@@ -14,14 +14,8 @@
 namespace animopt {
 namespace {
 
-// Column-major 4x4 from TRS in double precision.
-void composeTrs(const double* t, const double* q, const double* s, double* m) {
-  double x = q[0], y = q[1], z = q[2], w = q[3];
-  const double n = std::sqrt(x * x + y * y + z * z + w * w);
-  if (n > 0) { x /= n; y /= n; z /= n; w /= n; } else { w = 1; }
-  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),
-                       2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
-                       2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y)};
+// Column-major 4x4 from a rotation matrix r (column-major 3x3), translation and scale.
+void composeColumns(const double* r, const double* t, const double* s, double* m) {
   for (int c = 0; c < 3; ++c) {
     for (int row = 0; row < 3; ++row) m[c * 4 + row] = r[c * 3 + row] * s[c];
     m[c * 4 + 3] = 0;
@@ -30,6 +24,23 @@ void composeTrs(const double* t, const double* q, const double* s, double* m) {
   m[13] = t[1];
   m[14] = t[2];
   m[15] = 1;
+}
+
+// Column-major 4x4 from TRS in double precision (the rotation normalized).
+void composeTrs(const double* t, const double* q, const double* s, double* m) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double n2 = x * x + y * y + z * z + w * w;
+  if (!(n2 > 0)) {
+    const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    composeColumns(identity, t, s, m);
+    return;
+  }
+  // Products of two components, divided by |q|^2 once: no square root.
+  const double k = 2.0 / n2;
+  const double r[9] = {1 - k * (y * y + z * z), k * (x * y + z * w),     k * (x * z - y * w),
+                       k * (x * y - z * w),     1 - k * (x * x + z * z), k * (y * z + x * w),
+                       k * (x * z + y * w),     k * (y * z - x * w),     1 - k * (x * x + y * y)};
+  composeColumns(r, t, s, m);
 }
 
 // out = a * b for affine column-major matrices (last row 0 0 0 1).
@@ -326,13 +337,17 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     Poser pa(sa, a), pb(sb, b);
     pa.seek(times[c * kChunk]);
     pb.seek(times[c * kChunk]);
-    size_t index = 0;  // of the value: time index * per_time + point
+    size_t index = 0;         // of the value: time index * per_time + point
+    size_t next_sampled = 0;  // the next index that stride divides (no division per value)
     // Errors are kept squared (max, percentile and the mean square do not need the
     // root; it is taken once at the end).
     auto record = [&](size_t node, int axis, double t, double squared) {
       part.sum_squares += squared;
       ++part.count;
-      if (index % stride == 0) all[index / stride] = float(squared);
+      if (index == next_sampled) {
+        all[index / stride] = float(squared);
+        next_sampled += stride;
+      }
       ++index;
       part.node_max[node] = std::max(part.node_max[node], squared);
       if (squared > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, squared};
@@ -341,6 +356,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     for (size_t ti = c * kChunk; ti < end; ++ti) {
       const double t = times[ti];
       index = ti * per_time;
+      next_sampled = (index + stride - 1) / stride * stride;
       pa.pose(t);
       pb.pose(t);
       for (size_t i : measured) {
