@@ -24,6 +24,7 @@
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/keyposes.h"
 #include "animopt/optimize.h"
+#include "animopt/sweep.h"
 #include "animopt/version.h"
 
 namespace {
@@ -75,6 +76,17 @@ struct CompareCli {
   std::string max_error = "0.1%";
   std::string shell_distance = "1%";
   bool json = false;
+};
+
+struct SweepCli {
+  std::string input;
+  std::string from = "0.001%";
+  std::string to = "2%";
+  int steps = 12;
+  bool json = false;
+  std::string svg;
+  std::string csv;
+  int threads = 0;
 };
 
 struct KeyposesCli {
@@ -455,6 +467,40 @@ int runCompare(const CompareCli& cli) {
   return report.within ? 0 : kExitAboveBound;
 }
 
+// A sweep bound: N% or N, both read as % of the reference size.
+Status parsePercent(const std::string& text, const char* option, double* out) {
+  animopt::Tolerance tolerance;
+  ANIMOPT_RETURN_IF_ERROR(parseTolerance(text, option, &tolerance));
+  if (!(tolerance.value > 0))
+    return animopt::usageError(std::string(option) + ": '" + text + "' is not a bound above 0 (N% of the reference size)");
+  *out = tolerance.value;
+  return Status();
+}
+
+int runSweep(const SweepCli& cli) {
+  animopt::SweepOptions options;
+  Status status = parsePercent(cli.from, "--from", &options.from_percent);
+  if (status.ok()) status = parsePercent(cli.to, "--to", &options.to_percent);
+  if (!status.ok()) return fail(status);
+  options.steps = cli.steps;
+  options.optimize.threads = cli.threads;
+  if (options.from_percent > options.to_percent) return fail(animopt::usageError("sweep: --from is above --to"));
+  auto doc = load(cli.input);
+  if (!doc.ok()) return fail(doc.status());
+  animopt::Result<animopt::SweepReport> report = animopt::sweepDocument(doc.value(), options);
+  if (!report.ok()) return fail(report.status());
+  if (!cli.svg.empty()) {
+    status = writeText(cli.svg, animopt::sweepSvg(report.value()));
+    if (!status.ok()) return fail(Status(status.code(), cli.svg + ": " + status.message()));
+  }
+  if (!cli.csv.empty()) {
+    status = writeText(cli.csv, animopt::sweepCsv(report.value()));
+    if (!status.ok()) return fail(Status(status.code(), cli.csv + ": " + status.message()));
+  }
+  std::fputs((cli.json ? animopt::sweepJson(report.value()) : animopt::sweepText(report.value())).c_str(), stdout);
+  return 0;
+}
+
 int runKeyposes(const KeyposesCli& cli, bool count_given) {
   animopt::KeyposeOptions options;
   if (count_given == !cli.max_error.empty() && count_given)
@@ -638,6 +684,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   compare_cmd->add_flag("--json", compare.json, "Print JSON (schema animopt-compare v1)");
 
+  SweepCli sweep;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "Size against error: optimize at log-spaced world bounds (nothing is written but the reports)");
+  sweep_cmd->add_option("input", sweep.input, "Input .gltf or .glb")->required();
+  sweep_cmd->add_option("--from", sweep.from, "Smallest bound, % of the reference size")->capture_default_str();
+  sweep_cmd->add_option("--to", sweep.to, "Largest bound, % of the reference size")->capture_default_str();
+  sweep_cmd->add_option("--steps", sweep.steps, "Bounds, log-spaced from --from to --to")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+  sweep_cmd->add_flag("--json", sweep.json, "Print JSON (schema animopt-sweep, version 1) instead of the table");
+  sweep_cmd->add_option("--svg", sweep.svg, "Write the plot (self-contained SVG)");
+  sweep_cmd->add_option("--csv", sweep.csv, "Write the rows as CSV");
+  sweep_cmd->add_option("-j,--threads", sweep.threads, "Threads (0: one per core); the same rows for every count")
+      ->check(CLI::Range(0, 1024))->capture_default_str();
+
   KeyposesCli keyposes;
   CLI::App* keyposes_cmd =
       app.add_subcommand("keyposes", "Key postures: summarise a motion by the poses that matter (the whole body as one curve)");
@@ -697,6 +757,7 @@ int main(int argc, char** argv) {
     }
     if (*compare_cmd) return runCompare(compare);
     if (*keyposes_cmd) return runKeyposes(keyposes, count_opt->count() > 0);
+    if (*sweep_cmd) return runSweep(sweep);
     if (*copy_cmd) return runCopy(copy);
     if (*inspect_cmd) return runInspect(inspect);
   } catch (const std::exception& e) {

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <string>
 
+#include "pipeline/markup.h"
+
 #include "animopt/keyposes.h"
 #include "animopt/sample.h"
 #include "animopt/world.h"
@@ -16,23 +18,9 @@
 namespace animopt {
 namespace {
 
-std::string format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, fmt, a, b, c, d);
-  return buffer;
-}
+using detail::format;
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
+std::string escape(const std::string& text) { return detail::escapeMarkup(text); }
 
 // World positions of the drawn nodes at a time: FK of the animation's channels.
 struct Figure {

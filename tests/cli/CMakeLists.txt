@@ -130,3 +130,12 @@ add_test(NAME cli.threads_same_bytes
 
 # Batch mode: folders, --out-dir, --continue-on-error, the aggregate report, progress.
 add_test(NAME cli.batch COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.sh ${TOOL} ${SAMPLES} ${WORK})
+
+# sweep: the table, JSON, the files it writes, and bad bounds.
+cli_test(sweep_table 0 "rigid.gltf: reference size .*244 keys" -- ${TOOL} sweep ${SAMPLES}/rigid.gltf --from 0.01% --to 1% --steps 3)
+cli_test(sweep_json 0 "\"schema\": \"animopt-sweep\"" -- ${TOOL} sweep ${SAMPLES}/rigid.gltf --steps 2 --json)
+cli_test(sweep_bad_from 1 "^error: --from: '0%' is not a bound above 0" -- ${TOOL} sweep ${SAMPLES}/rigid.gltf --from 0%)
+cli_test(sweep_from_above_to 1 "^error: sweep: --from is above --to" -- ${TOOL} sweep ${SAMPLES}/rigid.gltf --from 3 --to 1)
+cli_test(sweep_bad_steps 1 "^error: .*--steps" -- ${TOOL} sweep ${SAMPLES}/rigid.gltf --steps 0)
+cli_test(sweep_missing 2 "^error: .*missing.glb: cannot open" --absent ${WORK}/sw.svg -- ${TOOL} sweep ${WORK}/missing.glb --svg ${WORK}/sw.svg)
+add_test(NAME cli.sweep_files COMMAND bash -c "rm -f '${WORK}/sw1.svg' '${WORK}/sw1.csv' && '${TOOL}' sweep '${SAMPLES}/rigid.gltf' --steps 2 --svg '${WORK}/sw1.svg' --csv '${WORK}/sw1.csv' > /dev/null && head -c 4 '${WORK}/sw1.svg' | grep -q '<svg' && test $(wc -l < '${WORK}/sw1.csv') -eq 3")
