@@ -3,6 +3,9 @@
 // (0 done, 1 usage, 2 unreadable or invalid input, 3 unsupported input, 4 output failure,
 // 5 compare: above the bound).
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -87,6 +90,7 @@ struct SweepCli {
   std::string svg;
   std::string csv;
   int threads = 0;
+  bool peers = false;
 };
 
 struct KeyposesCli {
@@ -477,6 +481,82 @@ Status parsePercent(const std::string& text, const char* option, double* out) {
   return Status();
 }
 
+extern "C" char** environ;
+
+// Runs argv[0] (searched on PATH) with its output discarded; true when it exits 0.
+bool runQuietly(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return false;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// True when `tool` is an executable file on PATH.
+bool onPath(const std::string& tool) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  size_t start = 0;
+  while (start <= dirs.size()) {
+    const size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string candidate = (end > start ? dirs.substr(start, end - start) : std::string(".")) + "/" + tool;
+    if (access(candidate.c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// --peers: each other tool found on PATH runs at its defaults on the input; its
+// output's animation bytes and world error (as animopt compare measures it) become a
+// point of the plot. A tool that fails is left out, with a warning.
+void addPeers(const animopt::gltf::Document& doc, const std::string& input, animopt::SweepReport* report) {
+  struct Peer {
+    std::string label;
+    std::vector<std::string> args;  // OUT stands for the output path
+  };
+  std::vector<Peer> peers;
+  if (onPath("gltfpack")) peers.push_back({"gltfpack", {"gltfpack", "-i", input, "-o", "OUT"}});
+  if (onPath("gltf-transform")) peers.push_back({"gltf-transform resample", {"gltf-transform", "resample", input, "OUT"}});
+  if (peers.empty()) {
+    std::fprintf(stderr, "warning: --peers: neither gltfpack nor gltf-transform is on PATH\n");
+    return;
+  }
+  char folder[] = "/tmp/animopt-peers.XXXXXX";
+  if (mkdtemp(folder) == nullptr) {
+    std::fprintf(stderr, "warning: --peers: cannot create a temporary folder\n");
+    return;
+  }
+  for (Peer& peer : peers) {
+    const std::string output = std::string(folder) + "/peer.glb";
+    for (std::string& a : peer.args)
+      if (a == "OUT") a = output;
+    std::remove(output.c_str());
+    auto written = runQuietly(peer.args) ? load(output) : animopt::Result<animopt::gltf::Document>(
+                                                              animopt::invalidInput("the tool failed"));
+    if (!written.ok()) {
+      std::fprintf(stderr, "warning: --peers: %s: %s\n", peer.label.c_str(), written.status().message().c_str());
+      continue;
+    }
+    const animopt::CompareReport compared = animopt::compareDocuments(doc, written.value(), animopt::CompareOptions());
+    double worst = 0;
+    for (const animopt::CompareAnimation& a : compared.animations) worst = std::max(worst, a.world.max_error);
+    report->peers.push_back({peer.label, 100.0 * worst / std::max(compared.reference_size, 1e-300),
+                             written->animationBytes()});
+    std::remove(output.c_str());
+  }
+  rmdir(folder);
+}
+
 int runSweep(const SweepCli& cli) {
   animopt::SweepOptions options;
   Status status = parsePercent(cli.from, "--from", &options.from_percent);
@@ -489,6 +569,7 @@ int runSweep(const SweepCli& cli) {
   if (!doc.ok()) return fail(doc.status());
   animopt::Result<animopt::SweepReport> report = animopt::sweepDocument(doc.value(), options);
   if (!report.ok()) return fail(report.status());
+  if (cli.peers) addPeers(doc.value(), cli.input, &report.value());
   if (!cli.svg.empty()) {
     status = writeText(cli.svg, animopt::sweepSvg(report.value()));
     if (!status.ok()) return fail(Status(status.code(), cli.svg + ": " + status.message()));
@@ -695,6 +776,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--json", sweep.json, "Print JSON (schema animopt-sweep, version 1) instead of the table");
   sweep_cmd->add_option("--svg", sweep.svg, "Write the plot (self-contained SVG)");
   sweep_cmd->add_option("--csv", sweep.csv, "Write the rows as CSV");
+  sweep_cmd->add_flag("--peers", sweep.peers,
+                      "Also run gltfpack and gltf-transform resample where they are on PATH, at their defaults, "
+                      "and show their size and error");
   sweep_cmd->add_option("-j,--threads", sweep.threads, "Threads (0: one per core); the same rows for every count")
       ->check(CLI::Range(0, 1024))->capture_default_str();
 

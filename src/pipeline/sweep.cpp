@@ -90,6 +90,10 @@ std::string sweepText(const SweepReport& r) {
     out += format("%10.0f (%5.1f%%)  ", double(row.file_bytes), percentOf(row.file_bytes, r.file_bytes_before));
     out += format("%.4g%%", row.max_error) + (row.kept_input ? "  (input kept: nothing smaller)" : "") + "\n";
   }
+  for (const SweepReport::Peer& peer : r.peers)
+    out += "  " + peer.tool + ": " +
+           format("%.0f animation bytes (%.1f%%), error %.4g%%\n", double(peer.animation_bytes),
+                  percentOf(peer.animation_bytes, r.animation_bytes_before), peer.max_error);
   return out;
 }
 

@@ -139,3 +139,4 @@ cli_test(sweep_from_above_to 1 "^error: sweep: --from is above --to" -- ${TOOL} 
 cli_test(sweep_bad_steps 1 "^error: .*--steps" -- ${TOOL} sweep ${SAMPLES}/rigid.gltf --steps 0)
 cli_test(sweep_missing 2 "^error: .*missing.glb: cannot open" --absent ${WORK}/sw.svg -- ${TOOL} sweep ${WORK}/missing.glb --svg ${WORK}/sw.svg)
 add_test(NAME cli.sweep_files COMMAND bash -c "rm -f '${WORK}/sw1.svg' '${WORK}/sw1.csv' && '${TOOL}' sweep '${SAMPLES}/rigid.gltf' --steps 2 --svg '${WORK}/sw1.svg' --csv '${WORK}/sw1.csv' > /dev/null && head -c 4 '${WORK}/sw1.svg' | grep -q '<svg' && test $(wc -l < '${WORK}/sw1.csv') -eq 3")
+cli_test(sweep_no_peers 0 "warning: --peers: neither gltfpack nor gltf-transform is on PATH" -- env PATH=/nonexistent ${TOOL} sweep ${SAMPLES}/rigid.gltf --steps 1 --peers)
