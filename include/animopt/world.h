@@ -42,6 +42,7 @@ struct WorldErrorOptions {
   double shell_distance = 0.0;  // model units (world space), >= 0; 0: joint positions only
   int subsamples = 3;           // evaluated points strictly between consecutive sample keys
   int threads = 1;              // 0: one per core; the result is the same for every count
+  bool by_time = false;         // also fill WorldError's per-time arrays
 };
 
 // Where the error is measured: a node's origin (axis -1) or its shell point along
@@ -62,6 +63,11 @@ struct WorldError {
   std::vector<double> node_max_error;  // per node of the first skeleton: largest error of its points
   size_t sample_count = 0;             // times
   size_t point_count = 0;              // points per time
+  // With options.by_time: every sample time, the largest error there and the node
+  // it is at (-1: none measured).
+  std::vector<double> times;
+  std::vector<float> time_max_error;
+  std::vector<int> time_worst_node;
 };
 
 // Compares animation `a` on skeleton `sa` with animation `b` on skeleton `sb`.

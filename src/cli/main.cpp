@@ -64,6 +64,7 @@ struct OptimizeCli {
   std::string scale = "0.01%";
   double weights = 0.001;
   std::string report_path;
+  std::string html_path;
   bool verbose = false;
   bool quiet = false;
 };
@@ -266,6 +267,12 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
   report.write_seconds = since(start);
   if (stats.kept_input) animopt::reportKeptInput(&report);
   animopt::applySaveStats(stats, output, &report);
+  if (!cli.html_path.empty()) {
+    progress->show(prefix + input + ": the report page");
+    const std::vector<animopt::gltf::SamplerEdit> none;
+    status = writeText(cli.html_path, animopt::reportHtml(doc.value(), stats.kept_input ? none : result.edits, report));
+    if (!status.ok()) return Status(status.code(), cli.html_path + ": " + status.message());
+  }
   progress->clear();
   if (!cli.quiet) {
     for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", input.c_str(), warning.c_str());
@@ -320,6 +327,8 @@ int runOptimizeFiles(const OptimizeCli& cli, const animopt::OptimizeOptions& opt
   const bool batch = files.size() > 1 || !cli.out_dir.empty() || std::filesystem::is_directory(cli.inputs[0]);
   if (batch && !cli.output.empty())
     return fail(animopt::usageError("optimize: -o names one output; with several inputs or a folder use --out-dir DIR"));
+  if (batch && !cli.html_path.empty())
+    return fail(animopt::usageError("optimize: --html writes the page of one input (not with several or a folder)"));
   if (!batch) {
     std::string output = cli.output;
     if (output.empty() && !cli.in_place)
@@ -746,6 +755,9 @@ int main(int argc, char** argv) {
   CLI::Option* weights_opt = optimize_cmd->add_option("--weights-tolerance", optimize.weights, "Largest morph-weight error, >= 0")
       ->capture_default_str();
   optimize_cmd->add_option("--report", optimize.report_path, "Write a JSON report (schema animopt-report v1)");
+  optimize_cmd->add_option("--html", optimize.html_path,
+                           "Write the report page: one self-contained HTML file with the sizes, the world error over "
+                           "time and every channel's curves before and after");
   optimize_cmd->add_flag("-v,--verbose", optimize.verbose, "Print a table per animation and path");
   optimize_cmd->add_flag("-q,--quiet", optimize.quiet, "Print nothing but errors");
 

@@ -331,6 +331,11 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     size_t count = 0;
   };
   std::vector<Part> parts(chunks);
+  if (options.by_time) {
+    result.times = times;
+    result.time_max_error.assign(times.size(), 0.0f);
+    result.time_worst_node.assign(times.size(), -1);
+  }
   detail::parallelFor(chunks, options.threads, [&](size_t c) {
     Part& part = parts[c];
     part.node_max.assign(n, 0.0);
@@ -339,6 +344,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     pb.seek(times[c * kChunk]);
     size_t index = 0;         // of the value: time index * per_time + point
     size_t next_sampled = 0;  // the next index that stride divides (no division per value)
+    size_t current = 0;       // the time index being measured
     // Errors are kept squared (max, percentile and the mean square do not need the
     // root; it is taken once at the end).
     auto record = [&](size_t node, int axis, double t, double squared) {
@@ -350,11 +356,16 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       }
       ++index;
       part.node_max[node] = std::max(part.node_max[node], squared);
+      if (options.by_time && (result.time_worst_node[current] < 0 || squared > double(result.time_max_error[current]))) {
+        result.time_max_error[current] = float(squared);
+        result.time_worst_node[current] = int(node);
+      }
       if (squared > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, squared};
     };
     const size_t end = std::min(times.size(), (c + 1) * kChunk);
     for (size_t ti = c * kChunk; ti < end; ++ti) {
       const double t = times[ti];
+      current = ti;
       index = ti * per_time;
       next_sampled = (index + stride - 1) / stride * stride;
       pa.pose(t);
@@ -390,6 +401,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
   }
   for (double& e : result.node_max_error) e = std::sqrt(e);
+  for (float& e : result.time_max_error) e = std::sqrt(e);
   result.worst.error = std::sqrt(result.worst.error);
   result.sample_count = times.size();
   result.point_count = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();

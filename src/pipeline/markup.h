@@ -1,8 +1,12 @@
 // Small text helpers of the SVG and HTML views (pipeline only).
 #pragma once
 
+#include <cinttypes>
+#include <cstdint>
 #include <cstdio>
 #include <string>
+
+#include "animopt/curve.h"
 
 namespace animopt::detail {
 
@@ -24,6 +28,29 @@ inline std::string escapeMarkup(const std::string& text) {
     else out += c;
   }
   return out;
+}
+
+// "512 B", "1.5 KiB", "2.25 MiB".
+inline std::string bytesText(uint64_t bytes) {
+  char buffer[64];
+  if (bytes < 1024) std::snprintf(buffer, sizeof buffer, "%" PRIu64 " B", bytes);
+  else if (bytes < 1024 * 1024) std::snprintf(buffer, sizeof buffer, "%.1f KiB", double(bytes) / 1024.0);
+  else std::snprintf(buffer, sizeof buffer, "%.2f MiB", double(bytes) / (1024.0 * 1024.0));
+  return buffer;
+}
+
+constexpr double kDegreesPerRadian = 57.29577951308232;
+
+// An error in the path's display units: degrees for rotation, else as stored.
+inline double displayError(Path path, double value) { return path == Path::kRotation ? value * kDegreesPerRadian : value; }
+inline const char* displayUnit(Path path) {
+  switch (path) {
+    case Path::kRotation: return "deg";
+    case Path::kTranslation: return "units";
+    case Path::kScale: return "factor";
+    case Path::kWeights: return "weight";
+  }
+  return "";
 }
 
 }  // namespace animopt::detail

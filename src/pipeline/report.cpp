@@ -8,6 +8,7 @@
 #include <string>
 
 #include "animopt/optimize.h"
+#include "pipeline/markup.h"
 
 namespace animopt {
 namespace {
@@ -24,7 +25,6 @@ const char* componentName(gltf::ComponentType type) {
 }
 
 using Json = nlohmann::ordered_json;
-constexpr double kDegreesPerRadian = 57.29577951308232;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* fmt, ...) {
@@ -36,26 +36,11 @@ std::string format(const char* fmt, ...) {
   return buffer;
 }
 
-std::string bytesText(uint64_t bytes) {
-  if (bytes < 1024) return format("%" PRIu64 " B", bytes);
-  if (bytes < 1024 * 1024) return format("%.1f KiB", double(bytes) / 1024.0);
-  return format("%.2f MiB", double(bytes) / (1024.0 * 1024.0));
-}
+using detail::bytesText;
+using detail::displayError;
+using detail::displayUnit;
 
 double percentOf(uint64_t after, uint64_t before) { return before ? 100.0 * double(after) / double(before) : 100.0; }
-
-// An error in the path's display units: degrees for rotation, else as stored.
-double displayError(Path path, double value) { return path == Path::kRotation ? value * kDegreesPerRadian : value; }
-const char* displayUnit(Path path) {
-  switch (path) {
-    case Path::kRotation: return "deg";
-    case Path::kTranslation: return "units";
-    case Path::kScale: return "factor";
-    case Path::kWeights: return "weight";
-  }
-  return "";
-}
-
 
 Json worldJson(const WorldErrorReport& w) {
   return {{"max_error", w.max_error}, {"rms_error", w.rms_error}, {"p99_error", w.p99_error},
