@@ -271,7 +271,7 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
     progress->show(prefix + input + ": the report page");
     const std::vector<animopt::gltf::SamplerEdit> none;
     status = writeText(cli.html_path, animopt::reportHtml(doc.value(), stats.kept_input ? none : result.edits, report));
-    if (!status.ok()) return Status(status.code(), cli.html_path + ": " + status.message());
+    if (!status.ok()) return status;
   }
   progress->clear();
   if (!cli.quiet) {

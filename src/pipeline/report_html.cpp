@@ -101,43 +101,66 @@ std::string channelCard(const ChannelReport& c, const Curve& original, const Cur
     if (!path_b.empty())
       s += "<path d=\"" + path_b + "\" fill=\"none\" stroke=\"" + color + "\" stroke-width=\"1.2\" stroke-dasharray=\"3 2\"/>";
   }
-  // Keys: kept as dots on the optimized curve, removed as ticks at the bottom.
+  // Keys, binned by pixel column (a long curve has more keys than columns): kept keys
+  // as dots on the original curve (one a column and component), removed keys as a
+  // tick at the bottom of each column that has one, and below the plot the largest
+  // error of a column's keys as a share of the tolerance (a key above it in red).
+  const size_t columns = size_t(kW);
+  auto column = [&](double t) { return std::min(columns - 1, size_t(std::max(0.0, px(t)))); };
   std::vector<uint8_t> is_kept(original.keyCount(), 0);
   for (uint32_t k : kept)
     if (k < is_kept.size()) is_kept[k] = 1;
-  std::vector<double> value(std::max<uint32_t>(original.dimension, 4));
+  std::vector<uint8_t> has_dot(columns, 0), has_tick(columns, 0);
+  std::vector<double> column_error(columns, -1.0);
+  std::vector<double> va(std::max<uint32_t>(original.dimension, 4)), vb(va.size());
+  size_t over = 0;
+  std::string dots, ticks;
   for (size_t k = 0; k < original.keyCount(); ++k) {
-    const double x = px(original.times[k]);
-    if (!is_kept[k]) {
-      s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#999\"/>", x, kH - 5, x, kH - 1);
-      continue;
+    const double t = original.times[k];
+    const size_t col = column(t);
+    if (!is_kept[k] && !has_tick[col]) {
+      has_tick[col] = 1;
+      ticks += format("M%.1f %.1f V%.1f ", px(t), kH - 5, kH - 1);
     }
-    Plotted at;
-    sampleInto(original, {double(original.times[k])}, original.keyValue(0), &at);
-    for (const auto& line : at.lines) s += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.8\" fill=\"#222\"/>", x, py(line[0]));
+    if (is_kept[k] && !has_dot[col]) {
+      has_dot[col] = 1;
+      Plotted at;
+      sampleInto(original, {t}, original.keyValue(0), &at);
+      for (const auto& line : at.lines) dots += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.8\"/>", px(t), py(line[0]));
+    }
+    if (optimized && c.tolerance > 0) {
+      evaluateCurve(original, t, va.data());
+      evaluateCurve(*optimized, t, vb.data());
+      const double e = valueError(original.path, original.dimension, va.data(), vb.data()) / c.tolerance;
+      over += e > 1.0 + 1e-6;
+      column_error[col] = std::max(column_error[col], e);
+    }
   }
-  // The error at each original key, against the tolerance (the top of the strip).
+  s += "<g class=\"kept\" fill=\"#222\">" + dots + "</g>";
+  if (!ticks.empty()) s += "<path class=\"removed\" d=\"" + ticks + "\" stroke=\"#999\"/>";
   s += format("<rect y=\"%.0f\" width=\"%.0f\" height=\"%.0f\" fill=\"white\" stroke=\"#ccc\"/>", kH + 2, kW, kErrH - 4);
-  if (optimized && c.tolerance > 0) {
-    std::string bars;
-    std::vector<double> va(value.size()), vb(value.size());
-    for (size_t k = 0; k < original.keyCount(); ++k) {
-      evaluateCurve(original, original.times[k], va.data());
-      evaluateCurve(*optimized, original.times[k], vb.data());
-      const double e = std::min(1.0, valueError(original.path, original.dimension, va.data(), vb.data()) / c.tolerance);
-      const double x = px(original.times[k]), h = (kErrH - 6) * e;
-      bars += format("M%.1f %.1f V%.1f ", x, kH + kErrH - 3, kH + kErrH - 3 - h);
-    }
-    s += "<path d=\"" + bars + "\" stroke=\"#c0392b\" stroke-width=\"1\"/>";
+  std::string bars, over_bars;
+  for (size_t col = 0; col < columns; ++col) {
+    if (column_error[col] < 0) continue;
+    const double x = double(col) + 0.5;
+    const double h = (kErrH - 6) * std::min(1.0, column_error[col]);
+    (column_error[col] > 1.0 + 1e-6 ? over_bars : bars) +=
+        format("M%.1f %.1f V%.1f ", x, kH + kErrH - 3, kH + kErrH - 3 - h);
   }
+  if (!bars.empty()) s += "<path class=\"error\" d=\"" + bars + "\" stroke=\"#2c6fbb\"/>";
+  if (!over_bars.empty()) s += "<path class=\"over\" d=\"" + over_bars + "\" stroke=\"#e00\" stroke-width=\"2\"/>";
   s += "</svg>";
-  std::string caption = "<b>" + escape(c.node_name.empty() ? "node " + std::to_string(c.node) : c.node_name) + "</b> " +
+  std::string caption = "anim " + std::to_string(c.animation) + " &middot; <b>" + escape(c.node_name.empty() ? "node " + std::to_string(c.node) : c.node_name) + "</b> " +
             pathName(c.path) + " &middot; " + std::to_string(c.keys_before) + " &rarr; " + std::to_string(c.keys_after) +
             " keys &middot; max " + format("%.3g", displayError(c.path, c.max_error)) + " of " +
             format("%.3g", displayError(c.path, c.tolerance)) + " " + displayUnit(c.path);
   if (c.dropped) caption += " &middot; removed (equal to the rest value)";
+  if (over) caption += " &middot; <span class=\"over\">" + std::to_string(over) + " keys above the tolerance</span>";
   if (c.path == Path::kRotation) caption += " &middot; angle from the first key";
-  return "<div class=\"card\">" + s + "<div class=\"caption\">" + caption + "</div></div>\n";
+  const std::string data = format(" data-keys-before=\"%.0f\" data-keys-after=\"%.0f\" data-share=\"%.6f\"", double(c.keys_before),
+                                  double(c.keys_after), c.tolerance > 0 ? c.max_error / c.tolerance : 0.0) +
+                           format(" data-over=\"%.0f\"", double(over));
+  return "<div class=\"card\"" + data + ">" + s + "<div class=\"caption\">" + caption + "</div></div>\n";
 }
 
 // The world error over time of one animation: the largest error over the measured
@@ -157,7 +180,8 @@ std::string worldErrorPlot(const WorldError& error, double bound, const std::vec
   auto py = [&](double v) { return 10 + (kH - 30) * (1 - v / top); };
   std::string path;
   for (size_t c = 0; c < columns; ++c) path += format(c ? " L%.1f %.1f" : "M%.1f %.1f", px(double(c)), py(column[c]));
-  std::string s = format("<svg width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">", kW, kH, kW, kH);
+  std::string s = format("<svg class=\"world\" data-max-error=\"%.12g\"", error.max_error) +
+                  format(" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">", kW, kH, kW, kH);
   s += format("<rect x=\"%.0f\" y=\"10\" width=\"%.0f\" height=\"%.0f\" fill=\"#fafafa\" stroke=\"#ccc\"/>", kPad,
               kW - 2 * kPad, kH - 30);
   s += format("<line x1=\"%.0f\" y1=\"%.1f\" x2=\"%.0f\" y2=\"%.1f\" stroke=\"#c0392b\" stroke-dasharray=\"5 3\"/>", kPad,
@@ -183,7 +207,7 @@ const char* kStyle =
     "table{border-collapse:collapse;margin:8px 0 16px}td,th{border:1px solid #ddd;padding:3px 8px;text-align:right}"
     "th{background:#f2f2f2}td:first-child,th:first-child{text-align:left}"
     ".cards{display:flex;flex-wrap:wrap;gap:10px}.card{border:1px solid #eee;padding:4px;width:300px}"
-    ".caption{font-size:11px;margin-top:2px}.note{font-size:12px;color:#555}";
+    ".caption{font-size:11px;margin-top:2px}.note{font-size:12px;color:#555}.over{color:#e00;font-weight:bold}";
 
 }  // namespace
 
@@ -191,7 +215,11 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>animopt report: " +
                   escape(r.input) + "</title><style>" + kStyle + "</style></head><body>\n";
   h += "<h1>animopt optimize</h1>\n<p>" + escape(r.input) + " &rarr; " + escape(r.output) + "</p>\n";
-  h += "<p class=\"note\">" + escape(reportSummary(r)) + "</p>\n";
+  // The summary line without its run time (the page's only varying part is "run-time").
+  std::string summary = reportSummary(r);
+  if (summary.size() > 3 && summary.compare(summary.size() - 3, 3, " ms") == 0 && summary.rfind(", ") != std::string::npos)
+    summary.resize(summary.rfind(", "));
+  h += "<p class=\"note\">" + escape(summary) + "</p>\n";
   // Sizes, split.
   const gltf::SizeSplit& a = r.split_before;
   const gltf::SizeSplit& b = r.split_after;
@@ -213,6 +241,17 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
     h += "<tr><th>world bound asked / reached</th><td>" + format("%.4g / %.4g", r.max_error, r.world.max_error) + " (" +
          format("%.4g%% / %.4g%%", 100 * r.max_error / r.reference_size, 100 * r.world.max_error / r.reference_size) +
          " of the reference size " + format("%.4g", r.reference_size) + ", " + escape(r.reference_basis) + ")</td></tr>\n";
+  // Per path: the largest tolerance a channel had and the largest error reached.
+  for (Path path : {Path::kTranslation, Path::kRotation, Path::kScale, Path::kWeights}) {
+    double tolerance = 0, reached = 0;
+    size_t channels = 0;
+    for (const ChannelReport& c : r.channels)
+      if (c.path == path && c.simplified) ++channels, tolerance = std::max(tolerance, c.tolerance), reached = std::max(reached, c.max_error);
+    if (channels == 0) continue;
+    h += std::string("<tr><th>") + pathName(path) + " (" + std::to_string(channels) + (channels == 1 ? " channel)</th><td>" : " channels)</th><td>") +
+         format("largest error %.4g of a tolerance up to %.4g ", displayError(path, reached), displayError(path, tolerance)) +
+         displayUnit(path) + "</td></tr>\n";
+  }
   h += "<tr><th>options</th><td>" + escape(optimizeGenerator(r.options)) + "</td></tr>\n";
   h += "<tr><th>run time</th><td id=\"run-time\">" + format("%.3f s", r.seconds) + "</td></tr></table>\n";
 
@@ -280,8 +319,8 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
   std::stable_sort(order.begin(), order.end(), [&](const ChannelReport* x, const ChannelReport* y) { return share(x) > share(y); });
   constexpr size_t kCards = 120;
   h += "<h2>Channels, worst first</h2>\n<p class=\"note\">The original (wide, faint) and the optimized curve (dashed), "
-       "the tolerance band around the original, kept keys as dots and removed keys as ticks; below, the error at each "
-       "original key as a share of the tolerance (the strip's height). Rotations: the angle from the first key, which "
+       "the tolerance band around the original, kept keys as dots and removed keys as ticks; below, the error at the "
+       "original keys as a share of the tolerance (the strip's height; the largest of each pixel column; red: above). Rotations: the angle from the first key, which "
        "moves by at most the rotation error.</p>\n<div class=\"cards\">\n";
   for (size_t i = 0; i < order.size() && i < kCards; ++i) {
     const ChannelReport& c = *order[i];

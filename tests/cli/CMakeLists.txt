@@ -64,6 +64,11 @@ cli_test(preset_and_bound 1 "^error: --preset and --max-error" -- ${TOOL} optimi
 cli_test(bad_joint_error 1 "^error: --joint-error: 'Hand' is not PATTERN=BOUND" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bj.glb --joint-error Hand)
 cli_test(bad_preset 1 "^error: .*preset" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bp.glb --preset cinema)
 cli_test(optimize_world 0 "world error .* within 0.00161" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/world.glb)
+# The report page: written with the output; one input only.
+add_test(NAME cli.optimize_html
+  COMMAND sh -c "rm -f '${WORK}/report.html' && '${TOOL}' optimize '${SAMPLES}/walker.glb' -o '${WORK}/report.glb' --html '${WORK}/report.html' -q && grep -q '<h2>Channels, worst first</h2>' '${WORK}/report.html' && test $(grep -c 'class=\"card\"' '${WORK}/report.html') -eq 30")
+cli_test(optimize_html_batch 1 "^error: optimize: --html writes the page of one input" -- ${TOOL} optimize ${SAMPLES}/walker.glb ${SAMPLES}/rigid.gltf --out-dir ${WORK}/html_batch --html ${WORK}/batch.html)
+cli_test(optimize_html_bad_path 4 "^error: [^ ]*no/such/dir/r.html: cannot create a temporary file" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/hb.glb --html ${WORK}/no/such/dir/r.html)
 add_test(NAME cli.compare_within COMMAND ${EXPECT} 0 "vs .*world.glb: reference size 1.609.*: within" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/world.glb)
 set_tests_properties(cli.compare_within PROPERTIES DEPENDS cli.optimize_world)
 add_test(NAME cli.compare_above COMMAND ${EXPECT} 5 "ABOVE" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/web.glb --max-error 0.01%)

@@ -5,6 +5,7 @@
 
 #include "animopt/keyposes.h"
 #include "animopt/sample.h"
+#include "text_count.h"
 
 namespace animopt {
 namespace {
@@ -182,11 +183,7 @@ TEST(Keyposes, BadOptions) {
 namespace animopt {
 namespace {
 
-size_t occurrences(const std::string& text, const std::string& what) {
-  size_t count = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++count;
-  return count;
-}
+using test_text::occurrences;
 
 // One stick figure (a group of bone lines) and one bar per posture, per row; the
 // uniform row last; no external reference.

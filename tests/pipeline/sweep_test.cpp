@@ -8,15 +8,12 @@
 #include <string>
 
 #include "animopt/sweep.h"
+#include "text_count.h"
 
 namespace animopt {
 namespace {
 
-size_t count(const std::string& text, const std::string& what) {
-  size_t n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+size_t count(const std::string& text, const std::string& what) { return test_text::occurrences(text, what); }
 
 TEST(Sweep, BoundsAreLogSpacedEndsIncluded) {
   const std::vector<double> bounds = sweepBounds(SweepOptions());
