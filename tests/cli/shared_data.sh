@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # shared_data.sh TOOL DATA_DIR WORK_DIR: `animopt optimize` with default options exits 0
 # on every .glb and .gltf of DATA_DIR and writes a file that `animopt inspect` loads;
-# a .glb output of a .glb is never larger than its input.
+# a .glb output of a .glb is never larger than its input; its --html report page has a
+# card per channel and no key above its tolerance; `animopt sweep --steps 3 --json`
+# gives 3 rows, each within its bound.
 # Exits 77 (skipped) when DATA_DIR is absent.
 set -u
 tool="$1"; data="$2"; work="$3"
@@ -11,7 +13,22 @@ count=0; failed=0
 for input in "$data"/*.glb "$data"/*.gltf; do
   [[ -e "$input" ]] || continue
   name=$(basename "$input"); out="$work/${name%.*}.out.glb"
-  if ! "$tool" optimize "$input" -o "$out" -q; then echo "FAIL: optimize $name exited $?"; failed=$((failed + 1)); continue; fi
+  page="$work/${name%.*}.html"
+  if ! "$tool" optimize "$input" -o "$out" --html "$page" -q; then echo "FAIL: optimize $name exited $?"; failed=$((failed + 1)); continue; fi
+  if ! grep -q '<h2>Channels, worst first</h2>' "$page" || ! grep -q 'class="card"' "$page" || grep -q 'data-over="[1-9]' "$page"; then
+    echo "FAIL: the report page of $name"; failed=$((failed + 1))
+  fi
+  if command -v node > /dev/null; then
+    if ! "$tool" sweep "$input" --steps 3 --json > "$work/${name%.*}.sweep.json"; then
+      echo "FAIL: sweep $name"; failed=$((failed + 1))
+    elif ! node -e '
+      const j = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+      if (j.schema !== "animopt-sweep" || j.rows.length !== 3) process.exit(1);
+      for (const r of j.rows) if (!(r.max_error <= r.tolerance * (1 + 1e-9)) || !(r.keys > 0 && r.keys <= j.keys_before && r.animation_bytes > 0)) process.exit(1);' \
+        "$work/${name%.*}.sweep.json"; then
+      echo "FAIL: the sweep rows of $name"; failed=$((failed + 1))
+    fi
+  fi
   if ! "$tool" inspect "$out" > /dev/null; then echo "FAIL: output of $name does not load"; failed=$((failed + 1)); fi
   if [[ "$name" == *.glb ]] && [[ $(stat -c %s "$out") -gt $(stat -c %s "$input") ]]; then
     echo "FAIL: output of $name is larger than its input"; failed=$((failed + 1))
