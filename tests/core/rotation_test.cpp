@@ -233,5 +233,35 @@ TEST(Slerp, NearlyParallelAndUnnormalized) {
   EXPECT_NEAR(rotationAngle(a, out), 1e-9, 1e-15);
 }
 
+TEST(Slerp, MatchesTheClosedFormAtEveryAngle) {
+  // Small angles take the series for sine, cosine and atan: the same rotation as the
+  // closed form sin((1-u) theta) a + sin(u theta) b over sin(theta) to 1e-14, at
+  // angles from 1e-5 to 3 rad between the 4-vectors (both sides of the series' limit).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), u01(0.0, 1.0);
+  for (double theta : {1e-5, 1e-3, 0.01, 0.1, 0.2, 0.2499, 0.2501, 0.25, 0.26, 0.5, 1.0, 1.5}) {
+    for (int trial = 0; trial < 50; ++trial) {
+      double a[4], v[4];
+      for (int i = 0; i < 4; ++i) a[i] = unit(rng), v[i] = unit(rng);
+      double la = 0, dot = 0;
+      for (int i = 0; i < 4; ++i) la += a[i] * a[i];
+      for (int i = 0; i < 4; ++i) a[i] /= std::sqrt(la);
+      for (int i = 0; i < 4; ++i) dot += v[i] * a[i];
+      double lv = 0;
+      for (int i = 0; i < 4; ++i) v[i] -= dot * a[i], lv += v[i] * v[i];
+      for (int i = 0; i < 4; ++i) v[i] /= std::sqrt(lv);
+      double b[4];  // at theta from a (theta < pi/2: one hemisphere)
+      for (int i = 0; i < 4; ++i) b[i] = std::cos(theta) * a[i] + std::sin(theta) * v[i];
+      const double u = u01(rng);
+      double expected[4], got[4];
+      for (int i = 0; i < 4; ++i)
+        expected[i] = (std::sin((1 - u) * theta) * a[i] + std::sin(u * theta) * b[i]) / std::sin(theta);
+      Slerp(a, b).at(u, got);
+      for (int i = 0; i < 4; ++i) EXPECT_NEAR(got[i], expected[i], 1e-14) << theta << " " << u;
+      EXPECT_NEAR(rotationAngle(a, got), 2 * u * theta, 1e-12) << theta;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace animopt
