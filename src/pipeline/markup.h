@@ -7,6 +7,7 @@
 #include <string>
 
 #include "animopt/curve.h"
+#include "animopt/gltf/gltf_io.h"
 
 namespace animopt::detail {
 
@@ -37,6 +38,18 @@ inline std::string bytesText(uint64_t bytes) {
   else if (bytes < 1024 * 1024) std::snprintf(buffer, sizeof buffer, "%.1f KiB", double(bytes) / 1024.0);
   else std::snprintf(buffer, sizeof buffer, "%.2f MiB", double(bytes) / (1024.0 * 1024.0));
   return buffer;
+}
+
+// The glTF name of an output component type: "FLOAT", "SHORT", ...
+inline const char* componentName(gltf::ComponentType type) {
+  switch (type) {
+    case gltf::ComponentType::kFloat: return "FLOAT";
+    case gltf::ComponentType::kByte: return "BYTE";
+    case gltf::ComponentType::kUnsignedByte: return "UNSIGNED_BYTE";
+    case gltf::ComponentType::kShort: return "SHORT";
+    case gltf::ComponentType::kUnsignedShort: return "UNSIGNED_SHORT";
+  }
+  return "?";
 }
 
 constexpr double kDegreesPerRadian = 57.29577951308232;

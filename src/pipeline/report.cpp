@@ -13,16 +13,7 @@
 namespace animopt {
 namespace {
 
-const char* componentName(gltf::ComponentType type) {
-  switch (type) {
-    case gltf::ComponentType::kFloat: return "FLOAT";
-    case gltf::ComponentType::kByte: return "BYTE";
-    case gltf::ComponentType::kUnsignedByte: return "UNSIGNED_BYTE";
-    case gltf::ComponentType::kShort: return "SHORT";
-    case gltf::ComponentType::kUnsignedShort: return "UNSIGNED_SHORT";
-  }
-  return "?";
-}
+using detail::componentName;
 
 using Json = nlohmann::ordered_json;
 

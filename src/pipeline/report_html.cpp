@@ -207,6 +207,7 @@ const char* kStyle =
     "table{border-collapse:collapse;margin:8px 0 16px}td,th{border:1px solid #ddd;padding:3px 8px;text-align:right}"
     "th{background:#f2f2f2}td:first-child,th:first-child{text-align:left}"
     ".cards{display:flex;flex-wrap:wrap;gap:10px}.card{border:1px solid #eee;padding:4px;width:300px}"
+    "details{margin:4px 0}summary{cursor:pointer}table.channels td,table.channels th{font-size:12px;padding:2px 6px}"
     ".caption{font-size:11px;margin-top:2px}.note{font-size:12px;color:#555}.over{color:#e00;font-weight:bold}";
 
 }  // namespace
@@ -269,6 +270,37 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
          (removed ? std::to_string(removed) + " (equal to their rest value)" : std::string("0")) + "</td></tr>\n";
   }
   h += "</table>\n";
+  // Per animation, its channels (folded): what each became, and why a channel was
+  // removed or left alone.
+  for (const AnimationReport& an : r.animations) {
+    h += "<details><summary>animation " + std::to_string(an.index) + (an.name.empty() ? "" : " '" + escape(an.name) + "'") +
+         ": " + std::to_string(an.channels) + " channels</summary>\n<table class=\"channels\"><tr><th>channel</th>"
+         "<th>node</th><th>path</th><th>interpolation</th><th>values</th><th>keys</th><th>bytes</th><th>max error</th>"
+         "<th>tolerance</th><th>unit</th><th>status</th></tr>\n";
+    for (const ChannelReport& c : r.channels) {
+      if (c.animation != an.index) continue;
+      const std::string interpolation =
+          c.interpolation_before == c.interpolation_after
+              ? std::string(interpolationName(c.interpolation_after))
+              : std::string(interpolationName(c.interpolation_before)) + " &rarr; " + interpolationName(c.interpolation_after);
+      const std::string component =
+          c.component_before == c.component_after
+              ? std::string(detail::componentName(c.component_after))
+              : std::string(detail::componentName(c.component_before)) + " &rarr; " + detail::componentName(c.component_after);
+      const char* status = c.dropped        ? "removed: equal to the node's rest value within the bound"
+                           : !c.simplified ? "left as it was (not a core path)"
+                           : c.keys_after == c.keys_before && c.bytes_after >= c.bytes_before ? "kept as it was"
+                                                                                             : "simplified";
+      h += "<tr><td>" + std::to_string(c.channel) + "</td><td>" +
+           escape(c.node_name.empty() ? std::to_string(c.node) : c.node_name) + "</td><td>" + pathName(c.path) + "</td><td>" +
+           interpolation + "</td><td>" + component + "</td><td>" + std::to_string(c.keys_before) + " &rarr; " +
+           std::to_string(c.keys_after) + "</td><td>" + bytesText(c.bytes_before) + " &rarr; " + bytesText(c.bytes_after) +
+           "</td><td>" + format("%.4g", displayError(c.path, c.max_error)) + "</td><td>" +
+           format("%.4g", displayError(c.path, c.tolerance)) + "</td><td>" + displayUnit(c.path) + "</td><td>" + status +
+           "</td></tr>\n";
+    }
+    h += "</table></details>\n";
+  }
 
   // Edited curves, per animation and sampler.
   const auto& animations = doc.animations();

@@ -115,6 +115,13 @@ TEST(ReportHtml, WalkerPageShowsTheReport) {
                 count(html, "at 'LeftHandIndex'"),
             2u);  // the worst joints are extremities
 
+  // Per animation a table of its channels, each with what became of it.
+  EXPECT_EQ(count(html, "<table class=\"channels\">"), 2u);
+  const size_t statuses = count(html, "<td>simplified</td></tr>") + count(html, "<td>kept as it was</td></tr>") +
+                          count(html, "rest value within the bound</td></tr>") + count(html, "(not a core path)</td></tr>");
+  EXPECT_EQ(statuses, r.channels.size());
+  EXPECT_EQ(count(html, "rest value within the bound</td></tr>"), 0u);  // the default keeps them
+
   // A card per simplified channel, worst first, none above its tolerance; each shows
   // at most one dot a pixel column and component, and the removed keys' ticks.
   size_t simplified = 0;
@@ -190,6 +197,18 @@ TEST(ReportHtml, KeysAboveTheToleranceAreShown) {
   EXPECT_GT(over, 20u);
   EXPECT_EQ(count(html, "keys above the tolerance</span>"), count(html, "class=\"over\" d=\""));
   EXPECT_GE(count(html, "class=\"over\" d=\""), 1u);
+}
+
+TEST(ReportHtml, RemovedChannelsAreListedWithTheReason) {
+  OptimizeOptions options = worldBound();
+  options.drop_rest_channels = true;
+  const Optimized run = optimizeSample("walker.glb", options);
+  const OptimizeReport& r = run.result.report;
+  ASSERT_GT(r.channels_dropped, 0u);
+  const std::string html = reportHtml(run.doc, run.result.edits, r);
+  EXPECT_EQ(count(html, "<td>removed: equal to the node's rest value within the bound</td></tr>"), r.channels_dropped);
+  EXPECT_EQ(count(html, "(equal to their rest value)</td></tr>"), 1u);  // the animation's row
+  EXPECT_EQ(count(html, "<tr><th>channels</th><td>30 (" + std::to_string(r.channels_dropped) + " removed)"), 1u);
 }
 
 TEST(ReportHtml, SamePageTwiceButTheRunTime) {
