@@ -797,13 +797,12 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // split the chain among themselves.
   std::vector<uint8_t> live(samplers, 1);
   std::vector<double> base = baseTolerances(live);
-  bool any_static = false;
-  for (size_t s = 0; s < samplers; ++s) {
+  detail::parallelFor(samplers, options.threads, [&](size_t s) {
     uint32_t key = 0;
     double deviation = 0;
-    if (base[s] > 0 && constantKey(animation.samplers[s].curve, kStaticShare * base[s], &key, &deviation))
-      live[s] = 0, any_static = true;
-  }
+    if (base[s] > 0 && constantKey(animation.samplers[s].curve, kStaticShare * base[s], &key, &deviation)) live[s] = 0;
+  });
+  const bool any_static = std::find(live.begin(), live.end(), uint8_t(0)) != live.end();
   if (any_static) {
     const std::vector<double> live_base = baseTolerances(live);
     for (size_t s = 0; s < samplers; ++s)
@@ -819,9 +818,10 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   world_options.threads = options.threads;
   std::vector<Curve> reduced(samplers);
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
-    for (size_t s = 0; s < samplers; ++s)
+    detail::parallelFor(samplers, options.threads, [&](size_t s) {
       if (base[s] >= 0 && !results[s].kept.empty())
         reduced[s] = reducedCurve(animation.samplers[s], storage[s], tolerance[s], results[s]);
+    });
     std::vector<ChannelRef> candidate;
     for (const gltf::Channel& channel : animation.channels)
       if (channel.core_path && !results[channel.sampler].kept.empty())
@@ -1340,8 +1340,9 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     std::vector<double> tolerance(animation.samplers.size(), -1.0);
     std::vector<SimplifyResult> simplified(animation.samplers.size());
     std::vector<SamplerStorage> storage(animation.samplers.size());
-    for (uint32_t s = 0; s < animation.samplers.size(); ++s)
+    detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
       storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized);
+    });
     AnimationReport animation_report;
     // Every key as it is: the input's layout, error 0.
     auto keepEverything = [&] {
