@@ -29,6 +29,7 @@
 #include "animopt/optimize.h"
 #include "animopt/sweep.h"
 #include "animopt/version.h"
+#include "animopt/view.h"
 
 namespace {
 
@@ -113,6 +114,13 @@ struct KeyposesCli {
 struct InspectCli {
   std::string input;
   bool json = false;
+};
+
+struct ViewCli {
+  std::string original;
+  std::string optimized;
+  std::string out_dir;  // empty: beside the optimized file, its name with .view
+  std::string three;    // empty: ANIMOPT_THREE_DIR or the source tree's tools/viewer
 };
 
 int fail(const Status& status) {
@@ -665,6 +673,28 @@ int runInspect(const InspectCli& cli) {
   return 0;
 }
 
+int runView(const ViewCli& cli) {
+  animopt::ViewOptions options;
+  if (!cli.three.empty()) options.three_dir = cli.three;
+  const std::string dir = cli.out_dir.empty() ? animopt::defaultViewDir(cli.optimized) : cli.out_dir;
+  Status status = animopt::checkViewDir(dir);
+  if (!status.ok()) return fail(status);
+  auto original = load(cli.original);
+  if (!original.ok()) return fail(original.status());
+  auto optimized = load(cli.optimized);
+  if (!optimized.ok()) return fail(optimized.status());
+  status = animopt::checkThreeDir(options.three_dir);
+  if (!status.ok()) return fail(status);
+  std::vector<std::string> warnings;
+  auto files = animopt::viewPage(original.value(), optimized.value(), options, &warnings);
+  if (!files.ok()) return fail(files.status());
+  for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  status = animopt::writeViewPage(dir, files.value(), {cli.original, cli.optimized});
+  if (!status.ok()) return fail(status);
+  std::printf("%s vs %s -> %s/index.html\n", cli.original.c_str(), cli.optimized.c_str(), dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -821,8 +851,20 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("input", inspect.input, "Input .gltf or .glb")->required();
   inspect_cmd->add_flag("--json", inspect.json, "Print JSON (schema animopt-inspect v1)");
 
+  ViewCli view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "Side by side: a page (open DIR/index.html, works offline) that plays both files in sync, with a "
+              "skeleton overlay and a ghost of the original over the optimized one");
+  view_cmd->add_option("original", view.original, "The original .gltf or .glb")->required();
+  view_cmd->add_option("optimized", view.optimized, "The optimized .gltf or .glb")->required();
+  view_cmd->add_option("-o,--out-dir", view.out_dir,
+                       "Folder of the page (created; default: beside OPTIMIZED, its name with .view)");
+  view_cmd->add_option("--three", view.three,
+                       "The npm package three 0.147.0 (default: $ANIMOPT_THREE_DIR, else " + animopt::defaultThreeDir() +
+                           ")");
+
   std::string max_memory;
-  for (CLI::App* command : {optimize_cmd, copy_cmd, inspect_cmd, compare_cmd, keyposes_cmd})
+  for (CLI::App* command : {optimize_cmd, copy_cmd, inspect_cmd, compare_cmd, keyposes_cmd, view_cmd})
     command->add_option("--max-memory", max_memory,
                         "Refuse inputs that would need more memory than this (default 4G; K, M, G suffixes)");
   try {
@@ -856,6 +898,7 @@ int main(int argc, char** argv) {
     if (*sweep_cmd) return runSweep(sweep);
     if (*copy_cmd) return runCopy(copy);
     if (*inspect_cmd) return runInspect(inspect);
+    if (*view_cmd) return runView(view);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return int(StatusCode::kInvalidInput);

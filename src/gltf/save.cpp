@@ -25,6 +25,7 @@
 #include "gltf/document_impl.h"
 #include "gltf/json_refs.h"
 #include "gltf/json_util.h"
+#include "gltf/uri.h"
 
 namespace animopt::gltf {
 namespace {
@@ -654,19 +655,6 @@ Status commit(std::vector<Staged>* staged) {
 std::string dirOf(const std::string& path) {
   auto slash = path.find_last_of('/');
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
-std::string uriDecode(const std::string& uri) {
-  std::string out;
-  for (size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uint8_t(uri[i + 1])) && std::isxdigit(uint8_t(uri[i + 2]))) {
-      out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += uri[i];
-    }
-  }
-  return out;
 }
 
 // A relative image URI resolves against the file that names it: when the output

@@ -69,6 +69,8 @@ add_test(NAME cli.optimize_html
   COMMAND sh -c "rm -f '${WORK}/report.html' && '${TOOL}' optimize '${SAMPLES}/walker.glb' -o '${WORK}/report.glb' --html '${WORK}/report.html' -q && grep -q '<h2>Channels, worst first</h2>' '${WORK}/report.html' && test $(grep -c 'class=\"card\"' '${WORK}/report.html') -eq 30")
 cli_test(optimize_html_batch 1 "^error: optimize: --html writes the page of one input" -- ${TOOL} optimize ${SAMPLES}/walker.glb ${SAMPLES}/rigid.gltf --out-dir ${WORK}/html_batch --html ${WORK}/batch.html)
 cli_test(optimize_html_bad_path 4 "^error: [^ ]*no/such/dir/r.html: cannot create a temporary file" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/hb.glb --html ${WORK}/no/such/dir/r.html)
+add_test(NAME cli.report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK} ${ANIMOPT_SHARED_DATA_DIR})
+set_tests_properties(cli.report_browser PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli.compare_within COMMAND ${EXPECT} 0 "vs .*world.glb: reference size 1.609.*: within" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/world.glb)
 set_tests_properties(cli.compare_within PROPERTIES DEPENDS cli.optimize_world)
 add_test(NAME cli.compare_above COMMAND ${EXPECT} 5 "ABOVE" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/web.glb --max-error 0.01%)
@@ -145,3 +147,18 @@ cli_test(sweep_bad_steps 1 "^error: .*--steps" -- ${TOOL} sweep ${SAMPLES}/rigid
 cli_test(sweep_missing 2 "^error: .*missing.glb: cannot open" --absent ${WORK}/sw.svg -- ${TOOL} sweep ${WORK}/missing.glb --svg ${WORK}/sw.svg)
 add_test(NAME cli.sweep_files COMMAND bash -c "rm -f '${WORK}/sw1.svg' '${WORK}/sw1.csv' && '${TOOL}' sweep '${SAMPLES}/rigid.gltf' --steps 2 --svg '${WORK}/sw1.svg' --csv '${WORK}/sw1.csv' > /dev/null && head -c 4 '${WORK}/sw1.svg' | grep -q '<svg' && test $(wc -l < '${WORK}/sw1.csv') -eq 3")
 cli_test(sweep_no_peers 0 "warning: --peers: neither gltfpack nor gltf-transform is on PATH" -- env PATH=/nonexistent ${TOOL} sweep ${SAMPLES}/rigid.gltf --steps 1 --peers)
+
+# view: pages checked in headless Chromium (skipped without it or the node modules);
+# bad input gives one error line and writes nothing.
+add_test(NAME cli.view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh samples ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
+add_test(NAME cli.view_shared_data
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh shared ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK} ${ANIMOPT_SHARED_DATA_DIR})
+set_tests_properties(cli.view cli.view_shared_data PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+file(WRITE ${WORK}/view_not_a_folder "x")
+cli_test(view_missing 2 "^error: .*missing.glb: cannot open: No such file" --absent ${WORK}/vm.view -- ${TOOL} view ${WORK}/missing.glb ${SAMPLES}/walker.glb -o ${WORK}/vm.view)
+cli_test(view_malformed 2 "^error: .*not_json.gltf: invalid JSON" --absent ${WORK}/vj.view -- ${TOOL} view ${SAMPLES}/walker.glb ${WORK}/not_json.gltf -o ${WORK}/vj.view)
+cli_test(view_unknown_option 1 "^error: .*--frobnicate" -- ${TOOL} view ${SAMPLES}/walker.glb ${SAMPLES}/walker.glb --frobnicate)
+cli_test(view_one_file 1 "^error: .*optimized.* is required" -- ${TOOL} view ${SAMPLES}/walker.glb)
+cli_test(view_no_three 1 "^error: three.js not found: /nonexistent/build/three.min.js is missing" --absent ${WORK}/vt.view -- ${TOOL} view ${SAMPLES}/walker.glb ${SAMPLES}/walker.glb --three /nonexistent -o ${WORK}/vt.view)
+cli_test(view_no_three_env 1 "^error: three.js not found: /nonexistent/build/three.min.js" --absent ${WORK}/vt.view -- env ANIMOPT_THREE_DIR=/nonexistent ${TOOL} view ${SAMPLES}/walker.glb ${SAMPLES}/walker.glb -o ${WORK}/vt.view)
+cli_test(view_out_not_folder 4 "^error: .*view_not_a_folder: exists and is not a folder" -- ${TOOL} view ${SAMPLES}/walker.glb ${SAMPLES}/walker.glb -o ${WORK}/view_not_a_folder)
