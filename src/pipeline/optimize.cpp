@@ -833,16 +833,17 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     cache->verified_work += double(error.sample_count) * double(error.point_count);
     return error;
   };
+  // (A WorldError not measured, as before the first verification, has no nodes.)
   auto failingNodes = [&](const WorldError& error) {
     std::vector<size_t> failing;
-    for (size_t n = 0; n < nodes; ++n)
+    for (size_t n = 0; n < std::min(nodes, error.node_max_error.size()); ++n)
       if (error.node_max_error[n] > node_bound[n]) failing.push_back(n);
     return failing;
   };
   // The largest share of its bound any node's error takes.
   auto worstShare = [&](const WorldError& error) {
     double worst = 0;
-    for (size_t n = 0; n < nodes; ++n)
+    for (size_t n = 0; n < std::min(nodes, error.node_max_error.size()); ++n)
       if (node_bound[n] > 0) worst = std::max(worst, error.node_max_error[n] / node_bound[n]);
     return worst;
   };
@@ -953,7 +954,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       split_options.method = Method::kRecursiveSplit;
       split_options.cubic = false;
     }
-    double found_share = worstShare(best_error), failed_share = 0;
+    double found_share = found ? worstShare(best_error) : 0.0, failed_share = 0;
     for (int step = 0; guided && step < kGuidedSteps; ++step) {
       double factor = 0;
       if (failed_factor > 0) {
