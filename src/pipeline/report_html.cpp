@@ -41,25 +41,27 @@ bool editedCurve(const gltf::Sampler& sampler, const gltf::SamplerEdit* edit, Cu
 }
 
 // What a channel's plot shows of a value: each component; rotations as the angle
-// from the curve's first key (degrees), which moves by at most the rotation error.
+// from the curve's first key q0 (degrees), which moves by at most the rotation error.
+uint32_t plottedLines(const Curve& curve) { return curve.path == Path::kRotation ? 1 : curve.dimension; }
+double plottedValue(const Curve& curve, const double* q0, const double* value, uint32_t line) {
+  return curve.path == Path::kRotation ? rotationAngle(q0, value) * detail::kDegreesPerRadian : value[line];
+}
+
 struct Plotted {
   std::vector<std::vector<double>> lines;  // per component, per sample
 };
 
-void sampleInto(const Curve& curve, const std::vector<double>& times, const float* first_rotation, Plotted* out) {
-  const uint32_t dim = curve.path == Path::kRotation ? 1 : curve.dimension;
-  out->lines.assign(dim, std::vector<double>(times.size()));
+void sampleInto(const Curve& curve, const std::vector<double>& times, const double* q0, Plotted* out) {
+  out->lines.assign(plottedLines(curve), std::vector<double>(times.size()));
   std::vector<double> value(std::max<uint32_t>(curve.dimension, 4));
   for (size_t i = 0; i < times.size(); ++i) {
     evaluateCurve(curve, times[i], value.data());
-    if (curve.path == Path::kRotation) {
-      const double q0[4] = {first_rotation[0], first_rotation[1], first_rotation[2], first_rotation[3]};
-      out->lines[0][i] = rotationAngle(q0, value.data()) * detail::kDegreesPerRadian;
-    } else {
-      for (uint32_t c = 0; c < dim; ++c) out->lines[c][i] = value[c];
-    }
+    for (uint32_t line = 0; line < out->lines.size(); ++line) out->lines[line][i] = plottedValue(curve, q0, value.data(), line);
   }
 }
+
+// Above this share of its tolerance a key counts as above it (float rounding aside).
+constexpr double kOverShare = 1.0 + 1e-6;
 
 const char* const kComponentColors[] = {"#c0392b", "#27ae60", "#2c6fbb", "#8e44ad", "#d68910", "#16a085"};
 
@@ -73,10 +75,13 @@ std::string channelCard(const ChannelReport& c, const Curve& original, const Cur
   std::vector<double> times;
   const size_t samples = std::min<size_t>(600, std::max<size_t>(2, original.keyCount() * 4));
   for (size_t i = 0; i < samples; ++i) times.push_back(t0 + (t1 - t0) * double(i) / double(samples - 1));
+  double q0[4] = {0, 0, 0, 1};  // rotations: the first key
+  if (original.path == Path::kRotation)
+    for (int i = 0; i < 4; ++i) q0[i] = original.keyValue(0)[i];
   Plotted a, b;
-  sampleInto(original, times, original.keyValue(0), &a);
-  if (optimized) sampleInto(*optimized, times, original.keyValue(0), &b);
-  const double band = c.path == Path::kRotation ? displayError(c.path, c.tolerance) : c.tolerance;
+  sampleInto(original, times, q0, &a);
+  if (optimized) sampleInto(*optimized, times, q0, &b);
+  const double band = displayError(c.path, c.tolerance);
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (const auto& line : a.lines)
     for (double v : line) lo = std::min(lo, v - band), hi = std::max(hi, v + band);
@@ -122,17 +127,16 @@ std::string channelCard(const ChannelReport& c, const Curve& original, const Cur
       has_tick[col] = 1;
       ticks += format("M%.1f %.1f V%.1f ", px(t), kH - 5, kH - 1);
     }
+    evaluateCurve(original, t, va.data());
     if (is_kept[k] && !has_dot[col]) {
       has_dot[col] = 1;
-      Plotted at;
-      sampleInto(original, {t}, original.keyValue(0), &at);
-      for (const auto& line : at.lines) dots += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.8\"/>", px(t), py(line[0]));
+      for (uint32_t line = 0; line < plottedLines(original); ++line)
+        dots += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.8\"/>", px(t), py(plottedValue(original, q0, va.data(), line)));
     }
     if (optimized && c.tolerance > 0) {
-      evaluateCurve(original, t, va.data());
       evaluateCurve(*optimized, t, vb.data());
       const double e = valueError(original.path, original.dimension, va.data(), vb.data()) / c.tolerance;
-      over += e > 1.0 + 1e-6;
+      over += e > kOverShare;
       column_error[col] = std::max(column_error[col], e);
     }
   }
@@ -144,7 +148,7 @@ std::string channelCard(const ChannelReport& c, const Curve& original, const Cur
     if (column_error[col] < 0) continue;
     const double x = double(col) + 0.5;
     const double h = (kErrH - 6) * std::min(1.0, column_error[col]);
-    (column_error[col] > 1.0 + 1e-6 ? over_bars : bars) +=
+    (column_error[col] > kOverShare ? over_bars : bars) +=
         format("M%.1f %.1f V%.1f ", x, kH + kErrH - 3, kH + kErrH - 3 - h);
   }
   if (!bars.empty()) s += "<path class=\"error\" d=\"" + bars + "\" stroke=\"#2c6fbb\"/>";

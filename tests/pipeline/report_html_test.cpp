@@ -1,14 +1,13 @@
 // The report page of optimize --html: what is on it, against the report and the edits.
 #include <gtest/gtest.h>
 
-#include <cinttypes>
 #include <cmath>
-#include <cstdio>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "animopt/optimize.h"
+#include "pipeline/markup.h"
 #include "text_count.h"
 
 namespace animopt {
@@ -38,14 +37,6 @@ std::vector<Card> cards(const std::string& html) {
     out.push_back(card);
   }
   return out;
-}
-
-std::string bytes(uint64_t n) {
-  char buffer[64];
-  if (n < 1024) std::snprintf(buffer, sizeof buffer, "%" PRIu64 " B", n);
-  else if (n < 1024 * 1024) std::snprintf(buffer, sizeof buffer, "%.1f KiB", double(n) / 1024.0);
-  else std::snprintf(buffer, sizeof buffer, "%.2f MiB", double(n) / (1024.0 * 1024.0));
-  return buffer;
 }
 
 struct Optimized {
@@ -85,7 +76,7 @@ TEST(ReportHtml, WalkerPageShowsTheReport) {
 
   // The sizes, split, before and after.
   const auto row = [&](const char* part, uint64_t before, uint64_t after) {
-    return std::string("<tr><td>") + part + "</td><td>" + bytes(before) + "</td><td>" + bytes(after) + "</td>";
+    return std::string("<tr><td>") + part + "</td><td>" + detail::bytesText(before) + "</td><td>" + detail::bytesText(after) + "</td>";
   };
   EXPECT_EQ(count(html, row("animation times", r.split_before.animation_times, r.split_after.animation_times)), 1u);
   EXPECT_EQ(count(html, row("animation values", r.split_before.animation_values, r.split_after.animation_values)), 1u);
