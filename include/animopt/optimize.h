@@ -219,6 +219,7 @@ struct CompareAnimation {
   std::string name;
   WorldErrorReport world;
   std::vector<std::string> missing_channels;  // "node 'Hips' rotation" present in the first only
+  std::vector<double> node_max_error;         // per node of the first file: the largest error of its points
 };
 
 struct CompareReport {
@@ -229,6 +230,7 @@ struct CompareReport {
   bool within = true;           // every animation within max_error and no channel missing
   std::vector<CompareAnimation> animations;
   std::vector<std::string> unmatched_nodes;  // moved nodes of the first with no match in the second
+  std::vector<std::string> node_names;       // of the first file
 };
 
 CompareReport compareDocuments(const gltf::Document& first, const gltf::Document& second,

@@ -5,6 +5,7 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <algorithm>
 #include <map>
 
 #include "animopt/optimize.h"
@@ -92,6 +93,7 @@ CompareReport compareDocuments(const gltf::Document& first, const gltf::Document
   report.reference_size = first.referenceSize();
   report.max_error = toModelUnits(options.max_error, first.referenceSize());
   report.shell_distance = toModelUnits(options.shell_distance, first.referenceSize());
+  for (const gltf::Node& node : first.nodes()) report.node_names.push_back(node.name);
   const Skeleton s1 = gltf::skeletonOf(first), s2 = gltf::skeletonOf(second);
   const std::vector<int> map = matchNodes(first, second);
   WorldErrorOptions world_options;
@@ -129,6 +131,7 @@ CompareReport compareDocuments(const gltf::Document& first, const gltf::Document
     if (error.worst.node >= 0) row.world.node_name = first.nodes()[size_t(error.worst.node)].name;
     row.world.axis = error.worst.axis;
     row.world.time = error.worst.time;
+    row.node_max_error = error.node_max_error;
     if (error.max_error > report.max_error) report.within = false;
     report.animations.push_back(std::move(row));
   }
@@ -168,12 +171,23 @@ std::string compareJson(const CompareReport& r) {
   j["shell_distance"] = r.shell_distance;
   j["within"] = r.within;
   Json animations = Json::array();
-  for (const CompareAnimation& a : r.animations)
+  for (const CompareAnimation& a : r.animations) {
+    // The nodes that moved apart, largest error first (ties by index).
+    std::vector<size_t> moved;
+    for (size_t n = 0; n < a.node_max_error.size(); ++n)
+      if (a.node_max_error[n] > 0) moved.push_back(n);
+    std::stable_sort(moved.begin(), moved.end(),
+                     [&](size_t x, size_t y) { return a.node_max_error[x] > a.node_max_error[y]; });
+    Json nodes = Json::array();
+    for (size_t n : moved)
+      nodes.push_back({{"node", n}, {"node_name", n < r.node_names.size() ? r.node_names[n] : std::string()},
+                       {"max_error", a.node_max_error[n]}});
     animations.push_back({{"index", a.index}, {"name", a.name}, {"max_error", a.world.max_error},
                           {"rms_error", a.world.rms_error}, {"p99_error", a.world.p99_error},
                           {"worst", {{"node", a.world.node}, {"node_name", a.world.node_name},
                                      {"point", errorSiteName(a.world.axis)}, {"time", a.world.time}}},
-                          {"missing_channels", a.missing_channels}});
+                          {"missing_channels", a.missing_channels}, {"nodes", std::move(nodes)}});
+  }
   j["animations"] = std::move(animations);
   j["unmatched_nodes"] = r.unmatched_nodes;
   return j.dump(2) + "\n";

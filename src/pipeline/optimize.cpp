@@ -384,22 +384,29 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
     return r;
   };
   if (allow_constant && input.keyCount() > 1 && input.interpolation != Interpolation::kCubicSpline && d <= 4) {
-    if (rest != nullptr) {
+    // One value for every key, where all keys lie within `limit` of it.
+    auto tryValue = [&](const float* candidate, double limit) {
       float value[4];
-      for (uint32_t i = 0; i < d; ++i) value[i] = gltf::storedValue(rest[i], choice.type);
       double a[4], b[4], worst = 0;
-      for (uint32_t i = 0; i < d; ++i) b[i] = value[i];
-      for (size_t k = 0; k < input.keyCount() && worst <= tolerance; ++k) {
+      for (uint32_t i = 0; i < d; ++i) b[i] = value[i] = gltf::storedValue(candidate[i], choice.type);
+      for (size_t k = 0; k < input.keyCount() && worst <= limit; ++k) {
         for (uint32_t i = 0; i < d; ++i) a[i] = input.keyValue(k)[i];
         worst = std::max(worst, valueError(input.path, d, a, b));
       }
-      if (worst <= tolerance) {
-        result.kept = {0};
-        result.curve = oneKey(input, value);
-        result.split_keys = 2;
-        return finish(std::move(result));
-      }
-    }
+      if (worst > limit) return false;
+      result.kept = {0};
+      result.curve = oneKey(input, value);
+      result.split_keys = 2;
+      return true;
+    };
+    // The path's identity first (unit scale, no rotation, no offset: values that
+    // many channels share, written once), where it takes a small share of the
+    // tolerance; then the node's rest value (equal constants share one accessor).
+    static const float kIdentity[4] = {0.0f, 0.0f, 0.0f, 1.0f}, kUnit[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    const float* identity = input.path == Path::kRotation ? kIdentity : input.path == Path::kScale ? kUnit
+                            : input.path == Path::kTranslation ? kIdentity : nullptr;
+    if (identity != nullptr && tryValue(identity, kStorageShare * tolerance)) return finish(std::move(result));
+    if (rest != nullptr && tryValue(rest, tolerance)) return finish(std::move(result));
     uint32_t constant = 0;
     double deviation = 0;
     if (constantKey(source, simplify_options.tolerance, &constant, &deviation)) {

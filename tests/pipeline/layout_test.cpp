@@ -178,3 +178,116 @@ TEST(Layout, NeverLargerThanTheInput) {
 
 }  // namespace
 }  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+// Scale channels constant at 1 within float rounding, each node's rest scale a
+// different rounding of 1 (as exporters write them): every channel becomes one key
+// of the unit scale, and the unit scale is written once (12 bytes), not once per
+// node's rest value.
+TEST(Layout, NearUnitConstantsShareTheUnitValue) {
+  constexpr size_t kKeys = 20, kChannels = 6;
+  GltfBuilder b;
+  std::vector<float> times(kKeys);
+  for (size_t k = 0; k < kKeys; ++k) times[k] = float(k) / 30.0f;
+  b.push("animations", {{"name", "scales"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  const int input = b.addFloats(times, "SCALAR");
+  for (size_t c = 0; c < kChannels; ++c) {
+    const float rest = std::nextafter(1.0f, c % 2 ? 2.0f : 0.0f) + (c % 2 ? 1.0f : -1.0f) * 1e-7f * float(c);
+    std::vector<float> s;
+    for (size_t k = 0; k < kKeys; ++k) {
+      const float v = 1.0f + 2e-7f * float(int((k + c) % 5) - 2);
+      s.insert(s.end(), {v, v, v});
+    }
+    b.addChannel(b.addSampler(input, b.addFloats(s, "VEC3")),
+                 b.addNode({{"name", "s" + std::to_string(c)}, {"scale", {rest, rest, rest}}}), "scale");
+  }
+  // A line over the whole time, so that the animation keeps its duration (two keys).
+  std::vector<float> line;
+  for (size_t k = 0; k < kKeys; ++k) line.insert(line.end(), {float(k) * 0.01f, 0.0f, 0.0f});
+  b.addChannel(b.addSampler(input, b.addFloats(line, "VEC3")), b.addNode({{"name", "mover"}}), "translation");
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  for (const bool world : {false, true}) {
+    SCOPED_TRACE(world ? "world bound" : "per channel");
+    OptimizeOptions options;
+    options.world_bound = world;
+    const OptimizeResult result = optimizeDocument(in.value(), options);
+    Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
+    ASSERT_TRUE(files.ok());
+    Result<Document> out = loadBytes(files.value()[0].bytes);
+    ASSERT_LOADS(out);
+    std::set<uint32_t> outputs;
+    ASSERT_EQ(out->animations()[0].samplers.size(), kChannels + 1);
+    EXPECT_EQ(out->animations()[0].samplers[kChannels].curve.keyCount(), 2u);
+    for (size_t c = 0; c < kChannels; ++c) {
+      const Sampler& sampler = out->animations()[0].samplers[c];
+      ASSERT_EQ(sampler.curve.keyCount(), 1u);
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(sampler.curve.keyValue(0)[i], 1.0f);
+      outputs.insert(sampler.output_accessor);
+    }
+    EXPECT_EQ(outputs.size(), 1u);
+    EXPECT_EQ(out->animationBytes(), 4u + 12u + 2 * 16u);  // one time, one unit scale; the line
+  }
+}
+
+// Two animations that keep their samplers as they are, with the same key times in
+// accessors of their own, next to one that changes: the writer stores those times
+// once (and a copy still writes every byte as it was).
+TEST(Layout, UnchangedSamplersWithEqualTimesShareOneAccessor) {
+  constexpr size_t kKeys = 5;
+  GltfBuilder b;
+  const std::vector<float> times = {0.0f, 0.4f, 0.9f, 1.3f, 1.7f};
+  // STEP translations with no key to spare: nothing to simplify.
+  for (int a = 0; a < 2; ++a) {
+    b.push("animations", {{"name", "kept" + std::to_string(a)}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+    std::vector<float> t;
+    for (size_t k = 0; k < kKeys; ++k) t.insert(t.end(), {float(k % 2) * (a + 1.0f), float(k) * 0.5f, 0.0f});
+    b.addChannel(b.addSampler(b.addFloats(times, "SCALAR"), b.addFloats(t, "VEC3"), "STEP", a),
+                 b.addNode({{"name", "k" + std::to_string(a)}}), "translation", a);
+  }
+  // A line of 30 keys: simplified to its two end keys.
+  b.push("animations", {{"name", "line"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  std::vector<float> line_times, line;
+  for (size_t k = 0; k < 30; ++k) {
+    line_times.push_back(float(k) / 30.0f);
+    line.insert(line.end(), {float(k) * 0.01f, 0.0f, 0.0f});
+  }
+  b.addChannel(b.addSampler(b.addFloats(line_times, "SCALAR"), b.addFloats(line, "VEC3"), nullptr, 2),
+               b.addNode({{"name", "mover"}}), "translation", 2);
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  ASSERT_EQ(in->animationBytes(), 2 * (kKeys * 4 + kKeys * 12) + 30 * 16);
+
+  OptimizeOptions options;
+  options.world_bound = false;
+  const OptimizeResult result = optimizeDocument(in.value(), options);
+  ASSERT_FALSE(result.edits.empty());
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
+  ASSERT_TRUE(files.ok());
+  Result<Document> out = loadBytes(files.value()[0].bytes);
+  ASSERT_LOADS(out);
+  const Sampler& k0 = out->animations()[0].samplers[0];
+  const Sampler& k1 = out->animations()[1].samplers[0];
+  EXPECT_EQ(k0.input_accessor, k1.input_accessor);
+  for (int a = 0; a < 2; ++a) {
+    const Curve& before = in->animations()[size_t(a)].samplers[0].curve;
+    const Curve& after = out->animations()[size_t(a)].samplers[0].curve;
+    EXPECT_EQ(after.times, before.times);
+    EXPECT_EQ(after.values, before.values);
+    EXPECT_EQ(after.interpolation, Interpolation::kStep);
+  }
+  EXPECT_EQ(out->animations()[2].samplers[0].curve.keyCount(), 2u);
+  EXPECT_EQ(out->animationBytes(), kKeys * 4 + 2 * kKeys * 12 + 2 * 16);
+  // A copy keeps both accessors.
+  Result<std::vector<OutputFile>> copy = saveMemory(in.value(), {}, FileFormat::kGlb, "copy.glb");
+  ASSERT_TRUE(copy.ok());
+  Result<Document> copied = loadBytes(copy.value()[0].bytes);
+  ASSERT_LOADS(copied);
+  EXPECT_NE(copied->animations()[0].samplers[0].input_accessor, copied->animations()[1].samplers[0].input_accessor);
+  EXPECT_EQ(copied->animationBytes(), in->animationBytes());
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
