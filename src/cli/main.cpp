@@ -751,8 +751,8 @@ int main(int argc, char** argv) {
                          "LINEAR channels stay LINEAR (by default one becomes CUBICSPLINE, with fitted tangents and "
                          "fewer keys, where that takes fewer bytes)");
   optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
-                         "Keep the input's component types (by default rotations become normalized SHORT and "
-                         "weights normalized integers where the bound allows)");
+                         "Keep the input's component types (by default rotations become normalized SHORT, or BYTE "
+                         "where the tolerance is loose, and weights normalized integers where the bound allows)");
   optimize_cmd->add_flag("--reoptimize", optimize.reoptimize,
                          "Simplify an output of animopt again at the same bound (by default it is left as it is: "
                          "its error budget is spent)");

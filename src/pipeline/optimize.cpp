@@ -3,6 +3,7 @@
 #include "animopt/optimize.h"
 #include "animopt/error.h"
 
+#include "animopt/rotation.h"
 #include "animopt/sample.h"
 #include "animopt/version.h"
 #include "animopt/world.h"
@@ -180,6 +181,15 @@ constexpr size_t kTradeTrials = 24;
 constexpr double kRefineWork = 4e7;
 constexpr double kBudgetStepWork = 1e6;
 
+// BYTE LINEAR/STEP rotations take a smaller share: the simplifier's tolerance lost
+// to their rounding would otherwise cost more keys than the halved values save
+// (pab_jog). A CUBICSPLINE input keeps every key where it stays CUBICSPLINE.
+constexpr double kByteStorageShare = 0.1;
+
+double storageShare(gltf::ComponentType type, bool cubic) {
+  return type == gltf::ComponentType::kByte && !cubic ? kByteStorageShare : kStorageShare;
+}
+
 struct StorageChoice {
   gltf::ComponentType type = gltf::ComponentType::kFloat;
   Curve curve;         // as stored; unused for the input's own type
@@ -189,10 +199,11 @@ struct StorageChoice {
 
 struct SamplerStorage {
   std::vector<StorageChoice> choices;  // smallest first; the input's type last
+  bool cubic = false;                  // a CUBICSPLINE input
 
   size_t pick(double tolerance) const {
     for (size_t i = 0; i < choices.size(); ++i)
-      if (choices[i].original || choices[i].error <= kStorageShare * tolerance) return i;
+      if (choices[i].original || choices[i].error <= storageShare(choices[i].type, cubic) * tolerance) return i;
     return choices.size() - 1;
   }
 };
@@ -232,6 +243,68 @@ void keepSlerpDirections(const Curve& curve, gltf::ComponentType type, Curve* st
   }
 }
 
+// Rotations of at most this many keys may be stored as normalized BYTE.
+constexpr size_t kByteRotationKeys = 4096;
+
+// Normalized BYTE rotations (LINEAR or STEP; cubic ones stay SHORT): each key the
+// nearest of its 16 floor/ceil roundings, on the input's side of its neighbour (as in
+// keepSlerpDirections). At 1/127 a step, a rounded key is no longer of unit length,
+// and players that compose the matrix from the quaternion as it is (three.js, at and
+// between LINEAR keys) then scale the node by |q|^2: 1 - |q|^2 moves a point at
+// distance r from the node by up to 2 |1 - |q|^2| r, so the error of a key counts that
+// as an angle next to the rotation's own (the world error normalizes and cannot see
+// it). Fills stored's values; returns the largest error, HUGE_VAL where no rounding
+// keeps a key's direction.
+// The nearest BYTE rounding of `original` (error as above), on the given side of
+// `previous` (null: either side); false where none is.
+bool nearestByteRotation(const float* original, const float* previous, bool negative, float* out, double* out_error) {
+  constexpr double kScale = 127.0;
+  double best = HUGE_VAL;
+  for (int mask = 0; mask < 16; ++mask) {
+    float c[4];
+    double length2 = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double steps = (mask >> i & 1) ? std::ceil(original[i] * kScale) : std::floor(original[i] * kScale);
+      c[i] = float(std::max(-kScale, std::min(kScale, steps)) / kScale);
+      length2 += double(c[i]) * c[i];
+    }
+    if (length2 == 0.0 || (previous != nullptr && (dot4(previous, c) < 0) != negative)) continue;
+    const double error = rotationAngle(original, c) + 2.0 * std::abs(1.0 - length2);
+    if (error < best) best = error, std::copy(c, c + 4, out);
+  }
+  *out_error = best;
+  return best < HUGE_VAL;
+}
+
+double byteRotations(const Curve& curve, Curve* stored) {
+  double worst = 0.0;
+  for (size_t k = 0; k < curve.keyCount(); ++k) {
+    const float* original = curve.keyValue(k);
+    const bool negative = k > 0 && dot4(curve.keyValue(k - 1), original) < 0;
+    double error = 0.0;
+    if (!nearestByteRotation(original, k > 0 ? stored->keyValue(k - 1) : nullptr, negative,
+                             stored->values.data() + k * 4, &error))
+      return HUGE_VAL;
+    worst = std::max(worst, error);
+  }
+  return worst;
+}
+
+// The key values of a CUBICSPLINE rotation as BYTE, each the nearest rounding
+// counting its length (the tangents stay as rounded); returns the largest length
+// term, 2 |1 - |q|^2|.
+double byteCubicValues(const Curve& curve, Curve* stored) {
+  double worst = 0.0;
+  for (size_t k = 0; k < curve.keyCount(); ++k) {
+    float* q = stored->values.data() + k * curve.stride() + curve.dimension;
+    double error = 0.0;
+    if (!nearestByteRotation(curve.keyValue(k), nullptr, false, q, &error)) continue;
+    const double length2 = double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3];
+    worst = std::max(worst, 2.0 * std::abs(1.0 - length2));
+  }
+  return worst;
+}
+
 SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
   SamplerStorage storage;
   const Curve& curve = sampler.curve;
@@ -240,13 +313,19 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
   own.original = true;
   std::vector<gltf::ComponentType> candidates;
   const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
+  storage.cubic = cubic;
   if (quantize && sampler.simplifiable && !curve.values.empty()) {
     const auto [lo, hi] = std::minmax_element(curve.values.begin(), curve.values.end());
     if (cubic) {
       // Tangents share the values' accessor: normalized only where they fit in [-1, 1].
-      if (curve.path == Path::kRotation && *lo >= -1.0f && *hi <= 1.0f) candidates = {gltf::ComponentType::kShort};
+      if (curve.path == Path::kRotation && *lo >= -1.0f && *hi <= 1.0f) {
+        if (curve.keyCount() <= kByteRotationKeys) candidates = {gltf::ComponentType::kByte};
+        candidates.push_back(gltf::ComponentType::kShort);
+      }
     } else if (curve.path == Path::kRotation) {
-      candidates = {gltf::ComponentType::kShort};
+      // BYTE: 16 candidates a key (see byteRotations); long channels stay SHORT.
+      if (curve.keyCount() <= kByteRotationKeys) candidates = {gltf::ComponentType::kByte};
+      candidates.push_back(gltf::ComponentType::kShort);
     } else if (curve.path == Path::kWeights && *lo >= 0.0f && *hi <= 1.0f) {
       candidates = {gltf::ComponentType::kUnsignedByte, gltf::ComponentType::kUnsignedShort};
     } else if (curve.path == Path::kWeights && *lo >= -1.0f && *hi <= 1.0f) {
@@ -260,9 +339,18 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
     choice.curve = curve;
     for (float& v : choice.curve.values) v = gltf::storedValue(v, type);
     if (cubic) {
-      // Rounded tangents move the curve between keys too.
-      choice.error = measureCurveError(curve, choice.curve, 3).max_error;
+      // Rounded tangents move the curve between keys too. Players normalize a
+      // CUBICSPLINE rotation between keys, not always at a key: BYTE key values are
+      // the nearest of their roundings counting the length (see byteRotations).
+      const double length_error =
+          type == gltf::ComponentType::kByte ? byteCubicValues(curve, &choice.curve) : 0.0;
+      choice.error = measureCurveError(curve, choice.curve, 3).max_error + length_error;
       storage.choices.push_back(std::move(choice));
+      continue;
+    }
+    if (curve.path == Path::kRotation && type == gltf::ComponentType::kByte) {
+      choice.error = byteRotations(curve, &choice.curve);
+      if (choice.error < HUGE_VAL) storage.choices.push_back(std::move(choice));
       continue;
     }
     if (curve.path == Path::kRotation) keepSlerpDirections(curve, type, &choice.curve);
@@ -418,8 +506,9 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
   }
   result = tree != nullptr ? tree->simplify(simplify_options.tolerance, options.method, measure)
                            : simplifyCurve(source, simplify_options);
+  // (BYTE rotations stay LINEAR: a fitted key's length would not be checked.)
   const bool signed_type = choice.type == gltf::ComponentType::kFloat || choice.type == gltf::ComponentType::kShort ||
-                           choice.type == gltf::ComponentType::kByte;
+                           (choice.type == gltf::ComponentType::kByte && input.path != Path::kRotation);
   if (options.cubic && signed_type && source.interpolation == Interpolation::kLinear && source.keyCount() > 2 &&
       result.kept.size() > 2) {
     const double quantum = choice.type == gltf::ComponentType::kShort  ? 1.0 / 32767

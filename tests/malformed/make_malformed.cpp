@@ -1053,15 +1053,19 @@ bool readGlb(const std::string& path, J* json, Bytes* bin, std::string* why) {
   return true;
 }
 
-// Float or normalized SHORT accessor values, as read (tight or strided; no sparse).
-bool floatValues(const J& root, const Bytes& bin, size_t a, std::vector<float>* out, std::string* why) {
-  constexpr int kShortCode = 5122;
+// Float, normalized SHORT or normalized BYTE accessor values, as read (tight or
+// strided; no sparse); *size_out: bytes a component.
+bool floatValues(const J& root, const Bytes& bin, size_t a, std::vector<float>* out, std::string* why,
+                 size_t* size_out = nullptr) {
+  constexpr int kShortCode = 5122, kByteCode = 5120;
   const J& acc = root["accessors"][a];
   const int code = acc.value("componentType", 0);
   const bool is_short = code == kShortCode && acc.value("normalized", false);
-  if ((code != kFloat && !is_short) || !acc.contains("bufferView"))
-    return *why = "not a float or normalized short accessor", false;
-  const size_t size = is_short ? 2 : 4;
+  const bool is_byte = code == kByteCode && acc.value("normalized", false);
+  if ((code != kFloat && !is_short && !is_byte) || !acc.contains("bufferView"))
+    return *why = "not a float, normalized short or normalized byte accessor", false;
+  const size_t size = is_byte ? 1 : is_short ? 2 : 4;
+  if (size_out != nullptr) *size_out = size;
   const std::string type = acc["type"];
   const size_t components = type == "SCALAR" ? 1 : type == "VEC3" ? 3 : 4;
   const J& view = root["bufferViews"][size_t(acc["bufferView"])];
@@ -1072,7 +1076,11 @@ bool floatValues(const J& root, const Bytes& bin, size_t a, std::vector<float>* 
     for (size_t c = 0; c < components; ++c) {
       const size_t at = start + i * stride + c * size;
       if (at + size > bin.size()) return *why = "accessor past the BIN chunk", false;
-      if (is_short) {
+      if (is_byte) {
+        int8_t v;
+        std::memcpy(&v, bin.data() + at, 1);
+        out->push_back(std::max(float(v) / 127.0f, -1.0f));
+      } else if (is_short) {
         int16_t v;
         std::memcpy(&v, bin.data() + at, 2);
         out->push_back(std::max(float(v) / 32767.0f, -1.0f));
@@ -1099,11 +1107,14 @@ int check(const std::string& name, const std::string& path) {
       if (channel["target"]["path"] != "rotation") continue;
       const size_t output = root["animations"][0]["samplers"][size_t(channel["sampler"])]["output"];
       std::vector<float> q;
-      if (!floatValues(root, bin, output, &q, &why)) return failWith(why);
+      size_t size = 4;
+      if (!floatValues(root, bin, output, &q, &why, &size)) return failWith(why);
+      // BYTE keys are the nearest roundings counting the length: within a step.
+      const double slack = size == 1 ? 1.0 / 127 : 1e-4;
       for (size_t k = 0; k + 3 < q.size(); k += 4) {
         const double length = std::sqrt(double(q[k]) * q[k] + double(q[k + 1]) * q[k + 1] + double(q[k + 2]) * q[k + 2] +
                                          double(q[k + 3]) * q[k + 3]);
-        if (std::fabs(length - 1.0) > 1e-4) return failWith("rotation key " + std::to_string(k / 4) + " has length " +
+        if (std::fabs(length - 1.0) > slack) return failWith("rotation key " + std::to_string(k / 4) + " has length " +
                                                              std::to_string(length));
       }
       return 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
 
@@ -132,10 +133,10 @@ TEST(Layout, SparseChannelsKeepTheirOwnTimes) {
 namespace animopt::gltf::testing {
 namespace {
 
-// STEP rotations, already SHORT, sharing one times accessor, each with two exact
-// repeats at its own place: simplified, each would need its own 28 times (28 x 12
-// bytes) where the input pays 30 x 8 and the times once; the animation keeps the
-// input's layout, byte for byte.
+// STEP rotations, already BYTE (the smallest type), sharing one times accessor, each
+// with two exact repeats at its own place: simplified, each would need its own 28
+// times (28 x 8 bytes) where the input pays 30 x 4 and the times once; the animation
+// keeps the input's layout, byte for byte.
 TEST(Layout, NeverLargerThanTheInput) {
   constexpr size_t kKeys = 30, kChannels = 10;
   GltfBuilder b;
@@ -144,18 +145,18 @@ TEST(Layout, NeverLargerThanTheInput) {
   b.push("animations", {{"name", "steps"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
   const int input = b.addFloats(times, "SCALAR");
   for (size_t c = 0; c < kChannels; ++c) {
-    std::vector<int16_t> q;
+    std::vector<int8_t> q;
     for (size_t k = 0; k < kKeys; ++k) {
       const size_t step = (k == 3 * c + 1 || k == 3 * c + 2) ? 3 * c : k;  // keys 3c+1, 3c+2 repeat key 3c
-      const double angle = double(step) * 2.0 * M_PI / 180.0;
-      q.insert(q.end(), {0, 0, int16_t(std::lround(std::sin(angle / 2) * 32767)), int16_t(std::lround(std::cos(angle / 2) * 32767))});
+      const double angle = double(step) * 6.0 * M_PI / 180.0;
+      q.insert(q.end(), {0, 0, int8_t(std::lround(std::sin(angle / 2) * 127)), int8_t(std::lround(std::cos(angle / 2) * 127))});
     }
-    b.addChannel(b.addSampler(input, b.addNormalized(q, kShort, "VEC4"), "STEP"), b.addNode({{"name", "s" + std::to_string(c)}}),
+    b.addChannel(b.addSampler(input, b.addNormalized(q, kByte, "VEC4"), "STEP"), b.addNode({{"name", "s" + std::to_string(c)}}),
                  "rotation");
   }
   Result<Document> in = loadGlb(b);
   ASSERT_LOADS(in);
-  ASSERT_EQ(in->animationBytes(), kKeys * 4 + kChannels * kKeys * 8);
+  ASSERT_EQ(in->animationBytes(), kKeys * 4 + kChannels * kKeys * 4);
   for (const bool world : {false, true}) {
     SCOPED_TRACE(world ? "world bound" : "per channel");
     OptimizeOptions options;
@@ -287,6 +288,124 @@ TEST(Layout, UnchangedSamplersWithEqualTimesShareOneAccessor) {
   ASSERT_LOADS(copied);
   EXPECT_NE(copied->animations()[0].samplers[0].input_accessor, copied->animations()[1].samplers[0].input_accessor);
   EXPECT_EQ(copied->animationBytes(), in->animationBytes());
+}
+
+}  // namespace
+}  // namespace animopt::gltf::testing
+
+namespace animopt::gltf::testing {
+namespace {
+
+// The matrix a player builds from a quaternion as it is, without normalizing it
+// (three.js at LINEAR keys): (1 - |q|^2) I + |q|^2 R(q / |q|). Returns the largest
+// displacement of a unit vector against the rotation `reference` (unit).
+double unnormalizedMatrixError(const float* q, const float* reference) {
+  auto matrix = [](const double* v, double* m) {
+    const double x = v[0], y = v[1], z = v[2], w = v[3];
+    const double m9[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + w * z),     2 * (x * z - w * y),
+                          2 * (x * y - w * z),     1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
+                          2 * (x * z + w * y),     2 * (y * z - w * x),     1 - 2 * (x * x + y * y)};
+    std::copy(m9, m9 + 9, m);
+  };
+  const double a[4] = {q[0], q[1], q[2], q[3]}, b[4] = {reference[0], reference[1], reference[2], reference[3]};
+  double ma[9], mb[9];
+  matrix(a, ma);  // the compose formula on q as stored
+  matrix(b, mb);
+  double worst = 0;
+  for (int c = 0; c < 3; ++c) {
+    double d = 0;
+    for (int r = 0; r < 3; ++r) d += (ma[c * 3 + r] - mb[c * 3 + r]) * (ma[c * 3 + r] - mb[c * 3 + r]);
+    worst = std::max(worst, std::sqrt(d));
+  }
+  return worst;
+}
+
+struct ByteRun {
+  ComponentType type = ComponentType::kFloat;
+  size_t keys = 0;
+  double worst_matrix_error = 0;  // over the input's keys, the output as a player reads it
+};
+
+// One LINEAR rotation channel of `keys` keys (a swing about a tilted axis), optimized
+// per channel at `degrees`.
+ByteRun byteRun(size_t keys, double degrees) {
+  GltfBuilder b;
+  std::vector<float> times(keys), q;
+  for (size_t k = 0; k < keys; ++k) {
+    times[k] = float(k) / 30.0f;
+    const double angle = 1.2 * std::sin(double(k) * 0.05);
+    const double axis[3] = {0.36, 0.48, 0.8};
+    q.insert(q.end(), {float(axis[0] * std::sin(angle / 2)), float(axis[1] * std::sin(angle / 2)),
+                       float(axis[2] * std::sin(angle / 2)), float(std::cos(angle / 2))});
+  }
+  b.push("animations", {{"name", "swing"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  b.addChannel(b.addSampler(b.addFloats(times, "SCALAR"), b.addFloats(q, "VEC4")), b.addNode({{"name", "arm"}}), "rotation");
+  Result<Document> in = loadGlb(b);
+  EXPECT_TRUE(in.ok());
+  ByteRun run;
+  if (!in.ok()) return run;
+  OptimizeOptions options;
+  options.world_bound = false;
+  options.rotation_tolerance_deg = degrees;
+  const OptimizeResult result = optimizeDocument(in.value(), options);
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
+  EXPECT_TRUE(files.ok());
+  if (!files.ok()) return run;
+  // The raw stored keys, as a player reads them (the loader would renormalize).
+  Result<Document> out = loadBytes(files.value()[0].bytes);
+  EXPECT_TRUE(out.ok());
+  if (!out.ok()) return run;
+  const Sampler& sampler = out->animations()[0].samplers[0];
+  run.type = sampler.output_component;
+  run.keys = sampler.curve.keyCount();
+  const Curve& original = in->animations()[0].samplers[0].curve;
+  const Curve& stored = sampler.curve;
+  // At the kept keys (every other original key is a slerp between them, whose length
+  // lies between theirs): the stored key read without normalizing.
+  const auto& root = OJson::parse(std::string(files.value()[0].bytes.begin() + 20,
+                                              files.value()[0].bytes.begin() + 20 + *reinterpret_cast<const uint32_t*>(files.value()[0].bytes.data() + 12)));
+  const size_t accessor = root["animations"][0]["samplers"][0]["output"];
+  const OJson& acc = root["accessors"][accessor];
+  const OJson& view = root["bufferViews"][size_t(acc["bufferView"])];
+  const size_t json_length = *reinterpret_cast<const uint32_t*>(files.value()[0].bytes.data() + 12);
+  const uint8_t* bin = files.value()[0].bytes.data() + 20 + json_length + 8;
+  const size_t start = size_t(view.value("byteOffset", 0)) + size_t(acc.value("byteOffset", 0));
+  const bool cubic = stored.interpolation == Interpolation::kCubicSpline;  // tangent, value, tangent
+  for (size_t k = 0; k < stored.keyCount(); ++k) {
+    float raw[4];
+    for (int i = 0; i < 4; ++i) {
+      const size_t element = cubic ? k * 12 + 4 + size_t(i) : k * 4 + size_t(i);
+      if (run.type == ComponentType::kByte) raw[i] = std::max(float(int8_t(bin[start + element])) / 127.0f, -1.0f);
+      else if (run.type == ComponentType::kShort) {
+        int16_t v;
+        std::memcpy(&v, bin + start + element * 2, 2);
+        raw[i] = std::max(float(v) / 32767.0f, -1.0f);
+      } else std::memcpy(&raw[i], bin + start + element * 4, 4);
+    }
+    // The input key at the same time.
+    size_t j = 0;
+    while (j + 1 < original.keyCount() && original.times[j] < stored.times[k]) ++j;
+    run.worst_matrix_error = std::max(run.worst_matrix_error, unnormalizedMatrixError(raw, original.keyValue(j)));
+  }
+  return run;
+}
+
+// Loose tolerances store LINEAR rotations as normalized BYTE (4 bytes a key), each
+// key the nearest rounding counting its length, so that a player that does not
+// normalize (three.js) stays within the tolerance; tight ones, and long channels,
+// stay SHORT.
+TEST(Quantization, ByteRotationsWhereTheToleranceAllows) {
+  const ByteRun loose = byteRun(200, 20.0);
+  EXPECT_EQ(loose.type, ComponentType::kByte);
+  EXPECT_GT(loose.keys, 2u);
+  EXPECT_LE(loose.worst_matrix_error, 20.0 * M_PI / 180.0);
+  // Rounding alone, by the share BYTE may take: 0.1 of the tolerance at most.
+  EXPECT_LE(loose.worst_matrix_error, 0.1 * 20.0 * M_PI / 180.0 + 1e-6);
+  const ByteRun tight = byteRun(200, 0.5);
+  EXPECT_EQ(tight.type, ComponentType::kShort);
+  EXPECT_LE(tight.worst_matrix_error, 0.5 * M_PI / 180.0);
+  const ByteRun long_channel = byteRun(5000, 20.0);
+  EXPECT_EQ(long_channel.type, ComponentType::kShort);
 }
 
 }  // namespace

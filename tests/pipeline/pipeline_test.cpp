@@ -357,7 +357,7 @@ namespace {
 // Rotation outputs stored as normalized SHORT, and the measured world error of the
 // output as written (dequantized on load) against the input.
 struct QuantizedRun {
-  size_t short_rotations = 0, float_rotations = 0;
+  size_t short_rotations = 0, byte_rotations = 0, float_rotations = 0;
   uint64_t animation_bytes = 0;
   double world_error = 0, bound = 0;
 };
@@ -377,6 +377,7 @@ QuantizedRun runWith(const std::string& path, const animopt::OptimizeOptions& op
     for (const auto& sampler : animation.samplers) {
       if (sampler.curve.path != Path::kRotation) continue;
       if (sampler.output_component == animopt::gltf::ComponentType::kShort) ++run.short_rotations;
+      if (sampler.output_component == animopt::gltf::ComponentType::kByte) ++run.byte_rotations;
       if (sampler.output_component == animopt::gltf::ComponentType::kFloat) ++run.float_rotations;
     }
   run.animation_bytes = out->animationBytes();
@@ -407,7 +408,8 @@ QuantizedRun runQuantized(const std::string& path, bool quantize, bool cubic = f
   return runWith(path, options, cubic_samplers, cubic_inputs);
 }
 
-// Quantized rotations (the default) hold the bound as written, and are smaller.
+// Quantized rotations (the default: SHORT, or BYTE where the tolerance is loose) hold
+// the bound as written, and are smaller.
 TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
   std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
   for (const std::string& f : sharedAssets()) files.push_back(f);
@@ -417,13 +419,13 @@ TEST(Quantization, ShortRotationsHoldTheBoundAndSaveBytes) {
     const QuantizedRun plain = runQuantized(path, false);
     EXPECT_LE(quantized.world_error, quantized.bound);
     EXPECT_LE(plain.world_error, plain.bound);
-    EXPECT_EQ(plain.short_rotations, 0u);  // no SHORT input in these files
+    EXPECT_EQ(plain.short_rotations + plain.byte_rotations, 0u);  // no integer input in these files
     EXPECT_LE(quantized.animation_bytes, plain.animation_bytes);
     // Where rotations dominate, most become SHORT and the bytes go down by more than
     // a fifth (a rotation key: 4 + 16 bytes as floats, 4 + 8 as shorts). A file whose
     // bound leaves no room for rounding (box_animated: every key kept) keeps floats.
     if (plain.float_rotations >= 10) {
-      EXPECT_GT(quantized.short_rotations, plain.float_rotations / 2);
+      EXPECT_GT(quantized.short_rotations + quantized.byte_rotations, plain.float_rotations / 2);
       EXPECT_LT(double(quantized.animation_bytes), 0.8 * double(plain.animation_bytes));
     }
   }
