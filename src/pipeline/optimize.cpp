@@ -243,8 +243,10 @@ void keepSlerpDirections(const Curve& curve, gltf::ComponentType type, Curve* st
   }
 }
 
-// Rotations of at most this many keys may be stored as normalized BYTE.
+// Rotations of at most this many keys may be stored as normalized BYTE, where they
+// turn by more than kByteMotion times its rounding error.
 constexpr size_t kByteRotationKeys = 4096;
+constexpr double kByteMotion = 10.0;
 
 // Normalized BYTE rotations (LINEAR or STEP; cubic ones stay SHORT): each key the
 // nearest of its 16 floor/ceil roundings, on the input's side of its neighbour (as in
@@ -350,7 +352,14 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
     }
     if (curve.path == Path::kRotation && type == gltf::ComponentType::kByte) {
       choice.error = byteRotations(curve, &choice.curve);
-      if (choice.error < HUGE_VAL) storage.choices.push_back(std::move(choice));
+      // A channel that hardly turns becomes one key where BYTE would fit: 4 bytes
+      // saved for rounding error that the world budget of its node and its
+      // descendants pays for. BYTE only where the channel turns by more than
+      // kByteMotion times that error.
+      double turn = 0.0;
+      for (size_t k = 1; k < curve.keyCount() && turn <= kByteMotion * choice.error; ++k)
+        turn = std::max(turn, rotationAngle(curve.keyValue(0), curve.keyValue(k)));
+      if (choice.error < HUGE_VAL && turn > kByteMotion * choice.error) storage.choices.push_back(std::move(choice));
       continue;
     }
     if (curve.path == Path::kRotation) keepSlerpDirections(curve, type, &choice.curve);

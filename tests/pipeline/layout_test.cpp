@@ -326,14 +326,14 @@ struct ByteRun {
   double worst_matrix_error = 0;  // over the input's keys, the output as a player reads it
 };
 
-// One LINEAR rotation channel of `keys` keys (a swing about a tilted axis), optimized
-// per channel at `degrees`.
-ByteRun byteRun(size_t keys, double degrees) {
+// One LINEAR rotation channel of `keys` keys (a swing of `amplitude` radians about a
+// tilted axis), optimized per channel at `degrees`.
+ByteRun byteRun(size_t keys, double degrees, double amplitude = 1.2) {
   GltfBuilder b;
   std::vector<float> times(keys), q;
   for (size_t k = 0; k < keys; ++k) {
     times[k] = float(k) / 30.0f;
-    const double angle = 1.2 * std::sin(double(k) * 0.05);
+    const double angle = amplitude * std::sin(double(k) * 0.05);
     const double axis[3] = {0.36, 0.48, 0.8};
     q.insert(q.end(), {float(axis[0] * std::sin(angle / 2)), float(axis[1] * std::sin(angle / 2)),
                        float(axis[2] * std::sin(angle / 2)), float(std::cos(angle / 2))});
@@ -392,8 +392,8 @@ ByteRun byteRun(size_t keys, double degrees) {
 
 // Loose tolerances store LINEAR rotations as normalized BYTE (4 bytes a key), each
 // key the nearest rounding counting its length, so that a player that does not
-// normalize (three.js) stays within the tolerance; tight ones, and long channels,
-// stay SHORT.
+// normalize (three.js) stays within the tolerance; tight ones, long channels and
+// channels that hardly turn stay SHORT.
 TEST(Quantization, ByteRotationsWhereTheToleranceAllows) {
   const ByteRun loose = byteRun(200, 20.0);
   EXPECT_EQ(loose.type, ComponentType::kByte);
@@ -406,6 +406,10 @@ TEST(Quantization, ByteRotationsWhereTheToleranceAllows) {
   EXPECT_LE(tight.worst_matrix_error, 0.5 * M_PI / 180.0);
   const ByteRun long_channel = byteRun(5000, 20.0);
   EXPECT_EQ(long_channel.type, ComponentType::kShort);
+  // A channel that hardly turns becomes a constant: BYTE would only spend the budget.
+  const ByteRun still = byteRun(200, 20.0, 0.02);
+  EXPECT_LE(still.keys, 2u);  // the first and last (the animation keeps its duration)
+  EXPECT_EQ(still.type, ComponentType::kShort);
 }
 
 }  // namespace
