@@ -64,9 +64,9 @@ struct OptimizeOptions {
   // under the world bound the removal is verified like any other change. Off by
   // default. An animation always keeps at least one channel.
   bool drop_rest_channels = false;
-  // An input whose asset.generator is optimizeGenerator(options) (an output of this
-  // version at the same bound) has spent its error budget: its keys are left as they
-  // are, so optimizing an output again changes nothing and errors do not pile up
+  // An input whose asset.generator is optimizeGenerator(options), with or without
+  // drop-rest-channels (an output of this version at the same bound) has spent its
+  // error budget: its keys are left as they are, so optimizing an output again changes nothing and errors do not pile up
   // (two passes at 0.1% could be 0.2% from the original). true simplifies it again,
   // against itself.
   bool reoptimize = false;
@@ -195,6 +195,10 @@ struct OptimizeReport {
 struct OptimizeResult {
   std::vector<gltf::SamplerEdit> edits;
   OptimizeReport report;
+  // asset.generator to write: optimizeGenerator(options), without drop-rest-channels
+  // where no channel was dropped (the output is then the one without it, and the
+  // longer name could make a small file larger than its input).
+  std::string generator;
 };
 
 // Simplifies every simplifiable sampler of doc. A sampler shared by several

@@ -268,7 +268,7 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
   progress->show(prefix + input + ": writing");
   start = std::chrono::steady_clock::now();
   Status status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
-                                          animopt::optimizeGenerator(options), /*never_larger=*/true);
+                                          result.generator, /*never_larger=*/true);
   if (!status.ok()) return status;
   animopt::OptimizeReport& report = result.report;
   report.load_seconds = load_seconds;

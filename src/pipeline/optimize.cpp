@@ -1435,7 +1435,14 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     parent_scales = parentWorldScales(skeleton);
   }
 
-  report.already_optimized = !options.reoptimize && doc.generator() == optimizeGenerator(options);
+  {
+    // Dropping rest channels or not, the input's error budget is spent.
+    OptimizeOptions with = options, without = options;
+    with.drop_rest_channels = true;
+    without.drop_rest_channels = false;
+    report.already_optimized = !options.reoptimize && (doc.generator() == optimizeGenerator(with) ||
+                                                       doc.generator() == optimizeGenerator(without));
+  }
   if (report.already_optimized)
     report.warnings.push_back("already optimized by animopt at the same bound (asset.generator): keys left as they are "
                               "(--reoptimize simplifies it again)");
@@ -1615,6 +1622,10 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     report.animations.push_back(std::move(animation_report));
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  OptimizeOptions named = options;
+  named.drop_rest_channels = options.drop_rest_channels && report.channels_dropped > 0;
+  // An output optimized again keeps its name (nothing changed).
+  result.generator = report.already_optimized ? doc.generator() : optimizeGenerator(named);
   return result;
 }
 

@@ -379,7 +379,11 @@ TEST_F(Preservation, OptimizingAnOutputAgainChangesNothing) {
       SCOPED_TRACE(generator);
       const animopt::OptimizeResult first = animopt::optimizeDocument(in.value(), *options);
       EXPECT_FALSE(first.report.already_optimized);
-      auto once = animopt::gltf::saveMemory(in.value(), first.edits, FileFormat::kGlb, "out.glb", nullptr, generator);
+      // What the CLI writes: without drop-rest-channels where nothing was dropped.
+      EXPECT_EQ(first.generator, first.report.channels_dropped > 0 || !options->drop_rest_channels
+                                     ? generator
+                                     : animopt::optimizeGenerator(world));
+      auto once = animopt::gltf::saveMemory(in.value(), first.edits, FileFormat::kGlb, "out.glb", nullptr, first.generator);
       ASSERT_TRUE(once.ok());
       const std::vector<uint8_t>& bytes = once.value()[0].bytes;
       auto output = animopt::gltf::loadMemory(bytes.data(), bytes.size(), "", "out.glb");
@@ -389,7 +393,8 @@ TEST_F(Preservation, OptimizingAnOutputAgainChangesNothing) {
       EXPECT_TRUE(second.edits.empty());
       EXPECT_EQ(second.report.keys_after, second.report.keys_before);
       EXPECT_EQ(second.report.keys_before, first.report.keys_after);
-      auto twice = animopt::gltf::saveMemory(output.value(), second.edits, FileFormat::kGlb, "out.glb", nullptr, generator);
+      EXPECT_EQ(second.generator, first.generator);
+      auto twice = animopt::gltf::saveMemory(output.value(), second.edits, FileFormat::kGlb, "out.glb", nullptr, second.generator);
       ASSERT_TRUE(twice.ok());
       EXPECT_TRUE(twice.value()[0].bytes == bytes) << "the second pass changed the file";
 
@@ -404,6 +409,10 @@ TEST_F(Preservation, OptimizingAnOutputAgainChangesNothing) {
       looser.max_error.value *= 2;
       looser.rotation_tolerance_deg *= 2;
       EXPECT_FALSE(animopt::optimizeDocument(output.value(), looser).report.already_optimized);
+      // Dropping rest channels or not, the budget is spent.
+      OptimizeOptions toggled = *options;
+      toggled.drop_rest_channels = !toggled.drop_rest_channels;
+      EXPECT_TRUE(animopt::optimizeDocument(output.value(), toggled).report.already_optimized);
     }
   }
 }

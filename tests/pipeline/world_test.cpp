@@ -327,7 +327,23 @@ TEST(DropRestChannels, AnAnimationKeepsOneChannel) {
     ASSERT_EQ(o.output.animations().size(), 1u);
     EXPECT_EQ(o.output.animations()[0].channels.size(), 1u);
     EXPECT_EQ(o.compare.animations[0].world.max_error, 0.0);
+    // asset.generator names the option where it removed something.
+    EXPECT_EQ(optimizeDocument(doc.value(), options).generator, optimizeGenerator(options));
   }
+  // Nothing at rest: the output is the one without the option, and so is its name.
+  GltfBuilder moving;
+  moving.addNode({{"name", "a"}});
+  const int t = moving.addFloats({0, 1, 2}, "SCALAR");
+  moving.addSampler(t, moving.addFloats({1, 2, 3, 2, 2, 3, 4, 2, 3}, "VEC3"));
+  moving.addChannel(0, 0, "translation");
+  auto moved = loadGlbBytes(moving.glb(), "moving.glb");
+  ASSERT_TRUE(moved.ok()) << moved.status().message();
+  OptimizeOptions dropping;
+  dropping.drop_rest_channels = true;
+  const OptimizeResult r = optimizeDocument(moved.value(), dropping);
+  EXPECT_EQ(r.report.channels_dropped, 0u);
+  EXPECT_EQ(r.generator, optimizeGenerator(OptimizeOptions()));
+  EXPECT_EQ(r.generator.find("drop-rest"), std::string::npos);
 }
 
 }  // namespace
