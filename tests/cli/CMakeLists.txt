@@ -71,6 +71,9 @@ cli_test(optimize_html_batch 1 "^error: optimize: --html writes the page of one 
 cli_test(optimize_html_bad_path 4 "^error: [^ ]*no/such/dir/r.html: cannot create a temporary file" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/hb.glb --html ${WORK}/no/such/dir/r.html)
 add_test(NAME cli.report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK} ${ANIMOPT_SHARED_DATA_DIR})
 set_tests_properties(cli.report_browser PROPERTIES SKIP_RETURN_CODE 77)
+# Issue 6: fewer animation bytes than the best peer at the same world bound.
+add_test(NAME cli.compare_bytes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_bytes.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
+set_tests_properties(cli.compare_bytes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME cli.compare_within COMMAND ${EXPECT} 0 "vs .*world.glb: reference size 1.609.*: within" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/world.glb)
 set_tests_properties(cli.compare_within PROPERTIES DEPENDS cli.optimize_world)
 add_test(NAME cli.compare_above COMMAND ${EXPECT} 5 "ABOVE" -- ${TOOL} compare ${SAMPLES}/walker.glb ${WORK}/web.glb --max-error 0.01%)
