@@ -57,7 +57,7 @@ struct ErrorSite {
 struct WorldError {
   double max_error = 0.0;   // model units
   double rms_error = 0.0;   // over every measured point and time
-  double p99_error = 0.0;   // 99th percentile over every measured point and time (above 4,194,304
+  double p99_error = 0.0;   // 99th percentile over every measured point and time (above 262,144
                             // values: over every k-th, by time then point, for bounded memory)
   ErrorSite worst;
   std::vector<double> node_max_error;  // per node of the first skeleton: largest error of its points

@@ -316,8 +316,11 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   constexpr size_t kChunk = 512;
   const size_t chunks = (times.size() + kChunk - 1) / kChunk;
   // The percentile from every value, or from every stride-th (by time, then point)
-  // where there are more than kPercentileValues: bounded memory on long clips.
-  constexpr size_t kPercentileValues = size_t(1) << 22;
+  // where there are more than kPercentileValues: bounded memory (1 MB; a verification
+  // of a 10-minute take measures some 4e8 values, and the planner runs several) and a
+  // cheap nth_element; 262,144 evenly spread values place the 99th percentile within
+  // a fraction of a percent of its rank.
+  constexpr size_t kPercentileValues = size_t(1) << 18;
   const size_t per_time = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();
   const size_t total = times.size() * per_time;
   const size_t stride = std::max<size_t>(1, (total + kPercentileValues - 1) / kPercentileValues);

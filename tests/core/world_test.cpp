@@ -1,7 +1,9 @@
 // Forward kinematics and the world-space error on tiny hand-made skeletons.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "animopt/world.h"
 
@@ -68,6 +70,36 @@ TEST(World, RootRotationErrorMovesTheTipByLeverTimesAngle) {
 
 // Many sample times (more than one chunk of 512) on several threads: every field the
 // same as on one.
+// A long clip (1.2 million values, more than the 262,144 the percentile keeps): the
+// 99th percentile of the evenly strided values is that of every value, to a fraction
+// of a percent. The root turns by 0.5 rad over the clip in one version only, so every
+// error grows with time.
+TEST(World, PercentileOfALongClipIsThatOfEveryValue) {
+  const Skeleton s = smallChain();
+  constexpr int kKeys = 100000;
+  std::vector<float> times(kKeys), still(kKeys, 0.0f);
+  for (int k = 0; k < kKeys; ++k) times[k] = float(k) / 120.0f;
+  const double end = double(times.back());
+  const Curve a = rotationCurve(times, still);
+  const Curve b = rotationCurve({0.0f, float(end)}, {0.0f, 0.5f});
+  WorldErrorOptions options;
+  const WorldError error =
+      measureWorldError(s, {{0, Path::kRotation, &a}}, s, {{0, Path::kRotation, &b}}, {0, 1, 2}, options);
+  ASSERT_EQ(error.sample_count, size_t(kKeys) + 3u * (kKeys - 1));
+  // Every value: the root's (0), a's (2 units out) and b's (5) at every sample time.
+  std::vector<double> all;
+  for (int k = 0; k < kKeys; ++k)
+    for (int j = 0; j < (k + 1 < kKeys ? 4 : 1); ++j) {
+      const double t = double(times[k]) + j * (double(k + 1 < kKeys ? times[k + 1] : times[k]) - double(times[k])) / 4;
+      const double chord = 2 * std::sin(0.5 * t / end / 2);
+      all.insert(all.end(), {0.0, 2 * chord, 5 * chord});
+    }
+  const size_t rank = size_t(std::ceil(0.99 * double(all.size()))) - 1;
+  std::nth_element(all.begin(), all.begin() + ptrdiff_t(rank), all.end());
+  EXPECT_NEAR(error.p99_error, all[rank], 0.005 * all[rank]);
+  EXPECT_LE(error.p99_error, error.max_error);
+}
+
 TEST(World, TheSameResultOnEveryThreadCount) {
   const Skeleton s = smallChain();
   std::vector<float> times, a_angles, b_angles;
