@@ -247,6 +247,9 @@ void keepSlerpDirections(const Curve& curve, gltf::ComponentType type, Curve* st
 // turn by more than kByteMotion times its rounding error.
 constexpr size_t kByteRotationKeys = 4096;
 constexpr double kByteMotion = 10.0;
+// A BYTE key's length stays this close to 1: the loader renormalizes (and warns about)
+// rotations more than 0.005 off, and would do so with animopt's own outputs.
+constexpr double kByteUnitSlack = 0.004;
 
 // Normalized BYTE rotations (LINEAR or STEP; cubic ones stay SHORT): each key the
 // nearest of its 16 floor/ceil roundings, on the input's side of its neighbour (as in
@@ -257,8 +260,9 @@ constexpr double kByteMotion = 10.0;
 // as an angle next to the rotation's own (the world error normalizes and cannot see
 // it). Fills stored's values; returns the largest error, HUGE_VAL where no rounding
 // keeps a key's direction.
-// The nearest BYTE rounding of `original` (error as above), on the given side of
-// `previous` (null: either side); false where none is.
+// The nearest BYTE rounding of `original` (error as above) whose length is within
+// kByteUnitSlack of 1, on the given side of `previous` (null: either side); false
+// where none is.
 bool nearestByteRotation(const float* original, const float* previous, bool negative, float* out, double* out_error) {
   constexpr double kScale = 127.0;
   double best = HUGE_VAL;
@@ -270,7 +274,9 @@ bool nearestByteRotation(const float* original, const float* previous, bool nega
       c[i] = float(std::max(-kScale, std::min(kScale, steps)) / kScale);
       length2 += double(c[i]) * c[i];
     }
-    if (length2 == 0.0 || (previous != nullptr && (dot4(previous, c) < 0) != negative)) continue;
+    if (std::abs(std::sqrt(length2) - 1.0) > kByteUnitSlack ||
+        (previous != nullptr && (dot4(previous, c) < 0) != negative))
+      continue;
     const double error = rotationAngle(original, c) + 2.0 * std::abs(1.0 - length2);
     if (error < best) best = error, std::copy(c, c + 4, out);
   }
@@ -294,13 +300,13 @@ double byteRotations(const Curve& curve, Curve* stored) {
 
 // The key values of a CUBICSPLINE rotation as BYTE, each the nearest rounding
 // counting its length (the tangents stay as rounded); returns the largest length
-// term, 2 |1 - |q|^2|.
+// term, 2 |1 - |q|^2|, or HUGE_VAL where a key has no rounding near unit length.
 double byteCubicValues(const Curve& curve, Curve* stored) {
   double worst = 0.0;
   for (size_t k = 0; k < curve.keyCount(); ++k) {
     float* q = stored->values.data() + k * curve.stride() + curve.dimension;
     double error = 0.0;
-    if (!nearestByteRotation(curve.keyValue(k), nullptr, false, q, &error)) continue;
+    if (!nearestByteRotation(curve.keyValue(k), nullptr, false, q, &error)) return HUGE_VAL;
     const double length2 = double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3];
     worst = std::max(worst, 2.0 * std::abs(1.0 - length2));
   }
@@ -346,6 +352,7 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
       // the nearest of their roundings counting the length (see byteRotations).
       const double length_error =
           type == gltf::ComponentType::kByte ? byteCubicValues(curve, &choice.curve) : 0.0;
+      if (length_error == HUGE_VAL) continue;
       choice.error = measureCurveError(curve, choice.curve, 3).max_error + length_error;
       storage.choices.push_back(std::move(choice));
       continue;

@@ -355,6 +355,7 @@ ByteRun byteRun(size_t keys, double degrees, double amplitude = 1.2) {
   Result<Document> out = loadBytes(files.value()[0].bytes);
   EXPECT_TRUE(out.ok());
   if (!out.ok()) return run;
+  EXPECT_TRUE(out->warnings().empty()) << out->warnings()[0];  // no key renormalized on load
   const Sampler& sampler = out->animations()[0].samplers[0];
   run.type = sampler.output_component;
   run.keys = sampler.curve.keyCount();
