@@ -66,9 +66,9 @@ struct OptimizeOptions {
   bool drop_rest_channels = false;
   // An input whose asset.generator is optimizeGenerator(options), with or without
   // drop-rest-channels (an output of this version at the same bound) has spent its
-  // error budget: its keys are left as they are, so optimizing an output again changes nothing and errors do not pile up
-  // (two passes at 0.1% could be 0.2% from the original). true simplifies it again,
-  // against itself.
+  // error budget: its keys are left as they are, so optimizing an output again
+  // changes nothing and errors do not pile up (two passes at 0.1% could be 0.2% from
+  // the original). true simplifies it again, against itself.
   bool reoptimize = false;
   // Store rotations as normalized SHORT, and morph weights as normalized
   // UNSIGNED_BYTE/SHORT (or BYTE/SHORT where negative) where the rounding uses at

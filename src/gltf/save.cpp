@@ -277,21 +277,23 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     for (size_t a = 0; a < doc.animations.size() && !edits.empty(); ++a)
       for (size_t s = 0; s < doc.animations[a].samplers.size(); ++s) {
         const Sampler& sampler = doc.animations[a].samplers[s];
-        if (!sampler.simplifiable || rewritten[a][s].first != -1 || sampler.curve.times.empty()) continue;
-        const int in_view = viewOf(sampler.input_accessor), out_view = viewOf(sampler.output_accessor);
-        if (in_view < 0 || size_t(in_view) >= views || pinned[size_t(in_view)] || out_view < 0 ||
-            size_t(out_view) >= views || pinned[size_t(out_view)])
+        auto ownView = [&](uint32_t accessor) {  // a view only simplifiable samplers use
+          const int bv = viewOf(accessor);
+          return bv >= 0 && size_t(bv) < views && !pinned[size_t(bv)];
+        };
+        if (!sampler.simplifiable || rewritten[a][s].first != -1 || sampler.curve.times.empty() ||
+            !ownView(sampler.input_accessor) || !ownView(sampler.output_accessor))
           continue;
         std::vector<uint8_t> times;
         for (float t : sampler.curve.times) encodeComponent(t, ComponentType::kFloat, &times);
         unchanged_by_times[std::move(times)].push_back({a, s});
       }
     for (auto& [times, group] : unchanged_by_times) {
-      const Sampler& first = doc.animations[group[0].first].samplers[group[0].second];
-      bool shared_accessor = true;  // one accessor already: nothing to gain
-      for (const auto& [a, s] : group) shared_accessor = shared_accessor && doc.animations[a].samplers[s].input_accessor == first.input_accessor;
-      const bool rewritten_match = new_index_of.count(std::make_tuple(kFloatCode, true, std::string("SCALAR"), times)) > 0;
-      if (!rewritten_match && shared_accessor) continue;
+      const uint32_t first_input = doc.animations[group[0].first].samplers[group[0].second].input_accessor;
+      bool one_accessor = true;  // already: nothing to gain, unless a rewritten sampler has these times
+      for (const auto& [a, s] : group) one_accessor = one_accessor && doc.animations[a].samplers[s].input_accessor == first_input;
+      if (one_accessor && new_index_of.count(std::make_tuple(kFloatCode, true, std::string("SCALAR"), times)) == 0)
+        continue;
       for (const auto& [a, s] : group) {
         const Sampler& sampler = doc.animations[a].samplers[s];
         rewrite(a, s, sampler.curve, everyKey(sampler.curve), sampler.curve.interpolation, nullptr);

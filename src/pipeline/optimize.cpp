@@ -212,6 +212,31 @@ double dot4(const float* a, const float* b) {
   return double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2] + double(a[3]) * b[3];
 }
 
+// The nearest of the 16 floor/ceil roundings of quaternion `original` to steps of
+// 1/scale: by rotationAngle, plus length_weight * |1 - |c|^2|, among those whose
+// length is within max_length_error of 1 and that lie on the given side of `previous`
+// (its dot product negative or not; null: either side). False where none does.
+bool nearestRounding(const float* original, double scale, const float* previous, bool negative, double length_weight,
+                     double max_length_error, float* out, double* out_error) {
+  double best = HUGE_VAL;
+  for (int mask = 0; mask < 16; ++mask) {
+    float c[4];
+    double length2 = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double steps = (mask >> i & 1) ? std::ceil(original[i] * scale) : std::floor(original[i] * scale);
+      c[i] = float(std::max(-scale, std::min(scale, steps)) / scale);
+      length2 += double(c[i]) * c[i];
+    }
+    if (length2 == 0.0 || std::abs(std::sqrt(length2) - 1.0) > max_length_error ||
+        (previous != nullptr && (dot4(previous, c) < 0) != negative))
+      continue;
+    const double error = rotationAngle(original, c) + length_weight * std::abs(1.0 - length2);
+    if (error < best) best = error, std::copy(c, c + 4, out);
+  }
+  *out_error = best;
+  return best < HUGE_VAL;
+}
+
 // Slerp takes the short way: it negates the second key where the two keys' dot
 // product is negative. Two keys half a turn apart (dot near 0) may change sides when
 // rounded, and the rotation then turns the other way round. Where rounding flips the
@@ -225,21 +250,8 @@ void keepSlerpDirections(const Curve& curve, gltf::ComponentType type, Curve* st
     const bool negative = dot4(curve.keyValue(k - 1), curve.keyValue(k)) < 0;
     float* q = stored->values.data() + k * 4;
     if ((dot4(stored->keyValue(k - 1), q) < 0) == negative) continue;
-    const float* original = curve.keyValue(k);
-    double best = HUGE_VAL;
-    float best_q[4] = {q[0], q[1], q[2], q[3]};
-    for (int mask = 0; mask < 16; ++mask) {
-      float c[4];
-      for (int i = 0; i < 4; ++i) {
-        const double steps = (mask >> i & 1) ? std::ceil(original[i] * scale) : std::floor(original[i] * scale);
-        c[i] = float(std::max(-scale, std::min(scale, steps)) / scale);
-      }
-      if ((dot4(stored->keyValue(k - 1), c) < 0) != negative) continue;
-      const double a[4] = {original[0], original[1], original[2], original[3]}, b[4] = {c[0], c[1], c[2], c[3]};
-      const double error = valueError(Path::kRotation, 4, a, b);
-      if (error < best) best = error, std::copy(c, c + 4, best_q);
-    }
-    std::copy(best_q, best_q + 4, q);
+    double error = 0.0;
+    nearestRounding(curve.keyValue(k), scale, stored->keyValue(k - 1), negative, 0.0, HUGE_VAL, q, &error);
   }
 }
 
@@ -251,39 +263,20 @@ constexpr double kByteMotion = 10.0;
 // rotations more than 0.005 off, and would do so with animopt's own outputs.
 constexpr double kByteUnitSlack = 0.004;
 
-// Normalized BYTE rotations (LINEAR or STEP; cubic ones stay SHORT): each key the
-// nearest of its 16 floor/ceil roundings, on the input's side of its neighbour (as in
-// keepSlerpDirections). At 1/127 a step, a rounded key is no longer of unit length,
-// and players that compose the matrix from the quaternion as it is (three.js, at and
-// between LINEAR keys) then scale the node by |q|^2: 1 - |q|^2 moves a point at
-// distance r from the node by up to 2 |1 - |q|^2| r, so the error of a key counts that
-// as an angle next to the rotation's own (the world error normalizes and cannot see
-// it). Fills stored's values; returns the largest error, HUGE_VAL where no rounding
-// keeps a key's direction.
-// The nearest BYTE rounding of `original` (error as above) whose length is within
-// kByteUnitSlack of 1, on the given side of `previous` (null: either side); false
-// where none is.
+// The nearest BYTE rounding of a rotation key. At 1/127 a step a rounded key is no
+// longer of unit length, and players that compose the matrix from the quaternion as
+// it is (three.js, at and between LINEAR keys) then scale the node by |q|^2:
+// 1 - |q|^2 moves a point at distance r from the node by up to 2 |1 - |q|^2| r, so
+// the error of a rounding counts that as an angle next to the rotation's own (the
+// world error normalizes and cannot see it); its length stays within kByteUnitSlack
+// of 1. False where no rounding does (or none is on the given side of `previous`).
 bool nearestByteRotation(const float* original, const float* previous, bool negative, float* out, double* out_error) {
-  constexpr double kScale = 127.0;
-  double best = HUGE_VAL;
-  for (int mask = 0; mask < 16; ++mask) {
-    float c[4];
-    double length2 = 0.0;
-    for (int i = 0; i < 4; ++i) {
-      const double steps = (mask >> i & 1) ? std::ceil(original[i] * kScale) : std::floor(original[i] * kScale);
-      c[i] = float(std::max(-kScale, std::min(kScale, steps)) / kScale);
-      length2 += double(c[i]) * c[i];
-    }
-    if (std::abs(std::sqrt(length2) - 1.0) > kByteUnitSlack ||
-        (previous != nullptr && (dot4(previous, c) < 0) != negative))
-      continue;
-    const double error = rotationAngle(original, c) + 2.0 * std::abs(1.0 - length2);
-    if (error < best) best = error, std::copy(c, c + 4, out);
-  }
-  *out_error = best;
-  return best < HUGE_VAL;
+  return nearestRounding(original, 127.0, previous, negative, 2.0, kByteUnitSlack, out, out_error);
 }
 
+// Normalized BYTE rotations (LINEAR or STEP): each key the nearest BYTE rounding on
+// the input's side of its neighbour (as in keepSlerpDirections). Fills stored's
+// values; returns the largest error, HUGE_VAL where a key has no such rounding.
 double byteRotations(const Curve& curve, Curve* stored) {
   double worst = 0.0;
   for (size_t k = 0; k < curve.keyCount(); ++k) {
@@ -298,17 +291,16 @@ double byteRotations(const Curve& curve, Curve* stored) {
   return worst;
 }
 
-// The key values of a CUBICSPLINE rotation as BYTE, each the nearest rounding
-// counting its length (the tangents stay as rounded); returns the largest length
-// term, 2 |1 - |q|^2|, or HUGE_VAL where a key has no rounding near unit length.
+// The key values of a CUBICSPLINE rotation as BYTE, each the nearest BYTE rounding
+// (the tangents stay as rounded); returns the largest length term, 2 |1 - |q|^2|, or
+// HUGE_VAL where a key has no rounding near unit length.
 double byteCubicValues(const Curve& curve, Curve* stored) {
   double worst = 0.0;
   for (size_t k = 0; k < curve.keyCount(); ++k) {
     float* q = stored->values.data() + k * curve.stride() + curve.dimension;
     double error = 0.0;
     if (!nearestByteRotation(curve.keyValue(k), nullptr, false, q, &error)) return HUGE_VAL;
-    const double length2 = double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3];
-    worst = std::max(worst, 2.0 * std::abs(1.0 - length2));
+    worst = std::max(worst, 2.0 * std::abs(1.0 - dot4(q, q)));
   }
   return worst;
 }
@@ -506,9 +498,11 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
     // The path's identity first (unit scale, no rotation, no offset: values that
     // many channels share, written once), where it takes a small share of the
     // tolerance; then the node's rest value (equal constants share one accessor).
-    static const float kIdentity[4] = {0.0f, 0.0f, 0.0f, 1.0f}, kUnit[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-    const float* identity = input.path == Path::kRotation ? kIdentity : input.path == Path::kScale ? kUnit
-                            : input.path == Path::kTranslation ? kIdentity : nullptr;
+    static const float kNoRotation[4] = {0, 0, 0, 1}, kUnitScale[3] = {1, 1, 1}, kNoOffset[3] = {0, 0, 0};
+    const float* identity = input.path == Path::kRotation      ? kNoRotation
+                            : input.path == Path::kScale       ? kUnitScale
+                            : input.path == Path::kTranslation ? kNoOffset
+                                                               : nullptr;
     if (identity != nullptr && tryValue(identity, kStorageShare * tolerance)) return finish(std::move(result));
     if (rest != nullptr && tryValue(rest, tolerance)) return finish(std::move(result));
     uint32_t constant = 0;
@@ -1391,6 +1385,11 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   return plan;
 }
 
+OptimizeOptions withDropRest(OptimizeOptions options, bool drop) {
+  options.drop_rest_channels = drop;
+  return options;
+}
+
 WorldErrorReport worldReport(const gltf::Document& doc, const WorldError& error) {
   WorldErrorReport report;
   report.present = true;
@@ -1442,14 +1441,9 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     parent_scales = parentWorldScales(skeleton);
   }
 
-  {
-    // Dropping rest channels or not, the input's error budget is spent.
-    OptimizeOptions with = options, without = options;
-    with.drop_rest_channels = true;
-    without.drop_rest_channels = false;
-    report.already_optimized = !options.reoptimize && (doc.generator() == optimizeGenerator(with) ||
-                                                       doc.generator() == optimizeGenerator(without));
-  }
+  // Dropping rest channels or not, the input's error budget is spent.
+  report.already_optimized = !options.reoptimize && (doc.generator() == optimizeGenerator(withDropRest(options, true)) ||
+                                                     doc.generator() == optimizeGenerator(withDropRest(options, false)));
   if (report.already_optimized)
     report.warnings.push_back("already optimized by animopt at the same bound (asset.generator): keys left as they are "
                               "(--reoptimize simplifies it again)");
@@ -1629,10 +1623,10 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     report.animations.push_back(std::move(animation_report));
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  OptimizeOptions named = options;
-  named.drop_rest_channels = options.drop_rest_channels && report.channels_dropped > 0;
   // An output optimized again keeps its name (nothing changed).
-  result.generator = report.already_optimized ? doc.generator() : optimizeGenerator(named);
+  result.generator = report.already_optimized
+                         ? doc.generator()
+                         : optimizeGenerator(withDropRest(options, options.drop_rest_channels && report.channels_dropped > 0));
   return result;
 }
 

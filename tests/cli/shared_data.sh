@@ -45,9 +45,12 @@ for input in "$data"/*.glb "$data"/*.gltf; do
       }' "$work/${name%.*}.compare.json"; then
       echo "FAIL: compare --json nodes of $name"; failed=$((failed + 1))
     fi
-    bytes[$name]=$("$tool" inspect --json "$out" | node -e 'let s = ""; process.stdin.on("data", (d) => (s += d)).on("end", () => console.log(JSON.parse(s).animation_bytes))')
   fi
-  if ! "$tool" inspect "$out" > /dev/null; then echo "FAIL: output of $name does not load"; failed=$((failed + 1)); fi
+  if ! inspected=$("$tool" inspect --json "$out"); then
+    echo "FAIL: output of $name does not load"; failed=$((failed + 1))
+  elif command -v node > /dev/null; then
+    bytes[$name]=$(node -e 'console.log(JSON.parse(process.argv[1]).animation_bytes)' "$inspected")
+  fi
   if [[ "$name" == *.glb ]] && [[ $(stat -c %s "$out") -gt $(stat -c %s "$input") ]]; then
     echo "FAIL: output of $name is larger than its input"; failed=$((failed + 1))
   fi

@@ -26,6 +26,15 @@ std::vector<float> noisyRotations(std::mt19937* rng, size_t keys) {
   return q;
 }
 
+// `edits` of `in` written as GLB and loaded again (*bytes: the file, where asked).
+Result<Document> savedGlb(const Document& in, const std::vector<SamplerEdit>& edits,
+                          std::vector<uint8_t>* bytes = nullptr) {
+  Result<std::vector<OutputFile>> files = saveMemory(in, edits, FileFormat::kGlb, "out.glb");
+  if (!files.ok()) return files.status();
+  if (bytes != nullptr) *bytes = files.value()[0].bytes;
+  return loadBytes(files.value()[0].bytes);
+}
+
 TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
   constexpr size_t kKeys = 30, kChannels = 4;
   std::mt19937 rng(7);
@@ -47,9 +56,7 @@ TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
   options.rotation_tolerance_deg = 0.05;
   const OptimizeResult result = optimizeDocument(in.value(), options);
   TempDir dir;
-  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
-  ASSERT_TRUE(files.ok()) << files.status().message();
-  Result<Document> out = loadBytes(files.value()[0].bytes);
+  Result<Document> out = savedGlb(in.value(), result.edits);
   ASSERT_LOADS(out);
 
   // Every channel keeps all 30 keys, quantized, reading one times accessor:
@@ -78,9 +85,7 @@ TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
   OptimizeOptions own = options;
   own.share_key_times = false;
   const OptimizeResult kept_layout = optimizeDocument(in.value(), own);
-  Result<std::vector<OutputFile>> own_files = saveMemory(in.value(), kept_layout.edits, FileFormat::kGlb, "own.glb");
-  ASSERT_TRUE(own_files.ok());
-  Result<Document> own_out = loadBytes(own_files.value()[0].bytes);
+  Result<Document> own_out = savedGlb(in.value(), kept_layout.edits);
   ASSERT_LOADS(own_out);
   for (const Sampler& sampler : own_out->animations()[0].samplers) EXPECT_LT(sampler.curve.keyCount(), kKeys);
   EXPECT_GT(own_out->animationBytes(), out->animationBytes());
@@ -117,9 +122,7 @@ TEST(Layout, SparseChannelsKeepTheirOwnTimes) {
   OptimizeOptions options;
   options.world_bound = false;
   const OptimizeResult result = optimizeDocument(in.value(), options);
-  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
-  ASSERT_TRUE(files.ok());
-  Result<Document> out = loadBytes(files.value()[0].bytes);
+  Result<Document> out = savedGlb(in.value(), result.edits);
   ASSERT_LOADS(out);
   for (const Sampler& sampler : out->animations()[0].samplers) EXPECT_EQ(sampler.curve.keyCount(), 3u);
   // Both keep keys {0, 30, 59}: the same times, written once.
@@ -166,9 +169,7 @@ TEST(Layout, NeverLargerThanTheInput) {
     ASSERT_EQ(result.report.animations.size(), 1u);
     EXPECT_TRUE(result.report.animations[0].kept_layout);
     EXPECT_EQ(result.report.keys_after, result.report.keys_before);
-    Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
-    ASSERT_TRUE(files.ok());
-    Result<Document> out = loadBytes(files.value()[0].bytes);
+    Result<Document> out = savedGlb(in.value(), result.edits);
     ASSERT_LOADS(out);
     EXPECT_EQ(out->animationBytes(), in->animationBytes());
   }
@@ -215,9 +216,7 @@ TEST(Layout, NearUnitConstantsShareTheUnitValue) {
     OptimizeOptions options;
     options.world_bound = world;
     const OptimizeResult result = optimizeDocument(in.value(), options);
-    Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
-    ASSERT_TRUE(files.ok());
-    Result<Document> out = loadBytes(files.value()[0].bytes);
+    Result<Document> out = savedGlb(in.value(), result.edits);
     ASSERT_LOADS(out);
     std::set<uint32_t> outputs;
     ASSERT_EQ(out->animations()[0].samplers.size(), kChannels + 1);
@@ -265,9 +264,7 @@ TEST(Layout, UnchangedSamplersWithEqualTimesShareOneAccessor) {
   options.world_bound = false;
   const OptimizeResult result = optimizeDocument(in.value(), options);
   ASSERT_FALSE(result.edits.empty());
-  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
-  ASSERT_TRUE(files.ok());
-  Result<Document> out = loadBytes(files.value()[0].bytes);
+  Result<Document> out = savedGlb(in.value(), result.edits);
   ASSERT_LOADS(out);
   const Sampler& k0 = out->animations()[0].samplers[0];
   const Sampler& k1 = out->animations()[1].samplers[0];
@@ -282,9 +279,7 @@ TEST(Layout, UnchangedSamplersWithEqualTimesShareOneAccessor) {
   EXPECT_EQ(out->animations()[2].samplers[0].curve.keyCount(), 2u);
   EXPECT_EQ(out->animationBytes(), kKeys * 4 + 2 * kKeys * 12 + 2 * 16);
   // A copy keeps both accessors.
-  Result<std::vector<OutputFile>> copy = saveMemory(in.value(), {}, FileFormat::kGlb, "copy.glb");
-  ASSERT_TRUE(copy.ok());
-  Result<Document> copied = loadBytes(copy.value()[0].bytes);
+  Result<Document> copied = savedGlb(in.value(), {});
   ASSERT_LOADS(copied);
   EXPECT_NE(copied->animations()[0].samplers[0].input_accessor, copied->animations()[1].samplers[0].input_accessor);
   EXPECT_EQ(copied->animationBytes(), in->animationBytes());
@@ -348,11 +343,8 @@ ByteRun byteRun(size_t keys, double degrees, double amplitude = 1.2) {
   options.world_bound = false;
   options.rotation_tolerance_deg = degrees;
   const OptimizeResult result = optimizeDocument(in.value(), options);
-  Result<std::vector<OutputFile>> files = saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb");
-  EXPECT_TRUE(files.ok());
-  if (!files.ok()) return run;
-  // The raw stored keys, as a player reads them (the loader would renormalize).
-  Result<Document> out = loadBytes(files.value()[0].bytes);
+  std::vector<uint8_t> glb;
+  Result<Document> out = savedGlb(in.value(), result.edits, &glb);
   EXPECT_TRUE(out.ok());
   if (!out.ok()) return run;
   EXPECT_TRUE(out->warnings().empty()) << out->warnings()[0];  // no key renormalized on load
@@ -362,14 +354,14 @@ ByteRun byteRun(size_t keys, double degrees, double amplitude = 1.2) {
   const Curve& original = in->animations()[0].samplers[0].curve;
   const Curve& stored = sampler.curve;
   // At the kept keys (every other original key is a slerp between them, whose length
-  // lies between theirs): the stored key read without normalizing.
-  const auto& root = OJson::parse(std::string(files.value()[0].bytes.begin() + 20,
-                                              files.value()[0].bytes.begin() + 20 + *reinterpret_cast<const uint32_t*>(files.value()[0].bytes.data() + 12)));
+  // lies between theirs): the stored key as a player reads it, raw from the GLB (the
+  // loader would renormalize).
+  const size_t json_length = get32(glb, 12);
+  const OJson root = OJson::parse(glb.begin() + 20, glb.begin() + 20 + ptrdiff_t(json_length));
   const size_t accessor = root["animations"][0]["samplers"][0]["output"];
   const OJson& acc = root["accessors"][accessor];
   const OJson& view = root["bufferViews"][size_t(acc["bufferView"])];
-  const size_t json_length = *reinterpret_cast<const uint32_t*>(files.value()[0].bytes.data() + 12);
-  const uint8_t* bin = files.value()[0].bytes.data() + 20 + json_length + 8;
+  const uint8_t* bin = glb.data() + 20 + json_length + 8;
   const size_t start = size_t(view.value("byteOffset", 0)) + size_t(acc.value("byteOffset", 0));
   const bool cubic = stored.interpolation == Interpolation::kCubicSpline;  // tangent, value, tangent
   for (size_t k = 0; k < stored.keyCount(); ++k) {
