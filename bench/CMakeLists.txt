@@ -3,6 +3,12 @@
 add_executable(make_mocap make_mocap.cpp mocap.cpp)
 target_link_libraries(make_mocap PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(make_mocap PRIVATE ${ANIMOPT_WARNINGS})
+# The guided search on a long take (quick verifications, then the plan in full): a
+# command-line test, here where make_mocap is.
+if(ANIMOPT_BUILD_TESTS)
+  add_test(NAME cli.long_take COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/long_take.sh $<TARGET_FILE:animopt_cli>
+           $<TARGET_FILE:make_mocap> ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 
 # Google Benchmark suite (libbenchmark-dev). Built when the package is found.
 find_package(benchmark QUIET)

@@ -7,6 +7,7 @@ set(ANIMOPT_SAMPLES_DIR "${PROJECT_SOURCE_DIR}/samples")
 file(GLOB ANIMOPT_CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
 add_executable(animopt_core_tests ${ANIMOPT_CORE_TESTS})
 target_link_libraries(animopt_core_tests PRIVATE animopt::animopt GTest::gtest_main)
+target_include_directories(animopt_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers (core/fast_math.h)
 target_compile_options(animopt_core_tests PRIVATE ${ANIMOPT_WARNINGS})
 gtest_discover_tests(animopt_core_tests DISCOVERY_TIMEOUT 60)
 

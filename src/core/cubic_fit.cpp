@@ -34,7 +34,7 @@ struct Fitter {
   std::vector<double> point_times, point_values, point_units;
   double tan2_quarter = 0.0;  // rotations: tan^2(tolerance / 4); 0: no quick test
   Curve span;                 // two-key CUBICSPLINE scratch
-  std::vector<double> r;      // residuals, scratch
+  std::vector<double> r;      // error ratios of a measured span, scratch
   double out[4 * 64] = {};
 
   float stored(double tangent) const {
@@ -86,6 +86,35 @@ struct Fitter {
     double worst = 0, worst_time = c.times[i];
     const bool quick = tan2_quarter > 0 && !measure;
     double unit[4];
+    if (measure && !point_units.empty()) {
+      // Rotations: |a - b|^2 / |a + b|^2 orders the errors (see halfAngleRatio in
+      // simplify.cpp); the angle itself only where it comes within rounding of the
+      // largest, with the same first-largest rule as below.
+      r.resize(4 * (j - i));
+      double top = 0;
+      for (size_t k = i, slot = 0; k < j; ++k)
+        for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
+          const size_t p = k * (kSubsamples + 1) + size_t(q);
+          evaluateCurveInInterval(span, 0, point_times[p], out);
+          const double* a = &point_units[p * 4];
+          double dd = 0, mm = 0;
+          for (int x = 0; x < 4; ++x) dd += (a[x] - out[x]) * (a[x] - out[x]), mm += (a[x] + out[x]) * (a[x] + out[x]);
+          r[slot] = std::min(dd, mm) / std::max(std::max(dd, mm), 1e-300);
+          top = std::max(top, r[slot]);
+        }
+      const double near_top = top * (1.0 - 1e-6);
+      for (size_t k = i, slot = 0; k < j; ++k)
+        for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
+          if (r[slot] < near_top) continue;
+          const size_t p = k * (kSubsamples + 1) + size_t(q);
+          evaluateCurveInInterval(span, 0, point_times[p], out);
+          const double e = valueError(c.path, dim, out, &point_values[p * dim]);
+          if (!(e <= worst)) worst = e, worst_time = point_times[p];
+        }
+      *error = worst;
+      *error_time = worst_time;
+      return worst <= tolerance;
+    }
     for (size_t k = i; k < j; ++k) {
       for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q) {
         const size_t p = k * (kSubsamples + 1) + size_t(q);

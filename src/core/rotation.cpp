@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/fast_math.h"
+
 namespace animopt {
 namespace {
 
@@ -45,7 +47,7 @@ double vectorAngle(const double* a, const double* b) {
     diff2 += (a[i] - b[i]) * (a[i] - b[i]);
     sum2 += (a[i] + b[i]) * (a[i] + b[i]);
   }
-  return 2.0 * std::atan2(std::sqrt(diff2), std::sqrt(sum2));
+  return 2.0 * detail::atan2NonNegative(std::sqrt(diff2), std::sqrt(sum2));
 }
 
 // Unit copies of a and b, b negated if needed so that both lie on one hemisphere.
@@ -180,8 +182,10 @@ Slerp::Slerp(const double* a, const double* b) {
   theta_ = vectorAngle(a_, b_);
   nlerp_ = theta_ < kSlerpNlerpAngle;
   if (!nlerp_) {
-    inv_sin_ = 1.0 / std::sin(theta_);
-    cot_ = std::cos(theta_) * inv_sin_;
+    double s = 0, c = 0;
+    detail::sinCosQuarterTurn(theta_, &s, &c);
+    inv_sin_ = 1.0 / s;
+    cot_ = c * inv_sin_;
   }
 }
 
@@ -191,7 +195,8 @@ void Slerp::at(double u, double* out) const {
   } else {
     // sin((1 - u) theta) / sin(theta) = cos(u theta) - cot(theta) sin(u theta): one
     // sine and cosine of the same angle (theta <= pi / 2: the keys share a hemisphere).
-    const double s = std::sin(u * theta_), c = std::cos(u * theta_);
+    double s = 0, c = 0;
+    detail::sinCosQuarterTurn(u * theta_, &s, &c);
     const double wa = c - cot_ * s;
     const double wb = s * inv_sin_;
     for (int i = 0; i < 4; ++i) out[i] = wa * a_[i] + wb * b_[i];

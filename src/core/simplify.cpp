@@ -31,6 +31,7 @@
 #include "animopt/rotation.h"
 #include "animopt/sample.h"
 #include "core/curve_math.h"
+#include "core/fast_math.h"
 
 namespace animopt {
 namespace {
@@ -74,6 +75,7 @@ struct Workspace {
   std::vector<double> direction;      // kLowe chord, 1 + candidate_dimension
   std::vector<Segment> heap;
   std::vector<uint32_t> best, previous, split_next;  // optimalKeys
+  std::vector<double> tangents;                      // optimalKeys, rotations
   uint32_t balanced_depth = 0;
   std::vector<double> ratios;         // scratch of maxDeviation
 };
@@ -406,20 +408,18 @@ SimplifyResult keepCubic(const Curve& curve) {
   return result;
 }
 
-// log(conj(a) * b) for quaternions (x, y, z, w), in the hemisphere w >= 0: the
-// half-angle rotation vector taking a to b (both normalized here).
+// log(conj(a) * b) for unit quaternions (x, y, z, w), in the hemisphere w >= 0: the
+// half-angle rotation vector taking a to b.
 void relativeLog(const double* a, const double* b, double* out) {
-  const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
-  const double nb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]);
-  const double ax = -a[0] / na, ay = -a[1] / na, az = -a[2] / na, aw = a[3] / na;
-  const double bx = b[0] / nb, by = b[1] / nb, bz = b[2] / nb, bw = b[3] / nb;
+  const double ax = -a[0], ay = -a[1], az = -a[2], aw = a[3];
+  const double bx = b[0], by = b[1], bz = b[2], bw = b[3];
   double w = aw * bw - (ax * bx + ay * by + az * bz);
   double x = aw * bx + bw * ax + (ay * bz - az * by);
   double y = aw * by + bw * ay + (az * bx - ax * bz);
   double z = aw * bz + bw * az + (ax * by - ay * bx);
   if (w < 0) w = -w, x = -x, y = -y, z = -z;
   const double v = std::sqrt(x * x + y * y + z * z);
-  const double half = std::atan2(v, w);
+  const double half = detail::atan2NonNegative(v, w);
   const double scale = v > 1e-300 ? half / v : 1.0;
   out[0] = x * scale;
   out[1] = y * scale;
@@ -443,6 +443,10 @@ void relativeLog(const double* a, const double* b, double* out) {
 //     shrink at most by sin(R) / R (Rauch), so an error of at most tolerance needs
 //     |u w_j - w_s| <= (tolerance / 2) R / sin(R), R = |w_s| + tolerance / 2. Samples
 //     farther than 0.7 rad (half angle) from q_i add no box (still sound).
+//     And the exponential map of the unit sphere shortens distances (its differential
+//     scales by 1 and sin(r) / r <= 1), so |u w_j - w_s| <= tolerance / 2 at every
+//     interior sample means the span holds: then no slerp is needed (accept is run
+//     only where a sample misses this, and decides).
 // Returns false when no path exists (a cubic original that LINEAR cannot follow).
 bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vector<uint32_t>* out) {
   const Curve& curve = *ws.curve;
@@ -469,7 +473,12 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
   constexpr double kTangentReach = 0.7;  // half-angle radians; + tolerance / 2 < pi / 4
   const bool rotation_boxes = rotation && kTangentReach + tolerance / 2 < kPi / 4;
   const uint32_t box_dim = rotation ? 3 : dim;
-  std::vector<double> lo(box_dim), hi(box_dim), origin(dim), point(4), tangent(3);
+  std::vector<double> lo(box_dim), hi(box_dim), origin(dim);
+  // Rotations: the tangent of each sample from key i on (3 each; the sufficient
+  // test's bound, with a margin far above rounding).
+  std::vector<double>& tangents = ws.tangents;
+  const bool quick_holds = rotation_boxes && tolerance > 1e-8;
+  const double holds2 = (0.5 * tolerance * (1.0 - 1e-7)) * (0.5 * tolerance * (1.0 - 1e-7));
   best[0] = 1;
   for (uint32_t i = 0; i + 1 < n; ++i) {
     if (best[i] == kUnreached) continue;
@@ -483,18 +492,25 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
     for (uint32_t j = i + 1; j <= last && boxes_meet; ++j) {
       if (rotation && ws.path_prefix[size_t(j) * spk] - ws.path_prefix[size_t(i) * spk] >= kPi) break;
       if (!rotation || rotation_boxes) {
-        // The samples that became interior: from the previous end up to this one.
-        for (size_t s = size_t(j - 1) * spk + (j - 1 == i ? 1 : 0); s < size_t(j) * spk; ++s) {
+        // The samples that became interior: from the previous end up to this one (and,
+        // for rotations, the tangent of the end itself).
+        const size_t s_end = size_t(j) * spk + (rotation ? 1 : 0);
+        if (rotation && tangents.size() < 3 * (s_end - size_t(i) * spk)) tangents.resize(6 * (s_end - size_t(i) * spk));
+        for (size_t s = size_t(j - 1) * spk + (j - 1 == i ? 1 : 0); s < s_end; ++s) {
           const double dt = ws.sample_times[s] - ti;
           const double* c = &ws.sample_values[s * dim];
           double r = tolerance / dt;
           if (rotation) {
-            relativeLog(origin.data(), c, tangent.data());
+            double* tangent = &tangents[3 * (s - size_t(i) * spk)];
+            relativeLog(&ws.sample_units[size_t(i) * spk * 4], &ws.sample_units[s * 4], tangent);
+            if (s == size_t(j) * spk) break;  // the end: no box
             const double reach = std::sqrt(tangent[0] * tangent[0] + tangent[1] * tangent[1] + tangent[2] * tangent[2]);
             if (reach > kTangentReach) continue;
             const double R = reach + tolerance / 2;
-            r = (tolerance / 2) * (R > 1e-12 ? R / std::sin(R) : 1.0) / dt;
-            c = tangent.data();
+            double sin_r = 0, cos_r = 0;
+            detail::sinCosQuarterTurn(R, &sin_r, &cos_r);
+            r = (tolerance / 2) * (R > 1e-12 ? R / sin_r : 1.0) / dt;
+            c = tangent;
           }
           r = r * (1.0 + 1e-9) + 1e-300;
           for (uint32_t d = 0; d < box_dim; ++d) {
@@ -510,12 +526,7 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
       if (!rotation || rotation_boxes) {
         const float* vj = curve.keyValue(j);
         const double dt = ws.key_times[j] - ti;
-        const double* target = nullptr;
-        if (rotation) {
-          for (int d = 0; d < 4; ++d) point[d] = vj[d];
-          relativeLog(origin.data(), point.data(), tangent.data());
-          target = tangent.data();
-        }
+        const double* target = rotation ? &tangents[3 * (size_t(j - i) * spk)] : nullptr;
         bool inside = true;
         for (uint32_t d = 0; d < box_dim && inside; ++d) {
           const double w = rotation ? target[d] / dt : (double(vj[d]) - origin[d]) / dt;
@@ -527,8 +538,21 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
       segment.first = i;
       segment.last = j;
       // Adjacent keys of a LINEAR or STEP original rebuild it exactly (nothing lies
-      // between them); otherwise the recursive split's own test decides.
-      if ((j > i + 1 || spk > 1) && !accept(ws, segment)) continue;
+      // between them); otherwise the sufficient test above, else the recursive
+      // split's own test decides.
+      bool holds = j == i + 1 && spk == 1;
+      if (!holds && quick_holds) {
+        const double* wj = &tangents[3 * (size_t(j - i) * spk)];
+        const double tj = ws.key_times[j];
+        holds = true;
+        for (size_t s = size_t(i) * spk + 1; s < size_t(j) * spk && holds; ++s) {
+          const double u = detail::intervalFraction(ti, tj, ws.sample_times[s]);
+          const double* w = &tangents[3 * (s - size_t(i) * spk)];
+          const double dx = u * wj[0] - w[0], dy = u * wj[1] - w[1], dz = u * wj[2] - w[2];
+          holds = dx * dx + dy * dy + dz * dz <= holds2;
+        }
+      }
+      if (!holds && !accept(ws, segment)) continue;
       best[j] = best[i] + 1;
       previous[j] = i;
     }
@@ -556,8 +580,9 @@ Workspace& threadWorkspace() {
   return ws;
 }
 
-// The reference, candidates and scratch of one curve (keyCount() >= 2, not constant).
-void prepare(Workspace& ws, const Curve& curve, const SimplifyOptions& options) {
+// The reference, candidates (where the split runs here) and scratch of one curve
+// (keyCount() >= 2, not constant).
+void prepare(Workspace& ws, const Curve& curve, const SimplifyOptions& options, bool candidates = true) {
   const size_t n = curve.keyCount();
   // What only some curves fill (an empty path_prefix means "not a rotation").
   ws.path_prefix.clear();
@@ -573,7 +598,7 @@ void prepare(Workspace& ws, const Curve& curve, const SimplifyOptions& options) 
   ws.samples_per_key = curve.interpolation == Interpolation::kCubicSpline ? kCubicSubsamples + 1 : 1;
   ws.balanced_depth = balancedDepth(n);
   buildReference(ws);
-  buildCandidates(ws);
+  if (candidates) buildCandidates(ws);
   ws.rebuilt.resize(curve.dimension);
 }
 
@@ -770,7 +795,7 @@ SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool m
     return result;
   }
   Workspace& ws = threadWorkspace();
-  prepare(ws, curve, options);
+  prepare(ws, curve, options, /*candidates=*/false);  // the split is done: the tree holds it
   return finishKept(ws, kept, method, measure);
 }
 

@@ -392,6 +392,13 @@ bool constantKey(const Curve& curve, double tolerance, uint32_t* key, double* de
   if (n < 2 || d > 4 || curve.interpolation == Interpolation::kCubicSpline) return false;
   double mean[4] = {0, 0, 0, 0}, value[4], first[4];
   for (uint32_t i = 0; i < d; ++i) first[i] = curve.keyValue(0)[i];
+  // Keys within tolerance of one key lie within twice that of each other (the error
+  // is a metric): a moving channel is turned down at its first key that far from the
+  // first one, before the passes below.
+  for (size_t k = 1; k < n; ++k) {
+    for (uint32_t i = 0; i < d; ++i) value[i] = curve.keyValue(k)[i];
+    if (valueError(curve.path, d, value, first) > 2.0 * tolerance * (1.0 + 1e-9)) return false;
+  }
   for (size_t k = 0; k < n; ++k) {
     double sign = 1.0;
     if (curve.path == Path::kRotation) {
@@ -923,6 +930,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   world_options.shell_distance = shell;
   world_options.threads = options.threads;
   std::vector<Curve> reduced(samplers);
+  // Quick verifications (see kQuickSearch) measure the key times only.
+  bool quick = false;
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
     detail::parallelFor(samplers, options.threads, [&](size_t s) {
       if (base[s] >= 0 && !results[s].kept.empty())
@@ -934,7 +943,9 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
         candidate.push_back(ChannelRef{channel.node, channel.path, &reduced[channel.sampler]});
     ++plan.passes;
     const auto start = std::chrono::steady_clock::now();
-    WorldError error = measureWorldError(sk, original, sk, candidate, identity, world_options);
+    WorldErrorOptions with = world_options;
+    if (quick) with.subsamples = 0;
+    WorldError error = measureWorldError(sk, original, sk, candidate, identity, with);
     cache->verify_seconds += secondsSince(start);
     cache->verified_work += double(error.sample_count) * double(error.point_count);
     return error;
@@ -970,6 +981,17 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     runWith(split_options, tolerance, out);
   };
 
+  // Every key of every simplified channel: the original itself, error 0.
+  auto everyKey = [&](std::vector<SimplifyResult>* out, std::vector<double>* tolerance) {
+    for (size_t s = 0; s < samplers; ++s) {
+      if (base[s] < 0) continue;
+      const Curve& curve = animation.samplers[s].curve;
+      (*out)[s] = SimplifyResult();
+      (*out)[s].interpolation = curve.interpolation;
+      for (uint32_t k = 0; k < curve.keyCount(); ++k) (*out)[s].kept.push_back(k);
+      (*tolerance)[s] = 0;
+    }
+  };
   std::vector<SimplifyResult> results, best_results;
   std::vector<double> best_tolerance;
   WorldError best_error;
@@ -982,7 +1004,13 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // 10-minute reference input: 7.5e7): guided factor steps (below).
   constexpr double kGuidedVerification = 2e8;
   constexpr int kGuidedSteps = 3;
+  // Guided searches verify at the key times only, 4 times quicker than with the
+  // points between keys; the plan found is then verified in full, and tightened at
+  // most kFullRounds times where that fails.
+  constexpr int kFullRounds = 4;
   bool heavy = false;
+  bool found_full = false;  // the quick search's plan, shared key times and all, verified in full
+  double expected = 0;  // sample times x points of a full verification
   // Steps 1 to 4 search a plan; from `start` (a plan searched before), only the
   // budget steps (5) and the shared key times (6) run.
   if (start != nullptr) {
@@ -992,7 +1020,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     found = start->found;
     heavy = start->heavy;
   } else {
-    // What one verification will measure (sample times x points), known before any:
+    // What one full verification will measure (sample times x points), known before any:
     // a reduction's key times are among the original's. Where that makes the search
     // guided (below), it reduces with the split alone and no cubic fits from the start.
     {
@@ -1020,10 +1048,11 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       }
       for (uint8_t m : moved) points += m ? (shell > 0 ? 4 : 1) : 0;
       const double times = unique > 0 ? double(unique - 1) * 4 + 1 : 1;
-      const double expected = times * double(points);
+      expected = times * double(points);
       if (expected > kHeavyVerification && expected <= kGuidedVerification) {
         split_options.method = Method::kRecursiveSplit;
         split_options.cubic = false;
+        quick = true;
       }
     }
     // 1. The largest global factor on the derived tolerances that verifies.
@@ -1035,7 +1064,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
       run(tolerance, &results);
       WorldError error = verify(results, tolerance);
-      heavy = double(error.sample_count) * double(error.point_count) > kHeavyVerification;
+      heavy = (quick ? expected : double(error.sample_count) * double(error.point_count)) > kHeavyVerification;
       if (!failingNodes(error).empty()) {
         failed_error = std::move(error);
         failed_factor = factor;
@@ -1054,7 +1083,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     // further; after a failure, between the two, aiming at 95%). Each step verified
     // like any other. These steps reduce with the split alone and no cubic fits, the
     // quick parts; step 4 then runs the chosen method with fits at the factor found.
-    const double verification_cost = double(best_error.sample_count) * double(best_error.point_count);
+    const double verification_cost = quick ? expected : double(best_error.sample_count) * double(best_error.point_count);
     const bool guided = found && heavy && verification_cost <= kGuidedVerification;
     if (guided) {
       split_options.method = Method::kRecursiveSplit;
@@ -1159,14 +1188,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       if (!found && failingNodes(error).empty()) found = true;
       if (!found) {
         // Last resort: every key of every channel (the original itself: error 0).
-        for (size_t s = 0; s < samplers; ++s) {
-          if (base[s] < 0) continue;
-          const Curve& curve = animation.samplers[s].curve;
-          results[s] = SimplifyResult();
-          results[s].interpolation = curve.interpolation;
-          for (uint32_t k = 0; k < curve.keyCount(); ++k) results[s].kept.push_back(k);
-          tolerance[s] = 0;
-        }
+        everyKey(&results, &tolerance);
         error = verify(results, tolerance);
       }
       best_results = results;
@@ -1218,6 +1240,42 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           }
           break;
         }
+      }
+    }
+    // A search on quick verifications ends with a full one of the plan found: first
+    // with shared key times (step 6, done here so that it costs no verification of
+    // its own), where they apply; else of the plan itself. Where a point between
+    // keys breaks the bound, the channels above the failing nodes tighten by the
+    // scale the measure points to until it holds (the last resort: every key, as in
+    // step 3).
+    if (quick) {
+      quick = false;
+      std::vector<SimplifyResult> shared = best_results;
+      WorldError error;
+      if (found && options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &shared)) {
+        error = verify(shared, best_tolerance);
+        if (failingNodes(error).empty()) {
+          best_results = std::move(shared);
+          best_error = std::move(error);
+          found_full = true;
+        }
+      }
+      if (found && !found_full) {
+        error = verify(best_results, best_tolerance);
+        for (int round = 0; round < kFullRounds && !failingNodes(error).empty(); ++round) {
+          const double tighter = std::min(0.95, std::max(0.5, std::pow(0.97 / worstShare(error), 1.0 / guided_power)));
+          const std::vector<uint8_t> above = ancestorsOf(skeleton, failingNodes(error));
+          for (const gltf::Channel& channel : animation.channels)
+            if (channel.core_path && above[size_t(channel.node)] && best_tolerance[channel.sampler] > 0)
+              best_tolerance[channel.sampler] *= round + 1 < kFullRounds ? tighter : 0.0;
+          runWith(options, best_tolerance, &best_results);
+          error = verify(best_results, best_tolerance);
+        }
+        if (!failingNodes(error).empty()) {
+          everyKey(&best_results, &best_tolerance);
+          error = verify(best_results, best_tolerance);
+        }
+        best_error = std::move(error);
       }
     }
   }
