@@ -85,7 +85,6 @@ struct Fitter {
     // (the original is LINEAR there; a cubic is not), where a verification looks.
     double worst = 0, worst_time = c.times[i];
     const bool quick = tan2_quarter > 0 && !measure;
-    double unit[4];
     if (measure && !point_units.empty()) {
       // Rotations: |a - b|^2 / |a + b|^2 orders the errors (see halfAngleRatio in
       // simplify.cpp); the angle itself only where it comes within rounding of the
@@ -121,14 +120,13 @@ struct Fitter {
         const double t = point_times[p];
         const double* original = &point_values[p * dim];
         evaluateCurveInInterval(span, 0, t, out);
-        if (quick) {
-          const double length = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
-          if (length > 0) {
-            for (int x = 0; x < 4; ++x) unit[x] = out[x] / length;
-            const int within = detail::rotationWithinQuick(&point_units[p * 4], unit, tan2_quarter);
-            if (within == 0) return false;
-            if (within == 1) continue;
-          }
+        if (quick && out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3] > 0.25) {
+          // evaluateCurveInInterval normalized `out` (a rotation, not of length 0); the
+          // quick test's margin is far above that rounding, and where it cannot tell,
+          // the angle does.
+          const int within = detail::rotationWithinQuick(&point_units[p * 4], out, tan2_quarter);
+          if (within == 0) return false;
+          if (within == 1) continue;
         }
         const double e = valueError(c.path, dim, out, original);
         if (!(e <= tolerance) && !measure) return false;

@@ -409,8 +409,8 @@ SimplifyResult keepCubic(const Curve& curve) {
 }
 
 // log(conj(a) * b) for unit quaternions (x, y, z, w), in the hemisphere w >= 0: the
-// half-angle rotation vector taking a to b.
-void relativeLog(const double* a, const double* b, double* out) {
+// half-angle rotation vector taking a to b; returns its length, the half angle.
+double relativeLog(const double* a, const double* b, double* out) {
   const double ax = -a[0], ay = -a[1], az = -a[2], aw = a[3];
   const double bx = b[0], by = b[1], bz = b[2], bw = b[3];
   double w = aw * bw - (ax * bx + ay * by + az * bz);
@@ -424,6 +424,7 @@ void relativeLog(const double* a, const double* b, double* out) {
   out[0] = x * scale;
   out[1] = y * scale;
   out[2] = z * scale;
+  return v > 1e-300 ? half : 0.0;
 }
 
 // The min-# key set under the same acceptance test as the recursive split: a
@@ -497,26 +498,27 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
         const size_t s_end = size_t(j) * spk + (rotation ? 1 : 0);
         if (rotation && tangents.size() < 3 * (s_end - size_t(i) * spk)) tangents.resize(6 * (s_end - size_t(i) * spk));
         for (size_t s = size_t(j - 1) * spk + (j - 1 == i ? 1 : 0); s < s_end; ++s) {
-          const double dt = ws.sample_times[s] - ti;
+          const double dt = ws.sample_times[s] - ti, inv_dt = 1.0 / dt;
           const double* c = &ws.sample_values[s * dim];
-          double r = tolerance / dt;
+          double r = tolerance * inv_dt;
           if (rotation) {
             double* tangent = &tangents[3 * (s - size_t(i) * spk)];
-            relativeLog(&ws.sample_units[size_t(i) * spk * 4], &ws.sample_units[s * 4], tangent);
+            const double reach = relativeLog(&ws.sample_units[size_t(i) * spk * 4], &ws.sample_units[s * 4], tangent);
             if (s == size_t(j) * spk) break;  // the end: no box
-            const double reach = std::sqrt(tangent[0] * tangent[0] + tangent[1] * tangent[1] + tangent[2] * tangent[2]);
             if (reach > kTangentReach) continue;
-            const double R = reach + tolerance / 2;
-            double sin_r = 0, cos_r = 0;
-            detail::sinCosQuarterTurn(R, &sin_r, &cos_r);
-            r = (tolerance / 2) * (R > 1e-12 ? R / sin_r : 1.0) / dt;
+            // R / sin(R) <= 1 + R^2 / 6 + 7 R^4 / 360 + R^6 / 400 for R <= pi / 4 (the
+            // series' next terms add less than the last one's slack): a box no smaller.
+            const double R = reach + tolerance / 2, R2 = R * R;
+            r = (tolerance / 2) * (1.0 + R2 * (1.0 / 6 + R2 * (7.0 / 360 + R2 * (1.0 / 400)))) * inv_dt;
             c = tangent;
           }
+          // The slack: rounding of r and of the centres (products with 1 / dt).
           r = r * (1.0 + 1e-9) + 1e-300;
           for (uint32_t d = 0; d < box_dim; ++d) {
-            const double centre = (c[d] - (rotation ? 0.0 : origin[d])) / dt;
-            lo[d] = std::max(lo[d], centre - r);
-            hi[d] = std::min(hi[d], centre + r);
+            const double centre = (c[d] - (rotation ? 0.0 : origin[d])) * inv_dt;
+            const double half_width = r + 4e-16 * std::fabs(centre);
+            lo[d] = std::max(lo[d], centre - half_width);
+            hi[d] = std::min(hi[d], centre + half_width);
             if (lo[d] > hi[d]) boxes_meet = false;
           }
         }
