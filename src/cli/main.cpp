@@ -695,9 +695,32 @@ int runView(const ViewCli& cli) {
   return 0;
 }
 
+// Transparent huge pages for malloc: glibc (2.35 on) backs its chunks with them under
+// the tunable glibc.malloc.hugetlb=1, which it reads at startup only, so the tool
+// re-executes itself once with it set. Faulting big buffers in 4 KB pages took most
+// of `copy`'s time on the 600 s reference (1.8 -> 0.3 s) and half of optimize's load
+// (1.3 -> 0.6 s). It runs on as it is where the kernel's THP mode is "never", where
+// GLIBC_TUNABLES already names the tunable (as after the re-execution),
+// with ANIMOPT_HUGEPAGES=0, or where the exec fails.
+void useHugePages(char** argv) {
+  const char* opt_out = std::getenv("ANIMOPT_HUGEPAGES");
+  if (opt_out != nullptr && std::strcmp(opt_out, "0") == 0) return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.hugetlb") != nullptr) return;
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  if (!std::getline(thp, mode) || mode.find('[') == std::string::npos || mode.find("[never]") != std::string::npos) return;
+  const std::string value =
+      tunables != nullptr && *tunables ? std::string(tunables) + ":glibc.malloc.hugetlb=1" : "glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Only reached where exec failed: the tool runs on without.
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  useHugePages(argv);
   // Scratch buffers of a few MB come and go per channel: kept on the heap and not
   // returned to the system between uses, they are not page-faulted in again each
   // time (glibc would map and unmap each one). Peak memory is unchanged.

@@ -613,6 +613,9 @@ class SimplifyCache {
               double seconds) {
     std::lock_guard<std::mutex> lock(mutex_);
     simplify_seconds += seconds;
+    // The split alone is a cut of the tree, as quick to redo as to copy out: not held
+    // (the guided search's steps would fill the cache with results it never asks for again).
+    if (method == Method::kRecursiveSplit && !cubic) return;
     const size_t keys = result.kept.size() + result.curve.keyCount();
     if (held_ + keys > kMaxKeys) return;
     if (results_.emplace(key(sampler, tolerance, method, cubic), result).second) held_ += keys;
@@ -946,6 +949,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     WorldErrorOptions with = world_options;
     if (quick) with.subsamples = 0;
     WorldError error = measureWorldError(sk, original, sk, candidate, identity, with);
+    for (Curve& curve : reduced) curve = Curve();  // not held while the next plan is simplified
     cache->verify_seconds += secondsSince(start);
     cache->verified_work += double(error.sample_count) * double(error.point_count);
     return error;

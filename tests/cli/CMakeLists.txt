@@ -128,7 +128,7 @@ cli_test(compare_methods 0 "methods at the same tolerances: rdp [0-9]+ keys, opt
 cli_test(draco 0 "draco: 1 primitives, mesh data [0-9]+ -> [0-9]+ bytes" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/walker_draco.glb --draco)
 cli_test(draco_bits_range 1 "^error: --draco-position-bits: Value 40 not in range" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/wd.glb --draco --draco-position-bits 40)
 
-# -j: the same bytes for every thread count; the per-stage times in -v and --report.
+# -j: the same bytes for every thread count (and without huge pages); the per-stage times in -v and --report.
 add_test(NAME cli.threads_same_bytes
   COMMAND sh -c "set -e; rm -rf '${WORK}/threads'; mkdir -p '${WORK}/threads'
     '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/1.glb' -q -j 1
@@ -136,6 +136,8 @@ add_test(NAME cli.threads_same_bytes
     '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/0.glb' -v --report '${WORK}/threads/r.json' > '${WORK}/threads/v.txt'
     cmp '${WORK}/threads/1.glb' '${WORK}/threads/3.glb'
     cmp '${WORK}/threads/1.glb' '${WORK}/threads/0.glb'
+    ANIMOPT_HUGEPAGES=0 '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/small_pages.glb' -q
+    cmp '${WORK}/threads/1.glb' '${WORK}/threads/small_pages.glb'
     grep -q 'time: optimize .* s (simplify .* s, verify .* s), load .* s, write .* s' '${WORK}/threads/v.txt'
     grep -q '\"stages\"' '${WORK}/threads/r.json'
     if '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/x.glb' -j -1 2>/dev/null; then exit 1; fi")
