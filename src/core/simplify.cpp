@@ -75,7 +75,7 @@ struct Workspace {
   std::vector<double> direction;      // kLowe chord, 1 + candidate_dimension
   std::vector<Segment> heap;
   std::vector<uint32_t> best, previous, split_next;  // optimalKeys
-  std::vector<double> tangents;                      // optimalKeys, rotations
+  std::vector<double> tangents, limits;              // optimalKeys, rotations
   uint32_t balanced_depth = 0;
   std::vector<double> ratios;         // scratch of maxDeviation
 };
@@ -478,7 +478,10 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
   // Rotations: the tangent of each sample from key i on (3 each; the sufficient
   // test's bound, with a margin far above rounding).
   std::vector<double>& tangents = ws.tangents;
-  const bool quick_holds = rotation_boxes && tolerance > 1e-8;
+  // And the tangent-space distance no span that holds exceeds at each sample: the
+  // box's half-width before dividing by dt, as a radius (HUGE_VAL: no box).
+  std::vector<double>& limits = ws.limits;
+  const bool quick_holds = rotation_boxes && tolerance > 1e-5;
   const double holds2 = (0.5 * tolerance * (1.0 - 1e-7)) * (0.5 * tolerance * (1.0 - 1e-7));
   best[0] = 1;
   for (uint32_t i = 0; i + 1 < n; ++i) {
@@ -496,7 +499,10 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
         // The samples that became interior: from the previous end up to this one (and,
         // for rotations, the tangent of the end itself).
         const size_t s_end = size_t(j) * spk + (rotation ? 1 : 0);
-        if (rotation && tangents.size() < 3 * (s_end - size_t(i) * spk)) tangents.resize(6 * (s_end - size_t(i) * spk));
+        if (rotation && tangents.size() < 3 * (s_end - size_t(i) * spk)) {
+          tangents.resize(6 * (s_end - size_t(i) * spk));
+          limits.resize(2 * (s_end - size_t(i) * spk));
+        }
         for (size_t s = size_t(j - 1) * spk + (j - 1 == i ? 1 : 0); s < s_end; ++s) {
           const double dt = ws.sample_times[s] - ti, inv_dt = 1.0 / dt;
           const double* c = &ws.sample_values[s * dim];
@@ -505,11 +511,15 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
             double* tangent = &tangents[3 * (s - size_t(i) * spk)];
             const double reach = relativeLog(&ws.sample_units[size_t(i) * spk * 4], &ws.sample_units[s * 4], tangent);
             if (s == size_t(j) * spk) break;  // the end: no box
+            double& limit = limits[s - size_t(i) * spk];
+            limit = HUGE_VAL;
             if (reach > kTangentReach) continue;
             // R / sin(R) <= 1 + R^2 / 6 + 7 R^4 / 360 + R^6 / 400 for R <= pi / 4 (the
             // series' next terms add less than the last one's slack): a box no smaller.
             const double R = reach + tolerance / 2, R2 = R * R;
-            r = (tolerance / 2) * (1.0 + R2 * (1.0 / 6 + R2 * (7.0 / 360 + R2 * (1.0 / 400)))) * inv_dt;
+            const double reach_bound = (tolerance / 2) * (1.0 + R2 * (1.0 / 6 + R2 * (7.0 / 360 + R2 * (1.0 / 400))));
+            limit = reach_bound * (1.0 + 2e-9) + 1e-15;
+            r = reach_bound * inv_dt;
             c = tangent;
           }
           // The slack: rounding of r and of the centres (products with 1 / dt).
@@ -540,21 +550,26 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
       segment.first = i;
       segment.last = j;
       // Adjacent keys of a LINEAR or STEP original rebuild it exactly (nothing lies
-      // between them); otherwise the sufficient test above, else the recursive
-      // split's own test decides.
-      bool holds = j == i + 1 && spk == 1;
+      // between them); otherwise the sufficient test above (and its converse: a
+      // sample farther from the chord than its box's radius fails the span), else
+      // the recursive split's own test decides.
+      bool holds = j == i + 1 && spk == 1, fails = false;
       if (!holds && quick_holds) {
         const double* wj = &tangents[3 * (size_t(j - i) * spk)];
         const double tj = ws.key_times[j];
         holds = true;
-        for (size_t s = size_t(i) * spk + 1; s < size_t(j) * spk && holds; ++s) {
+        for (size_t s = size_t(i) * spk + 1; s < size_t(j) * spk && !fails; ++s) {
           const double u = detail::intervalFraction(ti, tj, ws.sample_times[s]);
           const double* w = &tangents[3 * (s - size_t(i) * spk)];
           const double dx = u * wj[0] - w[0], dy = u * wj[1] - w[1], dz = u * wj[2] - w[2];
-          holds = dx * dx + dy * dy + dz * dz <= holds2;
+          const double distance2 = dx * dx + dy * dy + dz * dz;
+          if (distance2 <= holds2) continue;
+          holds = false;
+          const double limit = limits[s - size_t(i) * spk];
+          fails = distance2 > limit * limit;
         }
       }
-      if (!holds && !accept(ws, segment)) continue;
+      if (fails || (!holds && !accept(ws, segment))) continue;
       best[j] = best[i] + 1;
       previous[j] = i;
     }
