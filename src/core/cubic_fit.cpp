@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "animopt/rotation.h"
 #include "animopt/sample.h"
 #include "core/curve_math.h"
 
@@ -170,11 +171,22 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
   f.point_values.resize(f.point_times.size() * dim);
   for (size_t k = 0; k < n; ++k) {
     const double a = curve.times[k];
+    // Rotations: slerp's per-pair part once for the key's points (Slerp::at gives
+    // evaluateCurveInInterval's bits).
+    Slerp slerp;
+    if (curve.path == Path::kRotation && k + 1 < n) {
+      const float* va = curve.keyValue(k);
+      const float* vb = curve.keyValue(k + 1);
+      const double da[4] = {va[0], va[1], va[2], va[3]}, db[4] = {vb[0], vb[1], vb[2], vb[3]};
+      slerp = Slerp(da, db);
+    }
     for (size_t q = 0; q < kPoints && (q == 0 || k + 1 < n); ++q) {
       const size_t p = k * kPoints + q;
       const double t = q == 0 ? a : a + (double(curve.times[k + 1]) - a) * double(q) / double(kSubsamples + 1);
       f.point_times[p] = t;
-      evaluateCurveInInterval(curve, k, t, &f.point_values[p * dim]);
+      const double b = q == 0 ? a : double(curve.times[k + 1]);
+      if (curve.path == Path::kRotation && q > 0 && t > a && t < b) slerp.at(detail::intervalFraction(a, b, t), &f.point_values[p * dim]);
+      else evaluateCurveInInterval(curve, k, t, &f.point_values[p * dim]);
     }
   }
   if (curve.path == Path::kRotation && tolerance < 3.14159265358979323846) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 
 #include "animopt/rotation.h"
 #include "animopt/sample.h"
@@ -136,9 +137,10 @@ class Poser {
       }
       double* p = &trs_[size_t(channel.node) * 10];
       switch (channel.path) {
-        case Path::kTranslation: std::copy(value_.begin(), value_.begin() + 3, p); break;
-        case Path::kRotation: std::copy(value_.begin(), value_.begin() + 4, p + 3); break;
-        case Path::kScale: std::copy(value_.begin(), value_.begin() + 3, p + 7); break;
+        // (Element by element: a few doubles, not worth a memmove call.)
+        case Path::kTranslation: for (int i = 0; i < 3; ++i) p[i] = value_[size_t(i)]; break;
+        case Path::kRotation: for (int i = 0; i < 4; ++i) p[3 + i] = value_[size_t(i)]; break;
+        case Path::kScale: for (int i = 0; i < 3; ++i) p[7 + i] = value_[size_t(i)]; break;
         case Path::kWeights:
           weights_[size_t(channel.node)].assign(value_.begin(), value_.begin() + curve.dimension);
           break;
@@ -288,7 +290,10 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
         node_map[size_t(c.node)] >= 0)
       weighted.push_back(size_t(c.node));
 
-  std::vector<double> keys;
+  // The union of the key times, kept sorted: a reduction's times are among the
+  // original's, so most arrays are already in it (std::includes, linear) and the
+  // rest merge in; no sort of every time of every channel.
+  std::vector<double> keys, incoming, merged;
   std::vector<const std::vector<float>*> added;  // distinct time arrays (channels often share one)
   for (const auto* channels : {&a, &b})
     for (const ChannelRef& c : *channels) {
@@ -297,9 +302,13 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       if (std::any_of(added.begin(), added.end(), [&](const std::vector<float>* other) { return *other == times; }))
         continue;
       added.push_back(&times);
-      keys.insert(keys.end(), times.begin(), times.end());
+      incoming.assign(times.begin(), times.end());
+      if (!std::is_sorted(incoming.begin(), incoming.end())) std::sort(incoming.begin(), incoming.end());
+      if (std::includes(keys.begin(), keys.end(), incoming.begin(), incoming.end())) continue;
+      merged.clear();
+      std::set_union(keys.begin(), keys.end(), incoming.begin(), incoming.end(), std::back_inserter(merged));
+      keys.swap(merged);
     }
-  std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.empty()) keys.push_back(0.0);
   std::vector<double> times;
