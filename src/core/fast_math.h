@@ -44,6 +44,18 @@ inline double atanUnit(double x) {
   return base + (x + x * (z * p / q) + extra);
 }
 
+// atan(t) / t for z = t^2 in [0, 0.66^2] (Cephes' form: 1 + z P(z) / Q(z)), as the
+// numerator and denominator of that quotient, so that a caller dividing by something
+// else too divides once.
+inline void atanOverXParts(double z, double* numerator, double* denominator) {
+  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+                    1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+                    4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  *numerator = q + z * p;
+  *denominator = q;
+}
+
 // atan2(y, x) for y >= 0, x >= 0 (not both 0: then 0), in [0, pi / 2].
 inline double atan2NonNegative(double y, double x) {
   constexpr double kHalfPi = 1.57079632679489661923;

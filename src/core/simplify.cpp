@@ -418,13 +418,24 @@ double relativeLog(const double* a, const double* b, double* out) {
   double y = aw * by + bw * ay + (az * bx - ax * bz);
   double z = aw * bz + bw * az + (ax * by - ay * bx);
   if (w < 0) w = -w, x = -x, y = -y, z = -z;
-  const double v = std::sqrt(x * x + y * y + z * z);
-  const double half = detail::atan2NonNegative(v, w);
-  const double scale = v > 1e-300 ? half / v : 1.0;
+  const double v2 = x * x + y * y + z * z;
+  double scale = 1.0, half = 0.0;
+  if (w > 0 && v2 <= 0.4356 * w * w) {
+    // Half angles up to atan(0.66), most of them: scale = atan(v / w) / v from
+    // atan(t) / t in t^2 = v^2 / w^2, two divisions and no root on the way.
+    double numerator = 0, denominator = 1;
+    detail::atanOverXParts(v2 / (w * w), &numerator, &denominator);
+    scale = numerator / (denominator * w);
+    half = scale * std::sqrt(v2);
+  } else if (v2 > 0) {
+    const double v = std::sqrt(v2);
+    half = detail::atan2NonNegative(v, w);
+    scale = half / v;
+  }
   out[0] = x * scale;
   out[1] = y * scale;
   out[2] = z * scale;
-  return v > 1e-300 ? half : 0.0;
+  return half;
 }
 
 // The min-# key set under the same acceptance test as the recursive split: a

@@ -45,5 +45,17 @@ TEST(FastMath, Atan2OfNonNegativeArgumentsWithinTwoUlpsOfLibm) {
   EXPECT_NEAR(detail::atan2NonNegative(1.0, 1.0), 0.78539816339744830962, 1e-16);
 }
 
+TEST(FastMath, AtanOverXWithinAFewUlps) {
+  double worst = 0;
+  for (int i = 0; i <= 1000000; ++i) {
+    const double t = 0.66 * double(i) / 1000000.0;
+    double numerator = 0, denominator = 1;
+    detail::atanOverXParts(t * t, &numerator, &denominator);
+    const double expected = t > 0 ? std::atan(t) / t : 1.0;
+    worst = std::max(worst, std::fabs(numerator / denominator - expected) / expected);
+  }
+  EXPECT_LE(worst, 6.7e-16);
+}
+
 }  // namespace
 }  // namespace animopt
