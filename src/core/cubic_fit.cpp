@@ -87,19 +87,15 @@ struct Fitter {
     double worst = 0, worst_time = c.times[i];
     const bool quick = tan2_quarter > 0 && !measure;
     if (measure && !point_units.empty()) {
-      // Rotations: |a - b|^2 / |a + b|^2 orders the errors (see halfAngleRatio in
-      // simplify.cpp); the angle itself only where it comes within rounding of the
-      // largest, with the same first-largest rule as below.
+      // Rotations: halfAngleRatio orders the errors; the angle itself only where it
+      // comes within rounding of the largest, with the same first-largest rule as below.
       r.resize(4 * (j - i));
       double top = 0;
       for (size_t k = i, slot = 0; k < j; ++k)
         for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
           const size_t p = k * (kSubsamples + 1) + size_t(q);
           evaluateCurveInInterval(span, 0, point_times[p], out);
-          const double* a = &point_units[p * 4];
-          double dd = 0, mm = 0;
-          for (int x = 0; x < 4; ++x) dd += (a[x] - out[x]) * (a[x] - out[x]), mm += (a[x] + out[x]) * (a[x] + out[x]);
-          r[slot] = std::min(dd, mm) / std::max(std::max(dd, mm), 1e-300);
+          r[slot] = detail::halfAngleRatio(&point_units[p * 4], out);
           top = std::max(top, r[slot]);
         }
       const double near_top = top * (1.0 - 1e-6);

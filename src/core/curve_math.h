@@ -3,6 +3,7 @@
 // evaluated and measured with (bit-identical errors).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "animopt/curve.h"
@@ -38,6 +39,18 @@ inline int rotationWithinQuick(const double* a, const double* b, double tan2_qua
   if (d < bound * (1.0 - 1e-9)) return 1;
   if (d > bound * (1.0 + 1e-9) + 1e-300) return 0;
   return -1;
+}
+
+// For unit 4-vectors a and b: |a - b|^2 / |a + b|^2 with b or -b, whichever is
+// nearer; the rotation angle between them is 4 atan(sqrt of it), so it orders
+// rotation errors without atan2.
+inline double halfAngleRatio(const double* a, const double* b) {
+  double d = 0.0, m = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    d += (a[i] - b[i]) * (a[i] - b[i]);
+    m += (a[i] + b[i]) * (a[i] + b[i]);
+  }
+  return std::min(d, m) / std::max(std::max(d, m), 1e-300);
 }
 
 // glTF LINEAR between two key values at fraction u: lerp, slerp for rotations.

@@ -25,6 +25,15 @@ inline void sinCosQuarterTurn(double x, double* out_sin, double* out_cos) {
   *out_cos = upper ? s : c;
 }
 
+// Cephes' rational approximation of atan on [0, 0.66]: atan(x) = x + x z P(z) / Q(z),
+// z = x^2.
+inline void cephesAtanParts(double z, double* p, double* q) {
+  *p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+        1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  *q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+        4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+}
+
 // atan(x) for x in [0, 1] (Cephes' atan: a rational approximation on [0, 0.66], and
 // pi / 4 + atan((x - 1) / (x + 1)) above).
 inline double atanUnit(double x) {
@@ -37,10 +46,8 @@ inline double atanUnit(double x) {
     x = (x - 1.0) / (x + 1.0);
   }
   const double z = x * x;
-  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
-                    1.228866684490136173410e2) * z - 6.485021904942025371773e1;
-  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
-                    4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  double p = 0, q = 1;
+  cephesAtanParts(z, &p, &q);
   return base + (x + x * (z * p / q) + extra);
 }
 
@@ -48,10 +55,8 @@ inline double atanUnit(double x) {
 // numerator and denominator of that quotient, so that a caller dividing by something
 // else too divides once.
 inline void atanOverXParts(double z, double* numerator, double* denominator) {
-  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
-                    1.228866684490136173410e2) * z - 6.485021904942025371773e1;
-  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
-                    4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  double p = 0, q = 1;
+  cephesAtanParts(z, &p, &q);
   *numerator = q + z * p;
   *denominator = q;
 }

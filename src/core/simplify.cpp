@@ -308,18 +308,6 @@ bool accept(Workspace& ws, const Segment& segment) {
   return true;
 }
 
-// For unit 4-vectors a and b: |a - b|^2 / |a + b|^2 with b or -b, whichever is
-// nearer; the rotation angle between them is 4 atan(sqrt of it), so it orders
-// rotation errors without atan2.
-double halfAngleRatio(const double* a, const double* b) {
-  double d = 0.0, m = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    d += (a[i] - b[i]) * (a[i] - b[i]);
-    m += (a[i] + b[i]) * (a[i] + b[i]);
-  }
-  return std::min(d, m) / std::max(std::max(d, m), 1e-300);
-}
-
 // The largest error of a segment rebuilt from its end keys, over the reference
 // samples strictly inside it (what accept compares with the tolerance, sample by
 // sample: accept holds exactly when this is within it); infinity where no tolerance
@@ -341,12 +329,12 @@ double maxDeviation(Workspace& ws, const Segment& segment) {
     for (size_t s = e.s0 + 1; s < e.s1; ++s) {
       double* r = rebuilt + 4 * (s - e.s0 - 1);
       slerp.at(detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]), r);
-      top = std::max(top, halfAngleRatio(&ws.sample_units[s * 4], r));
+      top = std::max(top, detail::halfAngleRatio(&ws.sample_units[s * 4], r));
     }
     const double near_top = top * (1.0 - 1e-6);
     for (size_t s = e.s0 + 1; s < e.s1; ++s) {
       const double* r = rebuilt + 4 * (s - e.s0 - 1);
-      if (halfAngleRatio(&ws.sample_units[s * 4], r) >= near_top) largest = std::max(largest, valueError(Path::kRotation, 4, &ws.sample_values[s * 4], r));
+      if (detail::halfAngleRatio(&ws.sample_units[s * 4], r) >= near_top) largest = std::max(largest, valueError(Path::kRotation, 4, &ws.sample_values[s * 4], r));
     }
     return largest;
   }
@@ -486,12 +474,12 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
   const bool rotation_boxes = rotation && kTangentReach + tolerance / 2 < kPi / 4;
   const uint32_t box_dim = rotation ? 3 : dim;
   std::vector<double> lo(box_dim), hi(box_dim), origin(dim);
-  // Rotations: the tangent of each sample from key i on (3 each; the sufficient
-  // test's bound, with a margin far above rounding).
+  // Rotations: the tangent of each sample from key i on, 3 each.
   std::vector<double>& tangents = ws.tangents;
   // And the tangent-space distance no span that holds exceeds at each sample: the
   // box's half-width before dividing by dt, as a radius (HUGE_VAL: no box).
   std::vector<double>& limits = ws.limits;
+  // The sufficient test's bound, with a margin far above rounding.
   const bool quick_holds = rotation_boxes && tolerance > 1e-5;
   const double holds2 = (0.5 * tolerance * (1.0 - 1e-7)) * (0.5 * tolerance * (1.0 - 1e-7));
   best[0] = 1;

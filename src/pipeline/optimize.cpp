@@ -933,7 +933,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   world_options.shell_distance = shell;
   world_options.threads = options.threads;
   std::vector<Curve> reduced(samplers);
-  // Quick verifications (see kQuickSearch) measure the key times only.
+  // Quick verifications (see kFullRounds) measure the key times only.
   bool quick = false;
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
     detail::parallelFor(samplers, options.threads, [&](size_t s) {
@@ -985,6 +985,18 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     runWith(split_options, tolerance, out);
   };
 
+  // The scale that brings the worst node's share of its bound to `aim`, by the power
+  // law the guided steps measure, within [0.5, 0.95].
+  auto tighterScale = [&](const WorldError& error, double aim) {
+    return std::min(0.95, std::max(0.5, std::pow(aim / worstShare(error), 1.0 / guided_power)));
+  };
+  // Scales the (positive) tolerances of the channels above the nodes that fail.
+  auto tightenAbove = [&](const WorldError& error, double scale, std::vector<double>* tolerance) {
+    const std::vector<uint8_t> above = ancestorsOf(skeleton, failingNodes(error));
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.core_path && above[size_t(channel.node)] && (*tolerance)[channel.sampler] > 0)
+        (*tolerance)[channel.sampler] *= scale;
+  };
   // Every key of every simplified channel: the original itself, error 0.
   auto everyKey = [&](std::vector<SimplifyResult>* out, std::vector<double>* tolerance) {
     for (size_t s = 0; s < samplers; ++s) {
@@ -1013,7 +1025,6 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // most kFullRounds times where that fails.
   constexpr int kFullRounds = 4;
   bool heavy = false;
-  bool found_full = false;  // the quick search's plan, shared key times and all, verified in full
   double expected = 0;  // sample times x points of a full verification
   // Steps 1 to 4 search a plan; from `start` (a plan searched before), only the
   // budget steps (5) and the shared key times (6) run.
@@ -1228,12 +1239,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
         if (guided && attempt == 0) {
           // Once more, tighter by the scale the measure points to, on the channels
           // above the failing nodes only (the others' results are at hand).
-          const double tighter = std::min(0.95, std::max(0.5, std::pow(0.95 / worstShare(error), 1.0 / guided_power)));
-          const std::vector<uint8_t> above = ancestorsOf(skeleton, failingNodes(error));
           std::vector<double> retry = trial;
-          for (const gltf::Channel& channel : animation.channels)
-            if (channel.core_path && above[size_t(channel.node)] && retry[channel.sampler] > 0)
-              retry[channel.sampler] = trial[channel.sampler] * tighter;
+          tightenAbove(error, tighterScale(error, 0.95), &retry);
           runWith(options, retry, &results);
           if (estimatedAnimationBytes(animation, storage, retry, results) >= split_bytes) break;
           error = verify(results, retry);
@@ -1256,6 +1263,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       quick = false;
       std::vector<SimplifyResult> shared = best_results;
       WorldError error;
+      bool found_full = false;  // the plan with shared key times, verified in full
       if (found && options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &shared)) {
         error = verify(shared, best_tolerance);
         if (failingNodes(error).empty()) {
@@ -1267,11 +1275,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       if (found && !found_full) {
         error = verify(best_results, best_tolerance);
         for (int round = 0; round < kFullRounds && !failingNodes(error).empty(); ++round) {
-          const double tighter = std::min(0.95, std::max(0.5, std::pow(0.97 / worstShare(error), 1.0 / guided_power)));
-          const std::vector<uint8_t> above = ancestorsOf(skeleton, failingNodes(error));
-          for (const gltf::Channel& channel : animation.channels)
-            if (channel.core_path && above[size_t(channel.node)] && best_tolerance[channel.sampler] > 0)
-              best_tolerance[channel.sampler] *= round + 1 < kFullRounds ? tighter : 0.0;
+          tightenAbove(error, round + 1 < kFullRounds ? tighterScale(error, 0.97) : 0.0, &best_tolerance);
           runWith(options, best_tolerance, &best_results);
           error = verify(best_results, best_tolerance);
         }
