@@ -83,11 +83,12 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
 // simplifyCurve for one curve at many tolerances. The key that splits a segment does
 // not depend on the tolerance, only whether the segment is accepted; so the whole
 // split tree is built once, each segment with its largest error (it is accepted
-// exactly where that is within the tolerance), and then cut at any tolerance in time
-// linear in the keys kept (kOptimal and CUBICSPLINE originals: plus their own work).
+// exactly where that is within the tolerance), and then cut at any tolerance in one
+// pass over the keys: a key stays where every segment above it exceeds the
+// tolerance (kOptimal and CUBICSPLINE originals: plus their own work).
 // simplify(t, m) returns what simplifyCurve returns for tolerance t, method m and
 // this criterion, but for split_order (empty) and, with measure false, max_error and
-// max_error_time (0). Building: O(n log n) time; it holds 16 bytes a key and refers
+// max_error_time (0). Building: O(n log n) time; it holds 8 bytes a key and refers
 // to `curve`, which must outlive it. simplify() may run on several threads at once.
 class CurveSimplifier {
  public:
@@ -102,9 +103,10 @@ class CurveSimplifier {
   Criterion criterion_;
   double lowe_threshold_;
   bool trivial_ = false;              // STEP, one key or constant: simplifyCurve's answer
-  uint32_t root_ = UINT32_MAX;        // split key of the whole curve (none: UINT32_MAX)
-  std::vector<uint32_t> left_, right_;  // per split key: those of its two halves
-  std::vector<double> max_error_;     // per split key: its segment's largest error
+  // Per key: the least of the largest errors of the segments on its way from the
+  // whole curve, its own included (the key splits that segment; end keys: HUGE_VAL).
+  // Tolerance t keeps exactly the keys whose reach exceeds t.
+  std::vector<double> reach_;
   std::vector<double> pair_error_;    // CUBICSPLINE originals: each two neighbouring keys'
   uint32_t depth_ = 0;
 };

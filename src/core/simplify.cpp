@@ -655,7 +655,6 @@ SimplifyResult trivialResult(const Curve& curve) {
   return result;
 }
 
-constexpr uint32_t kNoNode = UINT32_MAX;
 
 }  // namespace
 
@@ -722,9 +721,7 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
   options.lowe_threshold = lowe_threshold;
   Workspace& ws = threadWorkspace();
   prepare(ws, curve, options);
-  left_.assign(n, kNoNode);
-  right_.assign(n, kNoNode);
-  max_error_.assign(n, 0.0);
+  reach_.assign(n, HUGE_VAL);  // the end keys: always kept
   if (curve.interpolation == Interpolation::kCubicSpline) {
     pair_error_.resize(n - 1);
     for (uint32_t k = 0; k + 1 < n; ++k) {
@@ -735,32 +732,32 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
     }
   }
   // Every segment of two keys or more apart, parents first (an explicit stack: no
-  // recursion depth limit); `slot` is where its split key is linked from.
+  // recursion depth limit), with the least error on the way from the whole curve.
   struct Pending {
     Segment segment;
-    uint32_t* slot;
+    double reach;
   };
   std::vector<Pending> stack;
-  auto push = [&](uint32_t first, uint32_t last, uint32_t depth, uint32_t* slot) {
+  auto push = [&](uint32_t first, uint32_t last, uint32_t depth, double reach) {
     if (last - first < 2) return;
     Pending p;
     p.segment.first = first;
     p.segment.last = last;
     p.segment.depth = depth;
-    p.slot = slot;
+    p.reach = reach;
     stack.push_back(p);
   };
-  push(0, uint32_t(n - 1), 0, &root_);
+  push(0, uint32_t(n - 1), 0, HUGE_VAL);
   while (!stack.empty()) {
     Pending p = stack.back();
     stack.pop_back();
     findSplitOrPathMiddle(ws, p.segment);
     const uint32_t k = p.segment.split;
-    *p.slot = k;
     depth_ = std::max(depth_, p.segment.depth + 1);
-    max_error_[k] = maxDeviation(ws, p.segment);
-    push(p.segment.first, k, p.segment.depth + 1, &left_[k]);
-    push(k, p.segment.last, p.segment.depth + 1, &right_[k]);
+    const double reach = std::min(p.reach, maxDeviation(ws, p.segment));
+    reach_[k] = reach;
+    push(p.segment.first, k, p.segment.depth + 1, reach);
+    push(k, p.segment.last, p.segment.depth + 1, reach);
   }
 }
 
@@ -778,37 +775,26 @@ SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool m
   }
   const size_t n = curve.keyCount();
   const bool cubic = curve.interpolation == Interpolation::kCubicSpline;
-  std::vector<uint8_t> kept(n, 0);
-  kept[0] = kept[n - 1] = 1;
-  if (cubic && n == 2 && pair_error_[0] > tolerance) return keepCubic(curve);
   // The cut: a segment within tolerance keeps no interior key, else its split key,
-  // and its two halves are looked at in turn (halves of two keys: cubic originals
-  // only, checked on their own).
-  struct Cut {
-    uint32_t first, last, split;
-  };
-  std::vector<Cut> stack;
-  if (root_ != kNoNode) stack.push_back(Cut{0, uint32_t(n - 1), root_});
-  while (!stack.empty()) {
-    const Cut c = stack.back();
-    stack.pop_back();
-    if (max_error_[c.split] <= tolerance) continue;
-    kept[c.split] = 1;
-    const uint32_t halves[2][3] = {{c.first, c.split, left_[c.split]}, {c.split, c.last, right_[c.split]}};
-    for (const auto& half : halves) {
-      if (half[2] != kNoNode) stack.push_back(Cut{half[0], half[1], half[2]});
-      else if (cubic && half[1] - half[0] == 1 && pair_error_[half[0]] > tolerance) return keepCubic(curve);
-    }
-  }
-  if (method == Method::kRecursiveSplit && !(cubic)) {
+  // and its two halves are looked at in turn; so a key is kept where every segment
+  // on its way from the whole curve, its own included, exceeds the tolerance: where
+  // its reach does. Neighbouring keys both kept (CUBICSPLINE originals only) are
+  // checked on their own.
+  if (method == Method::kRecursiveSplit && !cubic) {
     // No workspace needed: finishKept's optimal and cubic parts do not apply.
     SimplifyResult result;
     result.interpolation = Interpolation::kLinear;
     for (size_t k = 0; k < n; ++k)
-      if (kept[k]) result.kept.push_back(uint32_t(k));
+      if (reach_[k] > tolerance) result.kept.push_back(uint32_t(k));
     result.split_keys = uint32_t(result.kept.size());
     if (measure) measureInto(curve, result);
     return result;
+  }
+  std::vector<uint8_t> kept(n);
+  for (size_t k = 0; k < n; ++k) kept[k] = reach_[k] > tolerance;
+  if (cubic) {
+    for (size_t k = 0; k + 1 < n; ++k)
+      if (kept[k] && kept[k + 1] && pair_error_[k] > tolerance) return keepCubic(curve);
   }
   Workspace& ws = threadWorkspace();
   prepare(ws, curve, options, /*candidates=*/false);  // the split is done: the tree holds it
