@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,25 @@
 namespace animopt::gltf {
 
 using Json = nlohmann::ordered_json;
+
+// An input file held open after loading, with what it was then: its bytes can be
+// read again later, and a file changed since is noticed instead of misread.
+struct OpenFile {
+  int fd = -1;
+  uint64_t device = 0, inode = 0, size = 0;
+  int64_t mtime_sec = 0, mtime_nsec = 0;
+  OpenFile() = default;
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  ~OpenFile();
+};
+
+// A buffer whose bytes were let go after loading: they are a range of a file.
+struct BufferSource {
+  std::shared_ptr<const OpenFile> file;  // null: the bytes are in Document::Impl::buffers
+  uint64_t offset = 0;
+  uint64_t size = 0;
+};
 
 struct Document::Impl {
   std::string path;
@@ -23,7 +43,13 @@ struct Document::Impl {
   std::vector<uint64_t> animation_bytes_per;  // per animation
 
   Json json;                                 // the input's document, key order kept
-  std::vector<std::vector<uint8_t>> buffers; // resolved bytes of each buffer
+  // Resolved bytes of each buffer. A buffer that is a range of the input file (a
+  // GLB's BIN chunk, loaded by loadFile) is emptied once the curves are decoded and
+  // read again from the file when it is written (sources): the curves are the working copy of the
+  // animation data, and the rest of the buffer is only needed then. Read buffers
+  // through bufferSize / copyBufferBytes / makeBuffersResident.
+  std::vector<std::vector<uint8_t>> buffers;
+  std::vector<BufferSource> sources;         // per buffer, or empty: every buffer in memory
 
   std::vector<Node> nodes;
   std::vector<Skin> skins;
@@ -41,6 +67,20 @@ struct Document::Impl {
   // bufferViews no longer needed (their data went into a Draco stream): dropped on save.
   std::vector<uint8_t> released_views;
 };
+
+// Size of buffer b, in memory or not.
+uint64_t bufferSize(const Document::Impl& doc, size_t b);
+// Copies bytes [offset, offset + length) of buffer b (within its size) to `out`;
+// fails where an evicted buffer's file changed since it was loaded.
+Status copyBufferBytes(const Document::Impl& doc, size_t b, uint64_t offset, uint64_t length, uint8_t* out);
+// A copy of the whole of buffer b (empty where it cannot be read).
+std::vector<uint8_t> bufferBytes(const Document::Impl& doc, size_t b);
+// Reads every evicted buffer back into memory.
+Status makeBuffersResident(Document::Impl& doc);
+// Where buffer 0 holds exactly the BIN chunk of `data` (the whole of `file`, as
+// loaded): that range of the file; else a BufferSource without a file.
+BufferSource verbatimBinChunk(const Document::Impl& doc, const std::shared_ptr<const OpenFile>& file,
+                              const uint8_t* data, size_t size);
 
 // Size in bytes of one component of a glTF componentType code; 0 when unknown.
 uint32_t componentSize(int component_type);

@@ -90,6 +90,7 @@ draco::GeometryAttribute::Type semanticOf(const std::string& name) {
 Status applyDraco(Document& document, const DracoOptions& options, DracoStats* stats) {
   Document::Impl& doc = document.impl();
   if (doc.unknown_references) return Status();  // an unknown extension might read these views
+  ANIMOPT_RETURN_IF_ERROR(makeBuffersResident(doc));
   Json& root = doc.json;
   if (!root.contains("meshes") || !root["meshes"].is_array()) return Status();
   const size_t accessor_count = rootArray(root, "accessors").size();

@@ -1,7 +1,10 @@
 // Loading: bytes -> (our GLB checks, JSON depth check) -> tinygltf (syntax, buffers)
 // -> nlohmann ordered_json (the document we patch) -> our typed, validated view.
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <climits>
 #include <cstdlib>
 
@@ -106,19 +109,30 @@ size_t jsonDepth(const uint8_t* text, size_t size, size_t limit) {
   return deepest;
 }
 
-Result<std::vector<uint8_t>> readWholeFile(const std::string& path, uint64_t max_bytes) {
+// The whole file, read through `file`, which stays open (see evictFileBuffers).
+Result<std::vector<uint8_t>> readWholeFile(const std::string& path, uint64_t max_bytes, OpenFile* file) {
   struct stat info;
   if (stat(path.c_str(), &info) != 0) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
   if (S_ISDIR(info.st_mode)) return invalidInput("is a directory");
   if (!S_ISREG(info.st_mode)) return invalidInput("not a regular file");
+  file->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (file->fd < 0) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
+  if (fstat(file->fd, &info) != 0 || !S_ISREG(info.st_mode)) return invalidInput("not a regular file");
   if (uint64_t(info.st_size) > max_bytes)
     return invalidInput("file of " + std::to_string(info.st_size) + " bytes exceeds the limit of " +
                         std::to_string(max_bytes) + " bytes (--max-memory / 3)");
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
+  file->device = uint64_t(info.st_dev);
+  file->inode = uint64_t(info.st_ino);
+  file->size = uint64_t(info.st_size);
+  file->mtime_sec = int64_t(info.st_mtim.tv_sec);
+  file->mtime_nsec = int64_t(info.st_mtim.tv_nsec);
   std::vector<uint8_t> bytes(size_t(info.st_size));
-  if (!bytes.empty() && !file.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
-    return invalidInput("cannot read");
+  for (size_t done = 0; done < bytes.size();) {
+    const ssize_t got = ::pread(file->fd, bytes.data() + done, bytes.size() - done, off_t(done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return invalidInput("cannot read");
+    done += size_t(got);
+  }
   return bytes;
 }
 
@@ -748,10 +762,12 @@ bool integralNumbers(Json& value) {
   return changed;
 }
 
-}  // namespace
-
-Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
-                            const LoadOptions& options) {
+// loadMemory; with `file` (the file that `owned` holds whole, and `data` points
+// into), `owned` is freed as soon as tinygltf has its copy, and a BIN chunk that
+// buffer 0 holds verbatim is read again from `file` when written (evictFileBuffers).
+Result<Document> load(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
+                      const LoadOptions& options, std::vector<uint8_t>* owned,
+                      const std::shared_ptr<const OpenFile>& file) {
   Document document;
   Document::Impl& doc = document.impl();
   doc.path = name;
@@ -827,6 +843,10 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
     return invalidInput(message);
   }
   doc.buffers = std::move(tiny.buffers);
+  BufferSource bin;
+  if (file) bin = verbatimBinChunk(doc, file, data, size);
+  if (owned) std::vector<uint8_t>().swap(*owned);  // `data` is gone from here on
+  std::vector<uint8_t>().swap(patched);
   if (doc.buffers.size() != rootArray(doc.json, "buffers").size()) return invalidInput("buffers could not be resolved");
   // External buffers count in the size of the input.
   const Json& buffers = rootArray(doc.json, "buffers");
@@ -839,17 +859,33 @@ Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string&
   ANIMOPT_RETURN_IF_ERROR(checkViewRanges(doc));
   Loader loader(doc, options);
   ANIMOPT_RETURN_IF_ERROR(loader.run());
+  if (bin.file) {
+    doc.sources.resize(doc.buffers.size());
+    doc.sources[0] = bin;
+    std::vector<uint8_t>().swap(doc.buffers[0]);
+  }
   return document;
+}
+
+}  // namespace
+
+Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
+                            const LoadOptions& options) {
+  return load(data, size, base_dir, name, options, nullptr, nullptr);
 }
 
 Result<Document> loadFile(const std::string& path, const LoadOptions& options) {
   // The file, tinygltf's copy of its buffers and ours: three times its size.
-  Result<std::vector<uint8_t>> bytes = readWholeFile(path, std::min(options.max_file_bytes, options.max_memory_bytes / 3));
+  auto file = std::make_shared<OpenFile>();
+  Result<std::vector<uint8_t>> bytes =
+      readWholeFile(path, std::min(options.max_file_bytes, options.max_memory_bytes / 3), file.get());
   if (!bytes.ok()) return Status(bytes.status().code(), bytes.status().message());
   auto slash = path.find_last_of('/');
   std::string base_dir = slash == std::string::npos ? std::string(".") : path.substr(0, slash + 1);
   if (base_dir.empty()) base_dir = "/";
-  return loadMemory(bytes->data(), bytes->size(), base_dir, path, options);
+  const uint8_t* data = bytes->data();
+  const size_t size = bytes->size();
+  return load(data, size, base_dir, path, options, &bytes.value(), file);
 }
 
 }  // namespace animopt::gltf

@@ -45,27 +45,31 @@ int componentCode(ComponentType type) {
 }
 
 // Inverse of the spec's dequantization: exact for values that came from the same type.
-void encodeComponent(float value, ComponentType type, std::vector<uint8_t>* out) {
-  auto put = [out](const void* p, size_t n) {
-    const uint8_t* b = static_cast<const uint8_t*>(p);
-    out->insert(out->end(), b, b + n);
-  };
+// Writes componentBytes(type) bytes at `out`.
+void encodeComponentTo(float value, ComponentType type, uint8_t* out) {
   switch (type) {
-    case ComponentType::kFloat: put(&value, 4); break;
-    case ComponentType::kByte: { int8_t v = int8_t(std::lround(std::clamp(value, -1.0f, 1.0f) * 127.0f)); put(&v, 1); break; }
-    case ComponentType::kUnsignedByte: { uint8_t v = uint8_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f)); put(&v, 1); break; }
-    case ComponentType::kShort: { int16_t v = int16_t(std::lround(std::clamp(value, -1.0f, 1.0f) * 32767.0f)); put(&v, 2); break; }
-    case ComponentType::kUnsignedShort: { uint16_t v = uint16_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 65535.0f)); put(&v, 2); break; }
+    case ComponentType::kFloat: std::memcpy(out, &value, 4); break;
+    case ComponentType::kByte: { int8_t v = int8_t(std::lround(std::clamp(value, -1.0f, 1.0f) * 127.0f)); std::memcpy(out, &v, 1); break; }
+    case ComponentType::kUnsignedByte: { uint8_t v = uint8_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f)); std::memcpy(out, &v, 1); break; }
+    case ComponentType::kShort: { int16_t v = int16_t(std::lround(std::clamp(value, -1.0f, 1.0f) * 32767.0f)); std::memcpy(out, &v, 2); break; }
+    case ComponentType::kUnsignedShort: { uint16_t v = uint16_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 65535.0f)); std::memcpy(out, &v, 2); break; }
   }
+}
+
+void encodeComponent(float value, ComponentType type, std::vector<uint8_t>* out) {
+  uint8_t bytes[4];
+  encodeComponentTo(value, type, bytes);
+  out->insert(out->end(), bytes, bytes + componentSize(componentCode(type)));
 }
 
 }  // namespace
 
+// No allocation: the quantizers call it for every value of long channels.
 float storedValue(float value, ComponentType type) {
   if (type == ComponentType::kFloat) return value;
-  std::vector<uint8_t> bytes;
-  encodeComponent(value, type, &bytes);
-  return decodeComponent(bytes.data(), componentCode(type));
+  uint8_t bytes[4];
+  encodeComponentTo(value, type, bytes);
+  return decodeComponent(bytes, componentCode(type));
 }
 
 uint32_t componentBytes(ComponentType type) { return componentSize(componentCode(type)); }
@@ -385,10 +389,14 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   if (!any_view_dropped && !doc.compact_buffers) {
     // Whole buffers back to back, each at a multiple of 4: every old offset stays valid.
     std::vector<uint64_t> buffer_base(doc.buffers.size(), 0);
+    uint64_t total = 0;
+    for (size_t b = 0; b < doc.buffers.size(); ++b) total = ((total + 3) & ~uint64_t(3)) + bufferSize(doc, b);
+    bin.reserve(size_t(total));
     for (size_t b = 0; b < doc.buffers.size(); ++b) {
       bin.resize((bin.size() + 3) & ~size_t(3), 0);
       buffer_base[b] = bin.size();
-      bin.insert(bin.end(), doc.buffers[b].begin(), doc.buffers[b].end());
+      bin.resize(bin.size() + size_t(bufferSize(doc, b)));
+      ANIMOPT_RETURN_IF_ERROR(copyBufferBytes(doc, b, 0, bufferSize(doc, b), bin.data() + buffer_base[b]));
     }
     for (size_t v = 0; v < view_count; ++v) {
       view_map[v] = int(v);
@@ -399,14 +407,15 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     for (size_t v = 0; v < view_count; ++v) {
       if (!view_kept[v]) continue;
       const uint64_t offset = viewField(v, "byteOffset"), length = viewField(v, "byteLength");
-      const std::vector<uint8_t>& source = doc.buffers[viewBuffer(v)];
-      if (offset > source.size() || length > source.size() - offset)
+      const uint64_t size = bufferSize(doc, viewBuffer(v));
+      if (offset > size || length > size - offset)
         return outputFailure("bufferView " + std::to_string(v) + " exceeds its buffer; cannot copy it");
       bin.resize((bin.size() + 3) & ~size_t(3), 0);
       bin.resize(bin.size() + offset % 4, 0);
       view_map[v] = next_view++;
       view_offset[v] = bin.size();
-      bin.insert(bin.end(), source.begin() + ptrdiff_t(offset), source.begin() + ptrdiff_t(offset + length));
+      bin.resize(bin.size() + size_t(length));
+      ANIMOPT_RETURN_IF_ERROR(copyBufferBytes(doc, viewBuffer(v), offset, length, bin.data() + view_offset[v]));
     }
   }
   // Every new accessor in one bufferView (times first, then values; each 4-aligned):

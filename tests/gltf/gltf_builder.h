@@ -345,7 +345,7 @@ inline std::vector<uint8_t> viewBytes(const Document& doc, size_t v) {
   const Document::Impl& impl = doc.impl();
   const Json& view = impl.json["bufferViews"][v];
   const size_t offset = view.value("byteOffset", size_t(0)), length = view.value("byteLength", size_t(0));
-  const std::vector<uint8_t>& buffer = impl.buffers[view.value("buffer", size_t(0))];
+  const std::vector<uint8_t> buffer = bufferBytes(impl, view.value("buffer", size_t(0)));
   return std::vector<uint8_t>(buffer.begin() + ptrdiff_t(offset), buffer.begin() + ptrdiff_t(offset + length));
 }
 

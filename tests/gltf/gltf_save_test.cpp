@@ -2,7 +2,12 @@
 // refusal to overwrite the input and its atomic writes.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "gltf_builder.h"
 
@@ -515,6 +520,54 @@ TEST_F(SaveFileTest, WritesAtomicallyWithoutLeftovers) {
   Result<Document> out = loadFile(dir_.file("out.glb"));
   ASSERT_LOADS(out);
   EXPECT_EQ(out->animations()[0].samplers[0].curve.keyCount(), 5u);
+}
+
+// The BIN chunk is not held after loading: it is read again from the file, which
+// stays open, when written; the same bytes as from a document loaded from memory.
+TEST_F(SaveFileTest, BinChunkIsReadAgainFromTheOpenFile) {
+  const Document::Impl& impl = doc_.impl();
+  ASSERT_EQ(impl.buffers.size(), 1u);
+  EXPECT_TRUE(impl.buffers[0].empty());
+  ASSERT_EQ(impl.sources.size(), 1u);
+  ASSERT_TRUE(impl.sources[0].file);
+  EXPECT_EQ(bufferSize(impl, 0), 236u);
+  const std::vector<uint8_t> glb = basicDocument().glb();
+  Result<Document> from_memory = loadMemory(glb.data(), glb.size(), dir_.path(), "in.glb");
+  ASSERT_LOADS(from_memory);
+  EXPECT_EQ(from_memory->impl().buffers[0].size(), 236u);
+  EXPECT_EQ(bufferBytes(impl, 0), from_memory->impl().buffers[0]);
+  for (const auto& edits : {std::vector<SamplerEdit>{}, edits_}) {
+    Result<std::vector<OutputFile>> a = saveMemory(doc_, edits, FileFormat::kGlb, "out.glb");
+    Result<std::vector<OutputFile>> b = saveMemory(from_memory.value(), edits, FileFormat::kGlb, "out.glb");
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.value()[0].bytes, b.value()[0].bytes);
+  }
+  // Renamed over (as an atomic writer does): the open file is still the one loaded.
+  std::vector<uint8_t> other = glb;
+  other[other.size() - 1] ^= 0xFF;
+  writeFile(dir_.file("other.glb"), other);
+  ASSERT_EQ(std::rename(dir_.file("other.glb").c_str(), input_.c_str()), 0);
+  ASSERT_TRUE(saveFile(doc_, {}, dir_.file("out.glb")).ok());
+  EXPECT_EQ(readFile(dir_.file("out.glb")), glb);
+}
+
+// Changed in place after loading: a clear error when writing, nothing written, no crash.
+TEST_F(SaveFileTest, InputChangedInPlaceIsAnError) {
+  const std::vector<uint8_t> glb = basicDocument().glb();
+  for (size_t keep : {glb.size() / 2, glb.size()}) {
+    std::vector<uint8_t> changed(glb.begin(), glb.begin() + ptrdiff_t(keep));
+    if (keep == glb.size()) changed.back() ^= 0xFF;
+    {
+      std::ofstream out(input_, std::ios::binary | std::ios::trunc);  // the same inode
+      out.write(reinterpret_cast<const char*>(changed.data()), std::streamsize(changed.size()));
+    }
+    struct timespec times[2] = {{0, UTIME_OMIT}, {12345, 678}};  // a new mtime, even within a clock tick
+    ASSERT_EQ(utimensat(AT_FDCWD, input_.c_str(), times, 0), 0);
+    const Status status = saveFile(doc_, edits_, dir_.file("out.glb"));
+    EXPECT_EQ(status.code(), StatusCode::kOutputFailure) << keep;
+    EXPECT_NE(status.message().find("input file changed"), std::string::npos) << status.message();
+    EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb"}));
+  }
 }
 
 // never_larger: an output that would not be smaller than the input is the input,

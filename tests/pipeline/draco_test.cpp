@@ -19,7 +19,7 @@ namespace {
 
 std::vector<float> floatsOf(const Document& doc, const Json& accessor) {
   const Json& view = doc.impl().json["bufferViews"][accessor["bufferView"].get<size_t>()];
-  const auto& buffer = doc.impl().buffers[view.value("buffer", size_t(0))];
+  const auto buffer = animopt::gltf::bufferBytes(doc.impl(), view.value("buffer", size_t(0)));
   const size_t count = accessor["count"].get<size_t>();
   const size_t stride = view.value("byteStride", size_t(12));
   const size_t start = view.value("byteOffset", size_t(0)) + accessor.value("byteOffset", size_t(0));
@@ -65,7 +65,7 @@ TEST(Draco, WalkerMeshDecodesWithinTheQuantizationError) {
       ++compressed;
       const Json& ext = primitive["extensions"]["KHR_draco_mesh_compression"];
       const Json& view = root["bufferViews"][ext["bufferView"].get<size_t>()];
-      const auto& buffer = out->impl().buffers[0];
+      const auto buffer = animopt::gltf::bufferBytes(out->impl(), 0);
       const size_t offset = view.value("byteOffset", size_t(0));
       auto decoded = animopt::gltf::decodeDracoPositions(buffer.data() + offset, view["byteLength"].get<size_t>(),
                                                          ext["attributes"]["POSITION"].get<int>());

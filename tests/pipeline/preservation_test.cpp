@@ -78,7 +78,7 @@ std::vector<View> views(const Document& doc) {
     v.json = view;
     v.json.erase("buffer");
     v.json.erase("byteOffset");
-    const std::vector<uint8_t>& buffer = impl.buffers.at(field(view, "buffer"));
+    const std::vector<uint8_t> buffer = animopt::gltf::bufferBytes(impl, field(view, "buffer"));
     const uint64_t offset = field(view, "byteOffset"), length = field(view, "byteLength");
     EXPECT_LE(offset + length, buffer.size());
     if (offset + length <= buffer.size()) v.hash = fnv1a(buffer.data() + offset, length);
@@ -295,7 +295,7 @@ TEST_F(Preservation, CopyKeepsTheJsonAndEveryByte) {
       // Every buffer byte: a single buffer comes out whole, byte for byte.
       if (!several && !in->impl().buffers.empty() && !in->impl().compact_buffers) {
         ASSERT_EQ(out->impl().buffers.size(), 1u);
-        EXPECT_TRUE(out->impl().buffers[0] == in->impl().buffers[0]);
+        EXPECT_TRUE(animopt::gltf::bufferBytes(out->impl(), 0) == animopt::gltf::bufferBytes(in->impl(), 0));
       }
       const std::vector<View> before = views(in.value()), after = views(out.value());
       ASSERT_EQ(before.size(), after.size());

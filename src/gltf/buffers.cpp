@@ -1,0 +1,90 @@
+// Buffers in memory or read back from the input file (see Document::Impl::buffers).
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "gltf/document_impl.h"
+#include "gltf/json_util.h"
+
+namespace animopt::gltf {
+
+OpenFile::~OpenFile() {
+  if (fd >= 0) ::close(fd);
+}
+
+namespace {
+
+const BufferSource* sourceOf(const Document::Impl& doc, size_t b) {
+  return b < doc.sources.size() && doc.sources[b].file ? &doc.sources[b] : nullptr;
+}
+
+Status changedSince(const OpenFile& file) {
+  struct stat info;
+  if (::fstat(file.fd, &info) != 0) return outputFailure("cannot read the input again: " + std::string(std::strerror(errno)));
+  if (uint64_t(info.st_dev) != file.device || uint64_t(info.st_ino) != file.inode || uint64_t(info.st_size) != file.size ||
+      int64_t(info.st_mtim.tv_sec) != file.mtime_sec || int64_t(info.st_mtim.tv_nsec) != file.mtime_nsec)
+    return outputFailure("the input file changed while it was being processed");
+  return Status();
+}
+
+}  // namespace
+
+uint64_t bufferSize(const Document::Impl& doc, size_t b) {
+  if (const BufferSource* source = sourceOf(doc, b)) return source->size;
+  return b < doc.buffers.size() ? doc.buffers[b].size() : 0;
+}
+
+Status copyBufferBytes(const Document::Impl& doc, size_t b, uint64_t offset, uint64_t length, uint8_t* out) {
+  const uint64_t size = bufferSize(doc, b);
+  if (offset > size || length > size - offset) return outputFailure("a range past the end of buffer " + std::to_string(b));
+  const BufferSource* source = sourceOf(doc, b);
+  if (!source) {
+    if (length) std::memcpy(out, doc.buffers[b].data() + offset, size_t(length));
+    return Status();
+  }
+  ANIMOPT_RETURN_IF_ERROR(changedSince(*source->file));
+  uint64_t done = 0;
+  while (done < length) {
+    const ssize_t got = ::pread(source->file->fd, out + done, size_t(length - done), off_t(source->offset + offset + done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) return outputFailure("cannot read the input again: " + std::string(std::strerror(errno)));
+    if (got == 0) return outputFailure("the input file changed while it was being processed");
+    done += uint64_t(got);
+  }
+  return changedSince(*source->file);
+}
+
+std::vector<uint8_t> bufferBytes(const Document::Impl& doc, size_t b) {
+  std::vector<uint8_t> bytes(size_t(bufferSize(doc, b)));
+  if (!copyBufferBytes(doc, b, 0, bytes.size(), bytes.data()).ok()) bytes.clear();
+  return bytes;
+}
+
+Status makeBuffersResident(Document::Impl& doc) {
+  for (size_t b = 0; b < doc.sources.size(); ++b) {
+    if (!doc.sources[b].file) continue;
+    std::vector<uint8_t> bytes(size_t(doc.sources[b].size));
+    ANIMOPT_RETURN_IF_ERROR(copyBufferBytes(doc, b, 0, bytes.size(), bytes.data()));
+    doc.buffers[b] = std::move(bytes);
+    doc.sources[b] = BufferSource();
+  }
+  return Status();
+}
+
+BufferSource verbatimBinChunk(const Document::Impl& doc, const std::shared_ptr<const OpenFile>& file,
+                              const uint8_t* data, size_t size) {
+  if (doc.format != FileFormat::kGlb || doc.buffers.empty() || size < 28) return BufferSource();
+  const Json& buffers = rootArray(doc.json, "buffers");
+  if (buffers.empty() || !buffers[0].is_object() || buffers[0].contains("uri")) return BufferSource();
+  uint32_t json_length;
+  std::memcpy(&json_length, data + 12, 4);
+  const uint64_t bin = 12 + 8 + uint64_t(json_length) + 8;  // the BIN chunk's bytes
+  const std::vector<uint8_t>& bytes = doc.buffers[0];
+  if (bytes.empty() || bin > size || bytes.size() > size - bin || std::memcmp(bytes.data(), data + bin, bytes.size()) != 0)
+    return BufferSource();
+  return BufferSource{file, bin, bytes.size()};
+}
+
+}  // namespace animopt::gltf
