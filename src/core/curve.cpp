@@ -5,6 +5,17 @@
 
 namespace animopt {
 
+const std::vector<float>& KeyTimes::emptyVector() {
+  static const std::vector<float> empty;
+  return empty;
+}
+
+std::vector<float>& KeyTimes::own() {
+  if (!times_) times_ = std::make_shared<std::vector<float>>();
+  else if (times_.use_count() > 1) times_ = std::make_shared<std::vector<float>>(*times_);
+  return *times_;
+}
+
 const char* pathName(Path path) {
   switch (path) {
     case Path::kTranslation: return "translation";
@@ -29,7 +40,8 @@ Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpol
   out.path = curve.path;
   out.interpolation = interpolation;
   out.dimension = curve.dimension;
-  out.times.reserve(kept.size());
+  std::vector<float> times;
+  times.reserve(kept.size());
   const size_t dim = curve.dimension;
   const size_t out_stride = out.stride();
   // Zero-filled: a LINEAR/STEP source turned CUBICSPLINE gets zero tangents.
@@ -39,7 +51,7 @@ Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpol
   const size_t value_offset = interpolation == Interpolation::kCubicSpline ? dim : 0;
   for (size_t i = 0; i < kept.size(); ++i) {
     const size_t k = kept[i];
-    out.times.push_back(curve.times[k]);
+    times.push_back(curve.times[k]);
     float* dst = out.values.data() + i * out_stride;
     if (copy_whole_key) {
       std::memcpy(dst, curve.values.data() + k * curve.stride(), out_stride * sizeof(float));
@@ -47,6 +59,7 @@ Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpol
       std::memcpy(dst + value_offset, curve.keyValue(k), dim * sizeof(float));
     }
   }
+  out.times = std::move(times);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "animopt/rotation.h"
@@ -456,14 +457,20 @@ class Loader {
     Curve& curve = sampler->curve;
     curve.path = path;
     AccessorData input, output;
-    ANIMOPT_RETURN_IF_ERROR(readAccessor(doc_, int(sampler->input_accessor), AccessorRule::kTimes,
-                                         options_.max_decoded_bytes, place + " input", &input));
-    for (uint64_t k = 0; k < input.count; ++k) {
-      const float t = input.values[size_t(k)];
-      if (t < 0.0f) return invalidInput(place + ": input time " + std::to_string(t) + " at key " + std::to_string(k) +
-                                        " is negative");
-      if (k > 0 && !(t > input.values[size_t(k - 1)]))
-        return invalidInput(place + ": input times not increasing at key " + std::to_string(k));
+    // Samplers that share an input accessor share its decoded times (KeyTimes).
+    auto decoded = decoded_times_.find(sampler->input_accessor);
+    if (decoded != decoded_times_.end()) {
+      input.count = decoded->second.size();
+    } else {
+      ANIMOPT_RETURN_IF_ERROR(readAccessor(doc_, int(sampler->input_accessor), AccessorRule::kTimes,
+                                           options_.max_decoded_bytes, place + " input", &input));
+      for (uint64_t k = 0; k < input.count; ++k) {
+        const float t = input.values[size_t(k)];
+        if (t < 0.0f) return invalidInput(place + ": input time " + std::to_string(t) + " at key " + std::to_string(k) +
+                                          " is negative");
+        if (k > 0 && !(t > input.values[size_t(k - 1)]))
+          return invalidInput(place + ": input times not increasing at key " + std::to_string(k));
+      }
     }
     if (curve.interpolation == Interpolation::kCubicSpline && input.count < 2)
       return invalidInput(place + ": CUBICSPLINE needs at least 2 keys, has " + std::to_string(input.count));
@@ -490,7 +497,12 @@ class Loader {
                           (why.empty() ? std::string() : " (" + why + ")"));
     }
     sampler->output_component = output.component;
-    curve.times = std::move(input.values);
+    if (decoded != decoded_times_.end()) {
+      curve.times = decoded->second;
+    } else {
+      curve.times = std::move(input.values);
+      decoded_times_.emplace(sampler->input_accessor, curve.times);
+    }
     curve.values = std::move(output.values);
     if (path == Path::kRotation) {
       const size_t stride = curve.stride();
@@ -513,6 +525,7 @@ class Loader {
   Document::Impl& doc_;
   const LoadOptions& options_;
   std::vector<uint32_t> mesh_targets_;
+  std::map<uint64_t, KeyTimes> decoded_times_;  // per input accessor
 };
 
 Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, const uint8_t** json_text,

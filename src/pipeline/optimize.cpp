@@ -1039,11 +1039,11 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     // a reduction's key times are among the original's. Where that makes the search
     // guided (below), it reduces with the split alone and no cubic fits from the start.
     {
-      std::vector<const std::vector<float>*> distinct;
+      std::vector<const KeyTimes*> distinct;
       std::vector<float> keys;
       for (const ChannelRef& c : original) {
         if (!c.curve || std::any_of(distinct.begin(), distinct.end(),
-                                    [&](const std::vector<float>* d) { return *d == c.curve->times; }))
+                                    [&](const KeyTimes* d) { return *d == c.curve->times; }))
           continue;
         distinct.push_back(&c.curve->times);
         keys.insert(keys.end(), c.curve->times.begin(), c.curve->times.end());
