@@ -150,7 +150,10 @@ struct LoadOptions {
 
 // Loads and validates a file. Never throws. Failures: kInvalidInput (unreadable,
 // malformed or invalid, message names the place), kUnsupported (valid but not
-// handled, e.g. required extensions animopt does not know).
+// handled, e.g. required extensions animopt does not know). The document keeps the
+// file open: a GLB's BIN chunk is not held in memory once the curves are decoded,
+// and saving reads it again from there (a file changed in place since loading is
+// then a kOutputFailure).
 Result<Document> loadFile(const std::string& path, const LoadOptions& options = {});
 
 // The same from memory; external files are looked up in base_dir (empty: none allowed).
