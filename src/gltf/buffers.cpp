@@ -1,4 +1,5 @@
 // Buffers in memory or read back from the input file (see Document::Impl::buffers).
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,20 +15,48 @@ OpenFile::~OpenFile() {
   if (fd >= 0) ::close(fd);
 }
 
+bool OpenFile::open(const std::string& path) {
+  fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat info;
+  if (::fstat(fd, &info) != 0) return false;
+  if (!S_ISREG(info.st_mode)) {
+    errno = EINVAL;
+    return false;
+  }
+  device = uint64_t(info.st_dev);
+  inode = uint64_t(info.st_ino);
+  size = uint64_t(info.st_size);
+  mtime_sec = int64_t(info.st_mtim.tv_sec);
+  mtime_nsec = int64_t(info.st_mtim.tv_nsec);
+  return true;
+}
+
+bool OpenFile::read(uint64_t offset, uint64_t length, uint8_t* out) const {
+  uint64_t done = 0;
+  while (done < length) {
+    const ssize_t got = ::pread(fd, out + done, size_t(length - done), off_t(offset + done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    done += uint64_t(got);
+  }
+  return true;
+}
+
+bool OpenFile::unchanged() const {
+  struct stat info;
+  return ::fstat(fd, &info) == 0 && uint64_t(info.st_dev) == device && uint64_t(info.st_ino) == inode &&
+         uint64_t(info.st_size) == size && int64_t(info.st_mtim.tv_sec) == mtime_sec &&
+         int64_t(info.st_mtim.tv_nsec) == mtime_nsec;
+}
+
 namespace {
 
 const BufferSource* sourceOf(const Document::Impl& doc, size_t b) {
   return b < doc.sources.size() && doc.sources[b].file ? &doc.sources[b] : nullptr;
 }
 
-Status changedSince(const OpenFile& file) {
-  struct stat info;
-  if (::fstat(file.fd, &info) != 0) return outputFailure("cannot read the input again: " + std::string(std::strerror(errno)));
-  if (uint64_t(info.st_dev) != file.device || uint64_t(info.st_ino) != file.inode || uint64_t(info.st_size) != file.size ||
-      int64_t(info.st_mtim.tv_sec) != file.mtime_sec || int64_t(info.st_mtim.tv_nsec) != file.mtime_nsec)
-    return outputFailure("the input file changed while it was being processed");
-  return Status();
-}
+Status changed() { return outputFailure("the input file changed while it was being processed"); }
 
 }  // namespace
 
@@ -44,16 +73,16 @@ Status copyBufferBytes(const Document::Impl& doc, size_t b, uint64_t offset, uin
     if (length) std::memcpy(out, doc.buffers[b].data() + offset, size_t(length));
     return Status();
   }
-  ANIMOPT_RETURN_IF_ERROR(changedSince(*source->file));
-  uint64_t done = 0;
-  while (done < length) {
-    const ssize_t got = ::pread(source->file->fd, out + done, size_t(length - done), off_t(source->offset + offset + done));
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) return outputFailure("cannot read the input again: " + std::string(std::strerror(errno)));
-    if (got == 0) return outputFailure("the input file changed while it was being processed");
-    done += uint64_t(got);
+  if (!source->file->unchanged()) return changed();
+  errno = 0;
+  if (!source->file->read(source->offset + offset, length, out)) {
+    const int error = errno;  // 0: the file ended early
+    if (error != 0 && source->file->unchanged())
+      return outputFailure("cannot read the input again: " + std::string(std::strerror(error)));
+    return changed();
   }
-  return changedSince(*source->file);
+  if (!source->file->unchanged()) return changed();
+  return Status();
 }
 
 std::vector<uint8_t> bufferBytes(const Document::Impl& doc, size_t b) {

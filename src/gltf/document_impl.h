@@ -9,22 +9,11 @@
 #include <vector>
 
 #include "animopt/gltf/gltf_io.h"
+#include "gltf/open_file.h"
 
 namespace animopt::gltf {
 
 using Json = nlohmann::ordered_json;
-
-// An input file held open after loading, with what it was then: its bytes can be
-// read again later, and a file changed since is noticed instead of misread.
-struct OpenFile {
-  int fd = -1;
-  uint64_t device = 0, inode = 0, size = 0;
-  int64_t mtime_sec = 0, mtime_nsec = 0;
-  OpenFile() = default;
-  OpenFile(const OpenFile&) = delete;
-  OpenFile& operator=(const OpenFile&) = delete;
-  ~OpenFile();
-};
 
 // A buffer whose bytes were let go after loading: they are a range of a file.
 struct BufferSource {

@@ -110,30 +110,18 @@ size_t jsonDepth(const uint8_t* text, size_t size, size_t limit) {
   return deepest;
 }
 
-// The whole file, read through `file`, which stays open (see evictFileBuffers).
+// The whole file, read through `file`, which stays open (see Document::Impl::sources).
 Result<std::vector<uint8_t>> readWholeFile(const std::string& path, uint64_t max_bytes, OpenFile* file) {
   struct stat info;
   if (stat(path.c_str(), &info) != 0) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
   if (S_ISDIR(info.st_mode)) return invalidInput("is a directory");
   if (!S_ISREG(info.st_mode)) return invalidInput("not a regular file");
-  file->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (file->fd < 0) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
-  if (fstat(file->fd, &info) != 0 || !S_ISREG(info.st_mode)) return invalidInput("not a regular file");
-  if (uint64_t(info.st_size) > max_bytes)
-    return invalidInput("file of " + std::to_string(info.st_size) + " bytes exceeds the limit of " +
+  if (!file->open(path)) return invalidInput("cannot open: " + std::string(std::strerror(errno)));
+  if (file->size > max_bytes)
+    return invalidInput("file of " + std::to_string(file->size) + " bytes exceeds the limit of " +
                         std::to_string(max_bytes) + " bytes (--max-memory / 3)");
-  file->device = uint64_t(info.st_dev);
-  file->inode = uint64_t(info.st_ino);
-  file->size = uint64_t(info.st_size);
-  file->mtime_sec = int64_t(info.st_mtim.tv_sec);
-  file->mtime_nsec = int64_t(info.st_mtim.tv_nsec);
-  std::vector<uint8_t> bytes(size_t(info.st_size));
-  for (size_t done = 0; done < bytes.size();) {
-    const ssize_t got = ::pread(file->fd, bytes.data() + done, bytes.size() - done, off_t(done));
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return invalidInput("cannot read");
-    done += size_t(got);
-  }
+  std::vector<uint8_t> bytes(size_t(file->size));
+  if (!file->read(0, bytes.size(), bytes.data())) return invalidInput("cannot read");
   return bytes;
 }
 
@@ -630,7 +618,8 @@ bool percentDecode(const std::string& uri, std::string* out, size_t* bad) {
 // (or with the whole data URI in the message). Fills the expected size of every
 // external file: a longer file is valid, and only byteLength bytes of it are read.
 Status checkBuffersJson(const Json& root, FileFormat format, size_t bin_size, const std::string& base_dir,
-                        uint64_t max_file_bytes, std::vector<std::pair<std::string, uint64_t>>* external) {
+                        uint64_t max_file_bytes, std::vector<std::pair<std::string, uint64_t>>* external,
+                        std::vector<size_t>* external_buffers) {
   const Json& buffers = rootArray(root, "buffers");
   for (size_t b = 0; b < buffers.size(); ++b) {
     const Json& buffer = buffers[b];
@@ -713,6 +702,7 @@ Status checkBuffersJson(const Json& root, FileFormat format, size_t bin_size, co
     if (canonical.compare(0, folder.size() + 1, folder + "/") != 0)
       return invalidInput(place + ": '" + shortUri(name) + "' leaves the input's folder (through a link)");
     external->emplace_back(canonical, length);
+    external_buffers->push_back(b);
   }
   return Status();
 }
@@ -805,7 +795,9 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   ANIMOPT_RETURN_IF_ERROR(checkBufferViewsJson(doc.json));
   ANIMOPT_RETURN_IF_ERROR(checkAccessorsJson(doc.json));
   std::vector<std::pair<std::string, uint64_t>> external;
-  ANIMOPT_RETURN_IF_ERROR(checkBuffersJson(doc.json, doc.format, bin_size, base_dir, options.max_file_bytes, &external));
+  std::vector<size_t> external_buffers;  // the buffer of each
+  ANIMOPT_RETURN_IF_ERROR(
+      checkBuffersJson(doc.json, doc.format, bin_size, base_dir, options.max_file_bytes, &external, &external_buffers));
   const bool meshopt = usesMeshopt(doc.json);
   // What tinygltf reads: the file, or a copy with stand-ins for meshopt fallback
   // buffers and plain integers where the file wrote 1e9.
@@ -856,8 +848,18 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
     return invalidInput(message);
   }
   doc.buffers = std::move(tiny.buffers);
-  BufferSource bin;
-  if (file) bin = verbatimBinChunk(doc, file, data, size);
+  // What will be read again from files (loadFile only): the BIN chunk where buffer 0
+  // holds it verbatim, and external buffers (the first bytes of the file tinygltf read).
+  std::vector<BufferSource> sources(doc.buffers.size());
+  if (file && !doc.buffers.empty()) sources[0] = verbatimBinChunk(doc, file, data, size);
+  for (size_t i = 0; file && i < external.size(); ++i) {
+    const size_t b = external_buffers[i];
+    for (const auto& [path, opened] : tiny.opened)
+      if (b < doc.buffers.size() && path == external[i].first && opened->size >= doc.buffers[b].size()) {
+        sources[b] = BufferSource{opened, 0, doc.buffers[b].size()};
+        break;
+      }
+  }
   if (owned) std::vector<uint8_t>().swap(*owned);  // `data` is gone from here on
   std::vector<uint8_t>().swap(patched);
   if (doc.buffers.size() != rootArray(doc.json, "buffers").size()) return invalidInput("buffers could not be resolved");
@@ -872,10 +874,11 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   ANIMOPT_RETURN_IF_ERROR(checkViewRanges(doc));
   Loader loader(doc, options);
   ANIMOPT_RETURN_IF_ERROR(loader.run());
-  if (bin.file) {
+  for (size_t b = 0; b < sources.size(); ++b) {
+    if (!sources[b].file || b >= doc.buffers.size() || doc.buffers[b].size() != sources[b].size) continue;
     doc.sources.resize(doc.buffers.size());
-    doc.sources[0] = bin;
-    std::vector<uint8_t>().swap(doc.buffers[0]);
+    doc.sources[b] = sources[b];
+    std::vector<uint8_t>().swap(doc.buffers[b]);
   }
   return document;
 }

@@ -3,17 +3,23 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace animopt::gltf {
 
+struct OpenFile;
+
 struct TinyLoadResult {
   bool ok = false;
   std::string error;    // tinygltf's error text, or the exception it threw
   std::string warning;
   std::vector<std::vector<uint8_t>> buffers;  // resolved bytes of buffers[i]
+  // The external files read, by canonical path, still open; what was read of each
+  // is its first bytes.
+  std::vector<std::pair<std::string, std::shared_ptr<const OpenFile>>> opened;
 };
 
 // Parses `data` (a .gltf's JSON text, or a whole .glb) with tinygltf, read-only:

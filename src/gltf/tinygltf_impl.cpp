@@ -9,8 +9,9 @@
 
 #include <climits>
 #include <cstdlib>
-#include <fstream>
+#include <memory>
 
+#include "gltf/open_file.h"
 #include "gltf/tinygltf_bridge.h"
 
 namespace animopt::gltf {
@@ -20,6 +21,7 @@ struct FsContext {
   std::string base_dir;  // canonical, without trailing slash; empty: no file access
   uint64_t max_file_bytes = 0;
   const std::vector<std::pair<std::string, uint64_t>>* expected_sizes = nullptr;
+  std::vector<std::pair<std::string, std::shared_ptr<const OpenFile>>> opened;
 };
 
 // The canonical path of `path` when it names a regular file inside the base folder.
@@ -46,27 +48,26 @@ bool fileExists(const std::string& path, void* user) {
 std::string expandFilePath(const std::string& path, void*) { return path; }
 
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-  const FsContext& context = *static_cast<FsContext*>(user);
+  FsContext& context = *static_cast<FsContext*>(user);
   std::string canonical;
   if (!confinedPath(path, context, &canonical)) {
     if (err) *err = "not a file inside the input's folder";
     return false;
   }
-  struct stat info;
-  if (stat(canonical.c_str(), &info) != 0) return false;
-  if (uint64_t(info.st_size) > context.max_file_bytes) {
+  auto file = std::make_shared<OpenFile>();
+  if (!file->open(canonical)) return false;
+  if (file->size > context.max_file_bytes) {
     if (err) *err = "file larger than the limit";
     return false;
   }
-  uint64_t bytes = uint64_t(info.st_size);
+  uint64_t bytes = file->size;
   if (context.expected_sizes)
     for (const auto& [path_of, expected] : *context.expected_sizes)
       if (path_of == canonical && expected < bytes) bytes = expected;
-  std::ifstream file(canonical, std::ios::binary);
-  if (!file) return false;
   out->resize(size_t(bytes));
-  if (!out->empty()) file.read(reinterpret_cast<char*>(out->data()), std::streamsize(out->size()));
-  return bool(file) || file.eof() || bytes < uint64_t(info.st_size);
+  if (!file->read(0, bytes, out->data())) return false;
+  context.opened.emplace_back(canonical, std::move(file));
+  return true;
 }
 
 bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -134,6 +135,7 @@ TinyLoadResult tinyLoad(const uint8_t* data, size_t size, bool is_glb, const std
     if (result.ok) {
       result.buffers.reserve(model.buffers.size());
       for (tinygltf::Buffer& buffer : model.buffers) result.buffers.push_back(std::move(buffer.data));
+      result.opened = std::move(context.opened);
     }
   } catch (const std::exception& e) {
     result.ok = false;

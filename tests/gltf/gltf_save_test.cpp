@@ -551,6 +551,34 @@ TEST_F(SaveFileTest, BinChunkIsReadAgainFromTheOpenFile) {
   EXPECT_EQ(readFile(dir_.file("out.glb")), glb);
 }
 
+// An external .bin is let go after loading too, and read again from its open file.
+TEST_F(SaveFileTest, ExternalBinIsReadAgainFromTheOpenFile) {
+  ASSERT_TRUE(saveFile(doc_, {}, dir_.file("out.gltf")).ok());
+  Result<Document> gltf = loadFile(dir_.file("out.gltf"));
+  ASSERT_LOADS(gltf);
+  const Document::Impl& impl = gltf->impl();
+  ASSERT_EQ(impl.buffers.size(), 1u);
+  EXPECT_TRUE(impl.buffers[0].empty());
+  ASSERT_EQ(impl.sources.size(), 1u);
+  ASSERT_TRUE(impl.sources[0].file);
+  EXPECT_EQ(bufferBytes(impl, 0), readFile(dir_.file("out.bin")));
+  ASSERT_TRUE(saveFile(doc_, {}, dir_.file("a.glb")).ok());
+  ASSERT_TRUE(saveFile(gltf.value(), {}, dir_.file("b.glb")).ok());
+  EXPECT_EQ(readFile(dir_.file("a.glb")), readFile(dir_.file("b.glb")));
+  std::vector<uint8_t> bin = readFile(dir_.file("out.bin"));
+  bin[0] ^= 0xFF;
+  {
+    std::ofstream out(dir_.file("out.bin"), std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bin.data()), std::streamsize(bin.size()));
+  }
+  struct timespec times[2] = {{0, UTIME_OMIT}, {12345, 678}};
+  ASSERT_EQ(utimensat(AT_FDCWD, dir_.file("out.bin").c_str(), times, 0), 0);
+  const Status status = saveFile(gltf.value(), {}, dir_.file("c.glb"));
+  EXPECT_EQ(status.code(), StatusCode::kOutputFailure);
+  EXPECT_NE(status.message().find("input file changed"), std::string::npos) << status.message();
+  EXPECT_FALSE(fileExists(dir_.file("c.glb")));
+}
+
 // Changed in place after loading: a clear error when writing, nothing written, no crash.
 TEST_F(SaveFileTest, InputChangedInPlaceIsAnError) {
   const std::vector<uint8_t> glb = basicDocument().glb();
