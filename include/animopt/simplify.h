@@ -88,7 +88,7 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
 // tolerance (kOptimal and CUBICSPLINE originals: plus their own work).
 // simplify(t, m) returns what simplifyCurve returns for tolerance t, method m and
 // this criterion, but for split_order (empty) and, with measure false, max_error and
-// max_error_time (0). Building: O(n log n) time; it holds 8 bytes a key and refers
+// max_error_time (0). Building: O(n log n) time; it holds 4 bytes a key and refers
 // to `curve`, which must outlive it. simplify() may run on several threads at once.
 class CurveSimplifier {
  public:
@@ -97,16 +97,23 @@ class CurveSimplifier {
   SimplifyResult simplify(double tolerance, Method method = Method::kRecursiveSplit, bool measure = true) const;
   // Levels of the split tree (the whole curve: 1; none: 0).
   uint32_t depth() const { return depth_; }
+  // Every key's reach, exact (computed again: O(n log n)): the least of the largest
+  // errors of the segments above the key, its own included; HUGE_VAL for the end
+  // keys; empty where the curve is trivial (STEP, one key, constant). A tolerance
+  // keeps the keys whose reach exceeds it.
+  std::vector<double> reaches() const { return trivial_ ? std::vector<double>() : exactReach(nullptr); }
 
  private:
   const Curve* curve_;
   Criterion criterion_;
   double lowe_threshold_;
   bool trivial_ = false;              // STEP, one key or constant: simplifyCurve's answer
-  // Per key: the least of the largest errors of the segments on its way from the
-  // whole curve, its own included (the key splits that segment; end keys: HUGE_VAL).
-  // Tolerance t keeps exactly the keys whose reach exceeds t.
-  std::vector<double> reach_;
+  // Per key, its reach: the least of the largest errors of the segments on its way
+  // from the whole curve, its own included (the key splits that segment; end keys:
+  // HUGE_VAL). Tolerance t keeps exactly the keys whose reach exceeds t. Held as
+  // floats rounded down; exactReach gives the doubles where a float cannot decide.
+  std::vector<float> reach_;
+  std::vector<double> exactReach(uint32_t* depth) const;
   std::vector<double> pair_error_;    // CUBICSPLINE originals: each two neighbouring keys'
   uint32_t depth_ = 0;
 };

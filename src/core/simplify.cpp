@@ -709,6 +709,17 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
   return result;
 }
 
+namespace {
+
+// The largest float not above x (x itself where it is one; NaN stays NaN).
+float floatBelow(double x) {
+  float f = float(x);
+  if (double(f) > x) f = std::nextafter(f, -HUGE_VALF);
+  return f;
+}
+
+}  // namespace
+
 CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double lowe_threshold)
     : curve_(&curve), criterion_(criterion), lowe_threshold_(lowe_threshold) {
   const size_t n = curve.keyCount();
@@ -716,13 +727,12 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
     trivial_ = true;
     return;
   }
-  SimplifyOptions options;
-  options.criterion = criterion;
-  options.lowe_threshold = lowe_threshold;
-  Workspace& ws = threadWorkspace();
-  prepare(ws, curve, options);
-  reach_.assign(n, HUGE_VAL);  // the end keys: always kept
+  const std::vector<double> exact = exactReach(&depth_);
+  // Rounded down: a tolerance decides alone but within the float's last step (see simplify).
+  reach_.resize(n);
+  for (size_t k = 0; k < n; ++k) reach_[k] = floatBelow(exact[k]);
   if (curve.interpolation == Interpolation::kCubicSpline) {
+    Workspace& ws = threadWorkspace();  // prepared for this curve by exactReach
     pair_error_.resize(n - 1);
     for (uint32_t k = 0; k + 1 < n; ++k) {
       Segment pair;
@@ -731,6 +741,17 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
       pair_error_[k] = maxDeviation(ws, pair);
     }
   }
+}
+
+std::vector<double> CurveSimplifier::exactReach(uint32_t* depth) const {
+  const Curve& curve = *curve_;
+  const size_t n = curve.keyCount();
+  SimplifyOptions options;
+  options.criterion = criterion_;
+  options.lowe_threshold = lowe_threshold_;
+  Workspace& ws = threadWorkspace();
+  prepare(ws, curve, options);
+  std::vector<double> reach(n, HUGE_VAL);  // the end keys: always kept
   // Every segment of two keys or more apart, parents first (an explicit stack: no
   // recursion depth limit), with the least error on the way from the whole curve.
   struct Pending {
@@ -738,27 +759,30 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
     double reach;
   };
   std::vector<Pending> stack;
-  auto push = [&](uint32_t first, uint32_t last, uint32_t depth, double reach) {
+  auto push = [&](uint32_t first, uint32_t last, uint32_t level, double above) {
     if (last - first < 2) return;
     Pending p;
     p.segment.first = first;
     p.segment.last = last;
-    p.segment.depth = depth;
-    p.reach = reach;
+    p.segment.depth = level;
+    p.reach = above;
     stack.push_back(p);
   };
   push(0, uint32_t(n - 1), 0, HUGE_VAL);
+  uint32_t deepest = 0;
   while (!stack.empty()) {
     Pending p = stack.back();
     stack.pop_back();
     findSplitOrPathMiddle(ws, p.segment);
     const uint32_t k = p.segment.split;
-    depth_ = std::max(depth_, p.segment.depth + 1);
-    const double reach = std::min(p.reach, maxDeviation(ws, p.segment));
-    reach_[k] = reach;
-    push(p.segment.first, k, p.segment.depth + 1, reach);
-    push(k, p.segment.last, p.segment.depth + 1, reach);
+    deepest = std::max(deepest, p.segment.depth + 1);
+    const double r = std::min(p.reach, maxDeviation(ws, p.segment));
+    reach[k] = r;
+    push(p.segment.first, k, p.segment.depth + 1, r);
+    push(k, p.segment.last, p.segment.depth + 1, r);
   }
+  if (depth) *depth = deepest;
+  return reach;
 }
 
 SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool measure) const {
@@ -780,18 +804,32 @@ SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool m
   // on its way from the whole curve, its own included, exceeds the tolerance: where
   // its reach does. Neighbouring keys both kept (CUBICSPLINE originals only) are
   // checked on their own.
+  // A key's float is its reach rounded down: above the tolerance, the key stays;
+  // below the tolerance's own float rounded down, it goes. Equal to that, the float
+  // cannot tell (the tolerance lies within its last step): then the exact reaches are
+  // computed again, the tree's build over (so rarely that it costs nothing).
+  std::vector<uint8_t> kept(n);
+  const float below = floatBelow(tolerance);
+  bool exact_needed = false;
+  for (size_t k = 1; k + 1 < n; ++k) {
+    kept[k] = double(reach_[k]) > tolerance;
+    exact_needed = exact_needed || (!kept[k] && reach_[k] == below);
+  }
+  if (exact_needed) {
+    const std::vector<double> reach = exactReach(nullptr);
+    for (size_t k = 1; k + 1 < n; ++k) kept[k] = reach[k] > tolerance;
+  }
+  kept[0] = kept[n - 1] = 1;
   if (method == Method::kRecursiveSplit && !cubic) {
     // No workspace needed: finishKept's optimal and cubic parts do not apply.
     SimplifyResult result;
     result.interpolation = Interpolation::kLinear;
     for (size_t k = 0; k < n; ++k)
-      if (reach_[k] > tolerance) result.kept.push_back(uint32_t(k));
+      if (kept[k]) result.kept.push_back(uint32_t(k));
     result.split_keys = uint32_t(result.kept.size());
     if (measure) measureInto(curve, result);
     return result;
   }
-  std::vector<uint8_t> kept(n);
-  for (size_t k = 0; k < n; ++k) kept[k] = reach_[k] > tolerance;
   if (cubic) {
     for (size_t k = 0; k + 1 < n; ++k)
       if (kept[k] && kept[k + 1] && pair_error_[k] > tolerance) return keepCubic(curve);

@@ -547,6 +547,43 @@ Totals runRandom(Mode mode, uint32_t seed, Criterion criterion, int curve_count,
   return totals;
 }
 
+// Tolerances at a key's reach and one step either side: where the tree's floats
+// cannot decide, it computes the exact reaches again, and still answers as
+// simplifyCurve does.
+TEST(CurveSimplifierReach, TolerancesAtTheReachesAnswerAsSimplifyCurve) {
+  std::mt19937 rng(11);
+  size_t checked = 0, at_reach_kept = 0, at_reach_dropped = 0;
+  for (Mode mode : {Mode::kLinearVector, Mode::kLinearRotation, Mode::kCubicVector, Mode::kCubicRotation}) {
+    for (int i = 0; i < 60; ++i) {
+      const Curve curve = randomCurve(rng, mode);
+      const CurveSimplifier simplifier(curve);
+      const std::vector<double> reach = simplifier.reaches();
+      if (reach.empty()) continue;
+      ASSERT_EQ(reach.size(), curve.keyCount());
+      EXPECT_EQ(reach.front(), HUGE_VAL);
+      EXPECT_EQ(reach.back(), HUGE_VAL);
+      for (size_t k = 1; k + 1 < reach.size() && k < 12; ++k) {
+        const double r = reach[k];
+        if (!std::isfinite(r)) continue;
+        for (double t : {r, std::nextafter(r, -HUGE_VAL), std::nextafter(r, HUGE_VAL), double(float(r))}) {
+          SCOPED_TRACE(testing::Message() << "mode " << int(mode) << ", curve " << i << ", key " << k << ", t " << t);
+          const SimplifyResult direct = simplify(curve, t);
+          const SimplifyResult tree = simplifier.simplify(t);
+          ASSERT_EQ(tree.kept, direct.kept);
+          ASSERT_EQ(tree.interpolation, direct.interpolation);
+          const bool kept = std::binary_search(tree.kept.begin(), tree.kept.end(), uint32_t(k));
+          if (t == r && direct.interpolation == Interpolation::kLinear) (kept ? at_reach_kept : at_reach_dropped)++;
+          ++checked;
+        }
+      }
+    }
+  }
+  std::printf("  %zu tolerances at or next to a reach; at the reach itself: %zu keys kept, %zu dropped\n", checked,
+              at_reach_kept, at_reach_dropped);
+  EXPECT_GT(checked, 1000u);
+  EXPECT_GT(at_reach_dropped, 100u);  // a reach equal to the tolerance is within it
+}
+
 TEST(SimplifyRandom, LinearVector) {
   const Totals totals = runRandom(Mode::kLinearVector, 1, Criterion::kAbsolute, 1000, 3);
   EXPECT_LT(totals.kept_per_level[3], totals.keys_in);  // something is removed
