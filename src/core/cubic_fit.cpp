@@ -35,6 +35,10 @@ struct Fitter {
   std::vector<double> point_times, point_values, point_units;
   double tan2_quarter = 0.0;  // rotations: tan^2(tolerance / 4); 0: no quick test
   Curve span;                 // two-key CUBICSPLINE scratch
+  // The span as evaluateHermite reads it, in doubles: v0, v1 - v0, d b_0, d a_1 per
+  // component (evalSpan: the same arithmetic, the same bits).
+  double span_t0 = 0, span_t1 = 0, span_d = 0;
+  double span_v0[64] = {}, span_dv[64] = {}, span_out[64] = {}, span_in[64] = {};
   std::vector<double> r;      // error ratios of a measured span, scratch
   double out[4 * 64] = {};
 
@@ -42,6 +46,28 @@ struct Fitter {
     double t = std::max(-limit, std::min(limit, tangent));
     if (quantum > 0) t = std::round(t / quantum) * quantum;
     return float(t);
+  }
+
+  // evaluateCurveInInterval(span, 0, t, out), without its copies and branches.
+  void evalSpan(double t, double* result) const {
+    if (!(t > span_t0 && t < span_t1)) {
+      evaluateCurveInInterval(span, 0, t, result);
+      return;
+    }
+    const double u = detail::intervalFraction(span_t0, span_t1, t);
+    const double u2 = u * u;
+    const double u3 = u2 * u;
+    const double h01 = -2.0 * u3 + 3.0 * u2;
+    const double h10 = (u3 - 2.0 * u2 + u) * span_d;
+    const double h11 = (u3 - u2) * span_d;
+    for (uint32_t x = 0; x < dim; ++x)
+      result[x] = span_v0[x] + h01 * span_dv[x] + h10 * span_out[x] + h11 * span_in[x];
+    if (curve->path == Path::kRotation) {
+      const double length =
+          std::sqrt(result[0] * result[0] + result[1] * result[1] + result[2] * result[2] + result[3] * result[3]);
+      if (length > 0.0)
+        for (int x = 0; x < 4; ++x) result[x] /= length;
+    }
   }
 
   // Fits span [i, j] into `span` (tangents stored); true when every point checked is
@@ -82,6 +108,15 @@ struct Fitter {
     }
     span.times[0] = c.times[i];
     span.times[1] = c.times[j];
+    span_t0 = double(span.times[0]);
+    span_t1 = double(span.times[1]);
+    span_d = span_t1 - span_t0;
+    for (uint32_t x = 0; x < dim; ++x) {
+      span_v0[x] = double(key0[dim + x]);
+      span_dv[x] = double(key1[dim + x]) - double(key0[dim + x]);
+      span_out[x] = double(key0[2 * dim + x]);
+      span_in[x] = double(key1[x]);
+    }
     // Checked at every original key inside and at kSubsamples points between each two
     // (the original is LINEAR there; a cubic is not), where a verification looks.
     double worst = 0, worst_time = c.times[i];
@@ -94,7 +129,7 @@ struct Fitter {
       for (size_t k = i, slot = 0; k < j; ++k)
         for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
           const size_t p = k * (kSubsamples + 1) + size_t(q);
-          evaluateCurveInInterval(span, 0, point_times[p], out);
+          evalSpan(point_times[p], out);
           r[slot] = detail::halfAngleRatio(&point_units[p * 4], out);
           top = std::max(top, r[slot]);
         }
@@ -103,7 +138,7 @@ struct Fitter {
         for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
           if (r[slot] < near_top) continue;
           const size_t p = k * (kSubsamples + 1) + size_t(q);
-          evaluateCurveInInterval(span, 0, point_times[p], out);
+          evalSpan(point_times[p], out);
           const double e = valueError(c.path, dim, out, &point_values[p * dim]);
           if (!(e <= worst)) worst = e, worst_time = point_times[p];
         }
@@ -116,7 +151,7 @@ struct Fitter {
         const size_t p = k * (kSubsamples + 1) + size_t(q);
         const double t = point_times[p];
         const double* original = &point_values[p * dim];
-        evaluateCurveInInterval(span, 0, t, out);
+        evalSpan(t, out);
         if (quick && out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3] > 0.25) {
           // evaluateCurveInInterval normalized `out` (a rotation, not of length 0); the
           // quick test's margin is far above that rounding, and where it cannot tell,
