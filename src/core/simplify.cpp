@@ -655,6 +655,12 @@ SimplifyResult trivialResult(const Curve& curve) {
   return result;
 }
 
+// The largest float not above x (x itself where it is one; NaN stays NaN).
+float floatBelow(double x) {
+  float f = float(x);
+  if (double(f) > x) f = std::nextafter(f, -HUGE_VALF);
+  return f;
+}
 
 }  // namespace
 
@@ -708,17 +714,6 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
   if (result.interpolation == Interpolation::kLinear) result.split_order = std::move(split_order);
   return result;
 }
-
-namespace {
-
-// The largest float not above x (x itself where it is one; NaN stays NaN).
-float floatBelow(double x) {
-  float f = float(x);
-  if (double(f) > x) f = std::nextafter(f, -HUGE_VALF);
-  return f;
-}
-
-}  // namespace
 
 CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double lowe_threshold)
     : curve_(&curve), criterion_(criterion), lowe_threshold_(lowe_threshold) {
@@ -802,12 +797,12 @@ SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool m
   // The cut: a segment within tolerance keeps no interior key, else its split key,
   // and its two halves are looked at in turn; so a key is kept where every segment
   // on its way from the whole curve, its own included, exceeds the tolerance: where
-  // its reach does. Neighbouring keys both kept (CUBICSPLINE originals only) are
-  // checked on their own.
-  // A key's float is its reach rounded down: above the tolerance, the key stays;
-  // below the tolerance's own float rounded down, it goes. Equal to that, the float
-  // cannot tell (the tolerance lies within its last step): then the exact reaches are
-  // computed again, the tree's build over (so rarely that it costs nothing).
+  // its reach does. A key's float is its reach rounded down: above the tolerance,
+  // the key stays; below the tolerance's own float rounded down, it goes. Equal to
+  // that, the float cannot tell (the tolerance lies within its last step): then the
+  // exact reaches are computed again, the tree's build over (rare enough to cost
+  // nothing). Neighbouring keys both kept (CUBICSPLINE originals only) are checked
+  // on their own.
   std::vector<uint8_t> kept(n);
   const float below = floatBelow(tolerance);
   bool exact_needed = false;

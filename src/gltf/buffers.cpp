@@ -1,4 +1,4 @@
-// Buffers in memory or read back from the input file (see Document::Impl::buffers).
+// Buffers in memory or read back from the input files (see Document::Impl::buffers).
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -7,7 +7,6 @@
 #include <cstring>
 
 #include "gltf/document_impl.h"
-#include "gltf/json_util.h"
 
 namespace animopt::gltf {
 
@@ -73,7 +72,7 @@ Status copyBufferBytes(const Document::Impl& doc, size_t b, uint64_t offset, uin
     if (length) std::memcpy(out, doc.buffers[b].data() + offset, size_t(length));
     return Status();
   }
-  if (!source->file->unchanged()) return changed();
+  // A change during the read, or before it, shows after it.
   errno = 0;
   if (!source->file->read(source->offset + offset, length, out)) {
     const int error = errno;  // 0: the file ended early
@@ -100,20 +99,6 @@ Status makeBuffersResident(Document::Impl& doc) {
     doc.sources[b] = BufferSource();
   }
   return Status();
-}
-
-BufferSource verbatimBinChunk(const Document::Impl& doc, const std::shared_ptr<const OpenFile>& file,
-                              const uint8_t* data, size_t size) {
-  if (doc.format != FileFormat::kGlb || doc.buffers.empty() || size < 28) return BufferSource();
-  const Json& buffers = rootArray(doc.json, "buffers");
-  if (buffers.empty() || !buffers[0].is_object() || buffers[0].contains("uri")) return BufferSource();
-  uint32_t json_length;
-  std::memcpy(&json_length, data + 12, 4);
-  const uint64_t bin = 12 + 8 + uint64_t(json_length) + 8;  // the BIN chunk's bytes
-  const std::vector<uint8_t>& bytes = doc.buffers[0];
-  if (bytes.empty() || bin > size || bytes.size() > size - bin || std::memcmp(bytes.data(), data + bin, bytes.size()) != 0)
-    return BufferSource();
-  return BufferSource{file, bin, bytes.size()};
 }
 
 }  // namespace animopt::gltf

@@ -32,11 +32,12 @@ struct Document::Impl {
   std::vector<uint64_t> animation_bytes_per;  // per animation
 
   Json json;                                 // the input's document, key order kept
-  // Resolved bytes of each buffer. A buffer that is a range of the input file (a
-  // GLB's BIN chunk, loaded by loadFile) is emptied once the curves are decoded and
-  // read again from the file when it is written (sources): the curves are the working copy of the
-  // animation data, and the rest of the buffer is only needed then. Read buffers
-  // through bufferSize / copyBufferBytes / makeBuffersResident.
+  // Resolved bytes of each buffer. A buffer that is a range of an input file (a
+  // GLB's BIN chunk or an external .bin, loaded by loadFile) is emptied once the
+  // curves are decoded and read again from the file when it is written (sources):
+  // the curves are the working copy of the animation data, and the rest of the
+  // buffer is only needed then. Read buffers through bufferSize / copyBufferBytes /
+  // makeBuffersResident.
   std::vector<std::vector<uint8_t>> buffers;
   std::vector<BufferSource> sources;         // per buffer, or empty: every buffer in memory
 
@@ -66,11 +67,6 @@ Status copyBufferBytes(const Document::Impl& doc, size_t b, uint64_t offset, uin
 std::vector<uint8_t> bufferBytes(const Document::Impl& doc, size_t b);
 // Reads every evicted buffer back into memory.
 Status makeBuffersResident(Document::Impl& doc);
-// Where buffer 0 holds exactly the BIN chunk of `data` (the whole of `file`, as
-// loaded): that range of the file; else a BufferSource without a file.
-BufferSource verbatimBinChunk(const Document::Impl& doc, const std::shared_ptr<const OpenFile>& file,
-                              const uint8_t* data, size_t size);
-
 // Size in bytes of one component of a glTF componentType code; 0 when unknown.
 uint32_t componentSize(int component_type);
 // Number of components of a glTF accessor type ("SCALAR" -> 1, "VEC4" -> 4); 0 when unknown.

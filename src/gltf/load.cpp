@@ -1,8 +1,6 @@
 // Loading: bytes -> (our GLB checks, JSON depth check) -> tinygltf (syntax, buffers)
 // -> nlohmann ordered_json (the document we patch) -> our typed, validated view.
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <climits>
@@ -11,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <set>
 
@@ -517,7 +514,7 @@ class Loader {
 };
 
 Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, const uint8_t** json_text,
-                      size_t* json_size, size_t* bin_size) {
+                      size_t* json_size, size_t* bin_size, size_t* bin_offset) {
   *bin_size = SIZE_MAX;  // no BIN chunk
   const bool is_glb = size >= 4 && readU32(data) == kGlbMagic;
   doc.format = is_glb ? FileFormat::kGlb : FileFormat::kGltf;
@@ -550,6 +547,7 @@ Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, con
     } else if (chunk == 1 && chunk_type == kChunkBin) {
       has_bin = true;
       *bin_size = chunk_length;
+      *bin_offset = at + 8;
     } else if (chunk_type == kChunkJson || chunk_type == kChunkBin) {
       return invalidInput("GLB: unexpected chunk " + std::to_string(chunk));
     }
@@ -766,8 +764,10 @@ bool integralNumbers(Json& value) {
 }
 
 // loadMemory; with `file` (the file that `owned` holds whole, and `data` points
-// into), `owned` is freed as soon as tinygltf has its copy, and a BIN chunk that
-// buffer 0 holds verbatim is read again from `file` when written (evictFileBuffers).
+// into), `owned` is freed as soon as tinygltf has its copy, and the buffers that are
+// ranges of files (a BIN chunk that buffer 0 holds verbatim, external .bin files)
+// are let go once the curves are decoded, to be read again when written
+// (Document::Impl::sources).
 Result<Document> load(const uint8_t* data, size_t size, const std::string& base_dir, const std::string& name,
                       const LoadOptions& options, std::vector<uint8_t>* owned,
                       const std::shared_ptr<const OpenFile>& file) {
@@ -779,8 +779,8 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   const uint8_t* json_text = nullptr;
   size_t json_size = 0;
   if (size == 0) return invalidInput("the file is empty");
-  size_t bin_size = SIZE_MAX;
-  ANIMOPT_RETURN_IF_ERROR(parseContainer(data, size, doc, &json_text, &json_size, &bin_size));
+  size_t bin_size = SIZE_MAX, bin_offset = 0;
+  ANIMOPT_RETURN_IF_ERROR(parseContainer(data, size, doc, &json_text, &json_size, &bin_size, &bin_offset));
   doc.json_bytes = json_size;
   if (jsonDepth(json_text, json_size, kMaxJsonDepth) > kMaxJsonDepth)
     return invalidInput("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
@@ -851,7 +851,11 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   // What will be read again from files (loadFile only): the BIN chunk where buffer 0
   // holds it verbatim, and external buffers (the first bytes of the file tinygltf read).
   std::vector<BufferSource> sources(doc.buffers.size());
-  if (file && !doc.buffers.empty()) sources[0] = verbatimBinChunk(doc, file, data, size);
+  const Json& buffers_json = rootArray(doc.json, "buffers");
+  if (file && bin_size != SIZE_MAX && !doc.buffers.empty() && !buffers_json.empty() && buffers_json[0].is_object() &&
+      !buffers_json[0].contains("uri") && doc.buffers[0].size() <= bin_size &&
+      std::memcmp(doc.buffers[0].data(), data + bin_offset, doc.buffers[0].size()) == 0)
+    sources[0] = BufferSource{file, bin_offset, doc.buffers[0].size()};
   for (size_t i = 0; file && i < external.size(); ++i) {
     const size_t b = external_buffers[i];
     for (const auto& [path, opened] : tiny.opened)

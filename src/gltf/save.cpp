@@ -59,7 +59,7 @@ void encodeComponentTo(float value, ComponentType type, uint8_t* out) {
 void encodeComponent(float value, ComponentType type, std::vector<uint8_t>* out) {
   uint8_t bytes[4];
   encodeComponentTo(value, type, bytes);
-  out->insert(out->end(), bytes, bytes + componentSize(componentCode(type)));
+  out->insert(out->end(), bytes, bytes + componentBytes(type));
 }
 
 }  // namespace
@@ -393,10 +393,11 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     for (size_t b = 0; b < doc.buffers.size(); ++b) total = ((total + 3) & ~uint64_t(3)) + bufferSize(doc, b);
     bin.reserve(size_t(total));
     for (size_t b = 0; b < doc.buffers.size(); ++b) {
+      const uint64_t size = bufferSize(doc, b);
       bin.resize((bin.size() + 3) & ~size_t(3), 0);
       buffer_base[b] = bin.size();
-      bin.resize(bin.size() + size_t(bufferSize(doc, b)));
-      ANIMOPT_RETURN_IF_ERROR(copyBufferBytes(doc, b, 0, bufferSize(doc, b), bin.data() + buffer_base[b]));
+      bin.resize(bin.size() + size_t(size));
+      ANIMOPT_RETURN_IF_ERROR(copyBufferBytes(doc, b, 0, size, bin.data() + buffer_base[b]));
     }
     for (size_t v = 0; v < view_count; ++v) {
       view_map[v] = int(v);
