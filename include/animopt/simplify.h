@@ -92,16 +92,23 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
 // to `curve`, which must outlive it. simplify() may run on several threads at once.
 class CurveSimplifier {
  public:
+  // The tree of `curve`. The calls without a curve read it again: it must outlive
+  // them. The calls with one take a curve equal to it, value for value (a caller
+  // that does not hold the curve between calls makes it again for each).
   explicit CurveSimplifier(const Curve& curve, Criterion criterion = Criterion::kAbsolute,
                            double lowe_threshold = 0.005);
-  SimplifyResult simplify(double tolerance, Method method = Method::kRecursiveSplit, bool measure = true) const;
+  SimplifyResult simplify(double tolerance, Method method = Method::kRecursiveSplit, bool measure = true) const {
+    return simplify(*curve_, tolerance, method, measure);
+  }
+  SimplifyResult simplify(const Curve& curve, double tolerance, Method method = Method::kRecursiveSplit,
+                          bool measure = true) const;
   // Levels of the split tree (the whole curve: 1; none: 0).
   uint32_t depth() const { return depth_; }
   // Every key's reach, exact (computed again: O(n log n)): the least of the largest
   // errors of the segments above the key, its own included; HUGE_VAL for the end
   // keys; empty where the curve is trivial (STEP, one key, constant). A tolerance
   // keeps the keys whose reach exceeds it.
-  std::vector<double> reaches() const { return trivial_ ? std::vector<double>() : exactReach(nullptr); }
+  std::vector<double> reaches() const { return trivial_ ? std::vector<double>() : exactReach(*curve_, nullptr); }
 
  private:
   const Curve* curve_;
@@ -113,7 +120,7 @@ class CurveSimplifier {
   // HUGE_VAL). Tolerance t keeps exactly the keys whose reach exceeds t. Held as
   // floats rounded down; exactReach gives the doubles where a float cannot decide.
   std::vector<float> reach_;
-  std::vector<double> exactReach(uint32_t* depth) const;
+  std::vector<double> exactReach(const Curve& curve, uint32_t* depth) const;
   std::vector<double> pair_error_;    // CUBICSPLINE originals: each two neighbouring keys'
   uint32_t depth_ = 0;
 };

@@ -722,7 +722,7 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
     trivial_ = true;
     return;
   }
-  const std::vector<double> exact = exactReach(&depth_);
+  const std::vector<double> exact = exactReach(curve, &depth_);
   // Rounded down: a tolerance decides alone but within the float's last step (see simplify).
   reach_.resize(n);
   for (size_t k = 0; k < n; ++k) reach_[k] = floatBelow(exact[k]);
@@ -738,8 +738,7 @@ CurveSimplifier::CurveSimplifier(const Curve& curve, Criterion criterion, double
   }
 }
 
-std::vector<double> CurveSimplifier::exactReach(uint32_t* depth) const {
-  const Curve& curve = *curve_;
+std::vector<double> CurveSimplifier::exactReach(const Curve& curve, uint32_t* depth) const {
   const size_t n = curve.keyCount();
   SimplifyOptions options;
   options.criterion = criterion_;
@@ -780,8 +779,7 @@ std::vector<double> CurveSimplifier::exactReach(uint32_t* depth) const {
   return reach;
 }
 
-SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool measure) const {
-  const Curve& curve = *curve_;
+SimplifyResult CurveSimplifier::simplify(const Curve& curve, double tolerance, Method method, bool measure) const {
   SimplifyOptions options;
   options.tolerance = tolerance;
   options.criterion = criterion_;
@@ -811,7 +809,7 @@ SimplifyResult CurveSimplifier::simplify(double tolerance, Method method, bool m
     exact_needed = exact_needed || (!kept[k] && reach_[k] == below);
   }
   if (exact_needed) {
-    const std::vector<double> reach = exactReach(nullptr);
+    const std::vector<double> reach = exactReach(curve, nullptr);
     for (size_t k = 1; k + 1 < n; ++k) kept[k] = reach[k] > tolerance;
   }
   kept[0] = kept[n - 1] = 1;

@@ -838,7 +838,20 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
             primitive.erase("indices");
   }
   std::vector<uint8_t> patched;
-  if (meshopt || numbers || draco_indices) patched = rebuildContainer(for_tiny.dump(), data, size, doc.format);
+  if (meshopt || numbers || draco_indices) {
+    const std::string json = for_tiny.dump();
+    const size_t json_chunk = doc.format == FileFormat::kGlb ? size_t(readU32(data + 12)) : 0;
+    if (owned && doc.format == FileFormat::kGlb && json.size() <= json_chunk) {
+      // The file's own bytes, which `owned` holds: the JSON chunk written over in
+      // place (padded with spaces, as GLB pads it), the other chunks where they are.
+      // No second copy of a large file.
+      uint8_t* chunk = owned->data() + 20;
+      std::memcpy(chunk, json.data(), json.size());
+      std::memset(chunk + json.size(), ' ', json_chunk - json.size());
+    } else {
+      patched = rebuildContainer(json, data, size, doc.format);
+    }
+  }
   TinyLoadResult tiny = !patched.empty() ? tinyLoad(patched.data(), patched.size(), doc.format == FileFormat::kGlb,
                                                     base_dir, options.max_file_bytes, external)
                                          : tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir,

@@ -72,6 +72,25 @@ float storedValue(float value, ComponentType type) {
   return decodeComponent(bytes, componentCode(type));
 }
 
+void storedValues(const float* values, size_t count, ComponentType type, float* out) {
+  if (type != ComponentType::kShort) {
+    for (size_t i = 0; i < count; ++i) out[i] = storedValue(values[i], type);
+    return;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    const float x = std::clamp(values[i], -1.0f, 1.0f) * 32767.0f;
+    if (!(std::fabs(x) <= 32767.0f)) {
+      out[i] = storedValue(values[i], type);  // NaN
+      continue;
+    }
+    // std::lround(x), halfway cases away from zero: in double, x + 0.5 (or - 0.5) is
+    // exact for |x| >= 2^-30 (24 bits of x, from 2^14 down), and below that rounds
+    // to within 2^-52 of 0.5, which still truncates to 0.
+    const int16_t v = int16_t(double(x) + (x >= 0.0f ? 0.5 : -0.5));
+    out[i] = std::max(float(v) / 32767.0f, -1.0f);
+  }
+}
+
 uint32_t componentBytes(ComponentType type) { return componentSize(componentCode(type)); }
 
 namespace {

@@ -190,12 +190,61 @@ double storageShare(gltf::ComponentType type, bool cubic) {
   return type == gltf::ComponentType::kByte && !cubic ? kByteStorageShare : kStorageShare;
 }
 
+// One way a sampler's values may be stored. The curve as stored is held in full
+// (`curve`), or, where it is the input's values each rounded to `type`
+// (gltf::storedValue) at nearly every key, as the keys where it is not (`compact`):
+// those keys' indices and stored values, stride() floats each. A long channel's
+// rounded copy would take as much memory as the input's values; its keys are made
+// again where a step needs them (storedKeys, storedCurveInto).
 struct StorageChoice {
   gltf::ComponentType type = gltf::ComponentType::kFloat;
-  Curve curve;         // as stored; unused for the input's own type
+  Curve curve;         // as stored, where not compact; unused for the input's own type
+  bool compact = false;
+  std::vector<uint32_t> exception_keys;   // ascending
+  std::vector<float> exception_values;    // stride() floats a key
   double error = 0.0;  // largest over the keys
   bool original = false;
 };
+
+// Keys [first, first + count) of `input` as `choice` stores them, stride() floats
+// each, into out.
+void storedKeys(const Curve& input, const StorageChoice& choice, size_t first, size_t count, float* out) {
+  const size_t stride = input.stride();
+  if (!choice.compact) {
+    std::copy_n(choice.curve.values.data() + first * stride, count * stride, out);
+    return;
+  }
+  gltf::storedValues(input.values.data() + first * stride, count * stride, choice.type, out);
+  const auto begin = std::lower_bound(choice.exception_keys.begin(), choice.exception_keys.end(), uint32_t(first));
+  for (auto it = begin; it != choice.exception_keys.end() && *it < first + count; ++it) {
+    const size_t e = size_t(it - choice.exception_keys.begin());
+    std::copy_n(&choice.exception_values[e * stride], stride, out + (*it - first) * stride);
+  }
+}
+
+// Holds `choice`'s stored keys compactly where few differ from the plain rounding.
+void makeCompact(const Curve& input, StorageChoice* choice) {
+  const size_t stride = input.stride(), n = input.keyCount();
+  std::vector<uint32_t> keys;
+  std::vector<float> values;
+  for (size_t k = 0; k < n; ++k) {
+    const float* stored = &choice->curve.values[k * stride];
+    const float* in = &input.values[k * stride];
+    bool plain = true;
+    for (size_t i = 0; i < stride && plain; ++i) {
+      const float rounded = gltf::storedValue(in[i], choice->type);
+      plain = std::memcmp(&rounded, &stored[i], sizeof(float)) == 0;
+    }
+    if (plain) continue;
+    if (keys.size() >= n / 16) return;  // many: held in full
+    keys.push_back(uint32_t(k));
+    values.insert(values.end(), stored, stored + stride);
+  }
+  choice->compact = true;
+  choice->exception_keys = std::move(keys);
+  choice->exception_values = std::move(values);
+  choice->curve = Curve();
+}
 
 struct SamplerStorage {
   std::vector<StorageChoice> choices;  // smallest first; the input's type last
@@ -346,6 +395,7 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
           type == gltf::ComponentType::kByte ? byteCubicValues(curve, &choice.curve) : 0.0;
       if (length_error == HUGE_VAL) continue;
       choice.error = measureCurveError(curve, choice.curve, 3).max_error + length_error;
+      makeCompact(curve, &choice);
       storage.choices.push_back(std::move(choice));
       continue;
     }
@@ -371,16 +421,32 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
       }
       choice.error = std::max(choice.error, valueError(curve.path, d, b, a));
     }
+    makeCompact(curve, &choice);
     storage.choices.push_back(std::move(choice));
   }
   storage.choices.push_back(std::move(own));
   return storage;
 }
 
-// The curve a sampler is simplified from and rebuilt with for a tolerance.
-const Curve& storedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance) {
-  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
-  return choice.original ? sampler.curve : choice.curve;
+// The curve a sampler is simplified from and rebuilt with for a tolerance: the
+// input's own, the choice's full copy, or (compact) made in *scratch.
+const Curve& storedCurveInto(const gltf::Sampler& sampler, const StorageChoice& choice, Curve* scratch) {
+  if (choice.original) return sampler.curve;
+  if (!choice.compact) return choice.curve;
+  const Curve& input = sampler.curve;
+  scratch->path = input.path;
+  scratch->interpolation = input.interpolation;
+  scratch->dimension = input.dimension;
+  scratch->times = input.times;  // shared
+  scratch->values.resize(input.values.size());
+  storedKeys(input, choice, 0, input.keyCount(), scratch->values.data());
+  return *scratch;
+}
+
+// One stored curve a thread (see reduceSampler).
+Curve& threadStoredCurve() {
+  thread_local Curve scratch;
+  return scratch;
 }
 
 // A LINEAR or STEP curve whose keys all lie within `tolerance` of one of them: that
@@ -448,7 +514,34 @@ Curve oneKey(const Curve& curve, const float* value) {
 Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
                    const SimplifyResult& result) {
   if (result.curve.keyCount() > 0) return result.curve;
-  return selectKeys(storedCurve(sampler, storage, tolerance), result.kept, result.interpolation);
+  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
+  if (choice.original || !choice.compact)
+    return selectKeys(choice.original ? sampler.curve : choice.curve, result.kept, result.interpolation);
+  // selectKeys of the stored curve, from the kept keys alone.
+  const Curve& input = sampler.curve;
+  Curve out;
+  out.path = input.path;
+  out.interpolation = result.interpolation;
+  out.dimension = input.dimension;
+  const size_t dim = input.dimension, in_stride = input.stride(), out_stride = out.stride();
+  const bool whole_key = (input.interpolation == Interpolation::kCubicSpline) ==
+                         (result.interpolation == Interpolation::kCubicSpline);
+  const size_t in_offset = input.interpolation == Interpolation::kCubicSpline ? dim : 0;
+  const size_t out_offset = result.interpolation == Interpolation::kCubicSpline ? dim : 0;
+  std::vector<float> times(result.kept.size());
+  out.values.assign(result.kept.size() * out_stride, 0.0f);
+  std::vector<float> key(in_stride);
+  float* buffer = key.data();
+  for (size_t i = 0; i < result.kept.size(); ++i) {
+    const size_t k = result.kept[i];
+    times[i] = input.times[k];
+    storedKeys(input, choice, k, 1, buffer);
+    float* dst = out.values.data() + i * out_stride;
+    if (whole_key) std::copy_n(buffer, out_stride, dst);
+    else std::copy_n(buffer + in_offset, dim, dst + out_offset);
+  }
+  out.times = std::move(times);
+  return out;
 }
 
 // The fewest bytes for one sampler at `tolerance`, from the input's values
@@ -466,14 +559,14 @@ Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, 
 SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
                                const OptimizeOptions& options, const float* rest = nullptr,
                                bool allow_constant = true, const CurveSimplifier* tree = nullptr,
-                               bool measure = true) {
+                               bool measure = true, const Curve* stored = nullptr) {
   const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
   SimplifyOptions simplify_options;
   simplify_options.tolerance = std::max(0.0, tolerance - choice.error);
   simplify_options.criterion = options.criterion;
   simplify_options.lowe_threshold = options.lowe_threshold;
   simplify_options.method = options.method;
-  const Curve& source = choice.original ? sampler.curve : choice.curve;
+  const Curve& source = stored != nullptr ? *stored : storedCurveInto(sampler, choice, &threadStoredCurve());
   const Curve& input = sampler.curve;
   const uint32_t d = input.dimension;
   SimplifyResult result;
@@ -521,7 +614,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
       return finish(std::move(result));
     }
   }
-  result = tree != nullptr ? tree->simplify(simplify_options.tolerance, options.method, measure)
+  result = tree != nullptr ? tree->simplify(source, simplify_options.tolerance, options.method, measure)
                            : simplifyCurve(source, simplify_options);
   // (BYTE rotations stay LINEAR: a fitted key's length would not be checked.)
   const bool signed_type = choice.type == gltf::ComponentType::kFloat || choice.type == gltf::ComponentType::kShort ||
@@ -636,7 +729,8 @@ class SimplifyCache {
 
  public:
   // The split tree of sampler s's stored curve `source` (storage choice `choice`),
-  // built on first use. Thread-safe; the tree lives as long as the cache.
+  // built on first use. Thread-safe; the tree lives as long as the cache, and is
+  // given the stored curve again at each use (it may be made anew each time).
   const CurveSimplifier& tree(size_t s, size_t choice, const Curve& source, const OptimizeOptions& options) {
     const auto key = std::make_pair(s, choice);
     {
@@ -650,6 +744,14 @@ class SimplifyCache {
     std::lock_guard<std::mutex> lock(mutex_);
     simplify_seconds += seconds;
     return *trees_.emplace(key, std::move(built)).first->second;
+  }
+
+  // Lets go of every result and tree held (they are made again where asked for).
+  void release() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    results_.clear();
+    held_ = 0;
+    trees_.clear();
   }
 
  public:
@@ -681,12 +783,11 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
   if (cache->find(s, tolerance, options.method, options.cubic, &result)) return result;
   const gltf::Sampler& sampler = animation.samplers[s];
   const size_t choice = storage[s].pick(tolerance);
-  const CurveSimplifier& tree =
-      cache->tree(s, choice, storage[s].choices[choice].original ? sampler.curve : storage[s].choices[choice].curve,
-                  options);
+  const Curve& stored = storedCurveInto(sampler, storage[s].choices[choice], &threadStoredCurve());
+  const CurveSimplifier& tree = cache->tree(s, choice, stored, options);
   const auto start = std::chrono::steady_clock::now();
   result = simplifySampler(sampler, storage[s], tolerance, options, restValueOf(doc, a, s), true, &tree,
-                           /*measure=*/false);
+                           /*measure=*/false, &stored);
   cache->insert(s, tolerance, options.method, options.cubic, result, secondsSince(start));
   return result;
 }
@@ -796,8 +897,10 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
 // accessor holds for all such channels. Where that is cheaper overall (the shared
 // times cost 4 N once), those channels keep every key: exact (but the storage
 // rounding), and under the world bound verified like any change.
+// replaced: where given, each changed sampler with the keys it kept before.
 bool shareFullKeySets(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
-                      const std::vector<double>& tolerance, std::vector<SimplifyResult>* results) {
+                      const std::vector<double>& tolerance, std::vector<SimplifyResult>* results,
+                      std::vector<std::pair<uint32_t, std::vector<uint32_t>>>* replaced = nullptr) {
   std::map<std::vector<float>, std::vector<uint32_t>> by_input;
   for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
     const gltf::Sampler& sampler = animation.samplers[s];
@@ -830,6 +933,7 @@ bool shareFullKeySets(const gltf::Animation& animation, const std::vector<Sample
     if (chosen.empty() || (!grid_needed && savings <= int64_t(4 * n))) continue;
     for (uint32_t s : chosen) {
       SimplifyResult& r = (*results)[s];
+      if (replaced) replaced->emplace_back(s, r.kept);
       r.kept.resize(n);
       for (uint32_t k = 0; k < n; ++k) r.kept[k] = k;
     }
@@ -1261,15 +1365,23 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     // step 3).
     if (quick) {
       quick = false;
-      std::vector<SimplifyResult> shared = best_results;
+      // Memory: this verification's reduced curves are the largest (every key of the
+      // shared channels). The last trial's results, the trees and the memo go first
+      // (the rounds below, if any, make what they need again); the shared plan is
+      // made in place, with the keys it replaced kept to undo it.
+      std::vector<SimplifyResult>().swap(results);
+      cache->release();
       WorldError error;
       bool found_full = false;  // the plan with shared key times, verified in full
-      if (found && options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &shared)) {
-        error = verify(shared, best_tolerance);
+      std::vector<std::pair<uint32_t, std::vector<uint32_t>>> replaced;
+      if (found && options.share_key_times &&
+          shareFullKeySets(animation, storage, best_tolerance, &best_results, &replaced)) {
+        error = verify(best_results, best_tolerance);
         if (failingNodes(error).empty()) {
-          best_results = std::move(shared);
           best_error = std::move(error);
           found_full = true;
+        } else {
+          for (auto& [s, kept] : replaced) best_results[s].kept = std::move(kept);
         }
       }
       if (found && !found_full) {

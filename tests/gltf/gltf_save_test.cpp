@@ -7,7 +7,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <random>
+#include <vector>
 
 #include "gltf_builder.h"
 
@@ -394,6 +398,31 @@ TEST(GltfSaveEdit, FloatRotationWrittenAsShort) {
   EXPECT_EQ(componentBytes(ComponentType::kShort), 2u);
 }
 
+// storedValues gives storedValue's bits: at every code's midpoints (the rounding's
+// ties) and one float either side, out of range, tiny values, and random values.
+TEST(GltfSaveEdit, StoredValuesMatchStoredValue) {
+  std::vector<float> values = {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, -2.0f, 1e-30f, -1e-30f, 1e-10f, -1e-10f,
+                               std::numeric_limits<float>::denorm_min(), 0.5f / 32767.0f, -0.5f / 32767.0f};
+  for (int code = -32768; code <= 32767; code += 7) {
+    const float tie = float((double(code) + 0.5) / 32767.0);
+    for (float v : {tie, std::nextafter(tie, -2.0f), std::nextafter(tie, 2.0f)}) values.push_back(v);
+  }
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> uniform(-1.1f, 1.1f);
+  for (int i = 0; i < 100000; ++i) values.push_back(uniform(random));
+  for (ComponentType type : {ComponentType::kShort, ComponentType::kByte, ComponentType::kUnsignedShort,
+                             ComponentType::kFloat}) {
+    std::vector<float> out(values.size());
+    storedValues(values.data(), values.size(), type, out.data());
+    size_t differ = 0;
+    for (size_t i = 0; i < values.size(); ++i) {
+      const float expected = storedValue(values[i], type);
+      differ += std::memcmp(&expected, &out[i], sizeof(float)) != 0;
+    }
+    EXPECT_EQ(differ, 0u) << int(type);
+  }
+}
+
 // Every code of each normalized type through load -> edit -> save -> load, as a
 // weights track of 2 targets: decoded values stay bit-identical; stored codes too,
 // except the signed minimum (-128, -32768), which decodes to -1 like its neighbour.
@@ -549,6 +578,34 @@ TEST_F(SaveFileTest, BinChunkIsReadAgainFromTheOpenFile) {
   ASSERT_EQ(std::rename(dir_.file("other.glb").c_str(), input_.c_str()), 0);
   ASSERT_TRUE(saveFile(doc_, {}, dir_.file("out.glb")).ok());
   EXPECT_EQ(readFile(dir_.file("out.glb")), glb);
+}
+
+// A GLB that writes integers as floats ("count": 5.0): tinygltf is given plain
+// integers, written over the file's own JSON chunk in place (no copy of the whole
+// file). The document reads as the one with integers, the BIN chunk is still read
+// again from the file, and the output keeps the input's JSON (the floats too).
+TEST_F(SaveFileTest, IntegralFloatsArePatchedInPlace) {
+  GltfBuilder floats = basicDocument();
+  for (int a = 0; a < 4; ++a) floats.accessor(a)["count"] = floats.accessor(a)["count"].get<double>();
+  floats.accessor(0)["byteOffset"] = 0.0;
+  writeFile(dir_.file("floats.glb"), floats.glb());
+  Result<Document> patched = loadFile(dir_.file("floats.glb"));
+  ASSERT_LOADS(patched);
+  ASSERT_EQ(patched->animations().size(), doc_.animations().size());
+  const Curve& a = patched->animations()[0].samplers[0].curve;
+  const Curve& b = doc_.animations()[0].samplers[0].curve;
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(std::vector<float>(a.times), std::vector<float>(b.times));
+  const Document::Impl& impl = patched->impl();
+  ASSERT_EQ(impl.sources.size(), 1u);
+  EXPECT_TRUE(impl.sources[0].file);
+  EXPECT_EQ(bufferBytes(impl, 0), bufferBytes(doc_.impl(), 0));
+  EXPECT_TRUE(impl.json["accessors"][0]["count"].is_number_float());
+  ASSERT_TRUE(saveFile(patched.value(), {}, dir_.file("out.glb")).ok());
+  Result<Document> again = loadFile(dir_.file("out.glb"));
+  ASSERT_LOADS(again);
+  EXPECT_EQ(again->animations()[0].samplers[0].curve.values, b.values);
+  EXPECT_TRUE(again->impl().json["accessors"][0]["count"].is_number_float());
 }
 
 // An external .bin is let go after loading too, and read again from its open file.

@@ -183,6 +183,8 @@ struct SamplerEdit {
 // What a value reads back as once stored as `type` (normalized for the integer
 // types, per the glTF spec; out-of-range values are clamped).
 float storedValue(float value, ComponentType type);
+// storedValue of each of `count` values (the same bits; SHORT inline, for long curves).
+void storedValues(const float* values, size_t count, ComponentType type, float* out);
 // Bytes of one component of `type`.
 uint32_t componentBytes(ComponentType type);
 
