@@ -31,11 +31,24 @@ struct Skeleton {
   size_t nodeCount() const { return parent.size(); }
 };
 
+// Some keys of a curve, read in place: keys `kept` (ascending indices into the
+// curve) played with `interpolation` (LINEAR or STEP), each key's `dimension` values
+// written by values(context, key, out) (null: the curve's own key values). Measured
+// as the curve selectKeys(curve, kept, interpolation) with those values would be,
+// without making it (a reduction of a long take is as large as its keys).
+struct KeyView {
+  const std::vector<uint32_t>* kept = nullptr;  // null: no view, the curve itself
+  Interpolation interpolation = Interpolation::kLinear;
+  void (*values)(const void* context, size_t key, float* out) = nullptr;
+  const void* context = nullptr;
+};
+
 // One animated property of one node.
 struct ChannelRef {
   int node = -1;
   Path path = Path::kTranslation;
   const Curve* curve = nullptr;  // not owned
+  KeyView view;                  // where kept is set: those keys of *curve
 };
 
 struct WorldErrorOptions {

@@ -726,10 +726,6 @@ int main(int argc, char** argv) {
   // time (glibc would map and unmap each one). Peak memory is unchanged.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  // One arena for every thread: with one each, what one thread frees stays in its
-  // arena, unusable by the others (the 600 s reference: peak RSS 276 -> 234 MB, no
-  // slower; the per-key loops do not allocate, so the threads hardly contend).
-  mallopt(M_ARENA_MAX, 1);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, onTerminatingSignal);
   CLI::App app{"animopt: makes glTF 2.0 animations small without making them look different"};
   app.require_subcommand(1);

@@ -80,6 +80,11 @@ class Poser {
     for (const ChannelRef& c : channels)
       if (c.curve) widest = std::max<size_t>(widest, c.curve->dimension);
     value_.resize(widest);
+    widest_ = widest;
+    pair_key_.assign(channels.size(), SIZE_MAX);
+    bool any_view = false;
+    for (const ChannelRef& c : channels) any_view = any_view || c.view.kept != nullptr;
+    if (any_view) pair_.assign(channels.size() * 2 * widest, 0.0f);
     // Nodes neither animated nor below an animated one keep their rest world matrix:
     // computed once; each pose recomputes the others only (parents first).
     poseToWorld(skeleton_, trs_.data(), animated_.data(), world_.data());
@@ -101,13 +106,27 @@ class Poser {
   // Cursors at the key interval holding t; pose() then walks forward from there.
   void seek(double t) {
     for (size_t c = 0; c < channels_.size(); ++c) {
-      if (!animated(channels_[c])) continue;
-      const std::vector<float>& times = channels_[c].curve->times;
-      const size_t after = size_t(std::upper_bound(times.begin(), times.end(), t,
-                                                   [](double value, float time) { return value < double(time); }) -
-                                  times.begin());
-      cursor_[c] = after > 0 ? std::min(after - 1, times.size() >= 2 ? times.size() - 2 : 0) : 0;
+      const ChannelRef& channel = channels_[c];
+      if (!animated(channel)) continue;
+      const size_t n = keyCount(channel);
+      size_t after = 0;  // the first key after t (upper bound)
+      if (channel.view.kept == nullptr) {
+        const std::vector<float>& times = channel.curve->times;
+        after = size_t(std::upper_bound(times.begin(), times.end(), t,
+                                        [](double value, float time) { return value < double(time); }) -
+                       times.begin());
+      } else {
+        size_t lo = 0, hi = n;
+        while (lo < hi) {
+          const size_t mid = lo + (hi - lo) / 2;
+          if (t < double(keyTime(channel, mid))) hi = mid;
+          else lo = mid + 1;
+        }
+        after = lo;
+      }
+      cursor_[c] = after > 0 ? std::min(after - 1, n >= 2 ? n - 2 : 0) : 0;
       slerp_key_[c] = SIZE_MAX;
+      pair_key_[c] = SIZE_MAX;
     }
   }
 
@@ -119,22 +138,8 @@ class Poser {
       const ChannelRef& channel = channels_[c];
       if (!animated(channel)) continue;
       const Curve& curve = *channel.curve;
-      size_t& k = cursor_[c];
-      while (k + 2 < curve.keyCount() && curve.times[k + 1] <= t) ++k;
-      if (channel.path == Path::kRotation && curve.interpolation == Interpolation::kLinear && k + 1 < curve.keyCount() &&
-          t > double(curve.times[k]) && t < double(curve.times[k + 1])) {
-        // What evaluateCurveInInterval computes (slerp), with the key pair's part once.
-        if (slerp_key_[c] != k) {
-          const float* a = curve.keyValue(k);
-          const float* b = curve.keyValue(k + 1);
-          const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
-          slerp_[c] = Slerp(da, db);
-          slerp_key_[c] = k;
-        }
-        slerp_[c].at(detail::intervalFraction(curve.times[k], curve.times[k + 1], t), value_.data());
-      } else {
-        evaluateCurveInInterval(curve, k, t, value_.data());
-      }
+      if (channel.view.kept != nullptr) poseView(c, t);
+      else poseCurve(c, t);
       double* p = &trs_[size_t(channel.node) * 10];
       switch (channel.path) {
         // (Element by element: a few doubles, not worth a memmove call.)
@@ -176,8 +181,91 @@ class Poser {
   const std::vector<double>& weights(size_t i) const { return weights_[i]; }
 
  private:
+  static size_t keyCount(const ChannelRef& c) { return c.view.kept ? c.view.kept->size() : c.curve->keyCount(); }
+  // Time of key j (of the view, where there is one).
+  static float keyTime(const ChannelRef& c, size_t j) { return c.curve->times[c.view.kept ? (*c.view.kept)[j] : j]; }
   bool animated(const ChannelRef& c) const {
-    return c.node >= 0 && size_t(c.node) < skeleton_.nodeCount() && c.curve && c.curve->keyCount() > 0;
+    return c.node >= 0 && size_t(c.node) < skeleton_.nodeCount() && c.curve && keyCount(c) > 0;
+  }
+
+  // The value of channel c's curve at t (into value_).
+  void poseCurve(size_t c, double t) {
+    const Curve& curve = *channels_[c].curve;
+    const Path path = channels_[c].path;
+    size_t& k = cursor_[c];
+    while (k + 2 < curve.keyCount() && curve.times[k + 1] <= t) ++k;
+    if (path == Path::kRotation && curve.interpolation == Interpolation::kLinear && k + 1 < curve.keyCount() &&
+        t > double(curve.times[k]) && t < double(curve.times[k + 1])) {
+      // What evaluateCurveInInterval computes (slerp), with the key pair's part once.
+      if (slerp_key_[c] != k) {
+        const float* a = curve.keyValue(k);
+        const float* b = curve.keyValue(k + 1);
+        const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
+        slerp_[c] = Slerp(da, db);
+        slerp_key_[c] = k;
+      }
+      slerp_[c].at(detail::intervalFraction(curve.times[k], curve.times[k + 1], t), value_.data());
+    } else {
+      evaluateCurveInInterval(curve, k, t, value_.data());
+    }
+  }
+
+  // Channel c's view keys k and k + 1 (where there is one) into pair_ (kept for the
+  // next poses while k stays).
+  void loadPair(size_t c, size_t k) {
+    if (pair_key_[c] == k) return;
+    const ChannelRef& channel = channels_[c];
+    const uint32_t dim = channel.curve->dimension;
+    float* pair = &pair_[c * 2 * widest_];
+    auto load = [&](size_t j, float* out) {
+      const size_t key = (*channel.view.kept)[j];
+      if (channel.view.values) channel.view.values(channel.view.context, key, out);
+      else std::copy_n(channel.curve->keyValue(key), dim, out);
+    };
+    if (pair_key_[c] != SIZE_MAX && pair_key_[c] + 1 == k) std::copy_n(pair + widest_, dim, pair);
+    else load(k, pair);
+    if (k + 1 < keyCount(channel)) load(k + 1, pair + widest_);
+    pair_key_[c] = k;
+  }
+
+  // What pose() does for a curve, for a view: evaluateCurveInInterval's cases on the
+  // view's keys k and k + 1 (LINEAR or STEP), and slerp between rotation keys.
+  void poseView(size_t c, double t) {
+    const ChannelRef& channel = channels_[c];
+    const size_t n = keyCount(channel);
+    const uint32_t dim = channel.curve->dimension;
+    size_t& k = cursor_[c];
+    while (k + 2 < n && double(keyTime(channel, k + 1)) <= t) ++k;
+    loadPair(c, k);
+    const float* a = &pair_[c * 2 * widest_];
+    const float* b = a + widest_;
+    double* out = value_.data();
+    auto copyKey = [&](const float* v) {
+      for (uint32_t i = 0; i < dim; ++i) out[i] = v[i];
+    };
+    if (k + 1 >= n) {
+      copyKey(a);  // one key
+      return;
+    }
+    const double t0 = keyTime(channel, k), t1 = keyTime(channel, k + 1);
+    if (t <= t0 || channel.view.interpolation == Interpolation::kStep) {
+      copyKey(t >= t1 ? b : a);
+      return;
+    }
+    if (t >= t1) {
+      copyKey(b);
+      return;
+    }
+    if (channel.path == Path::kRotation) {
+      if (slerp_key_[c] != k) {
+        const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
+        slerp_[c] = Slerp(da, db);
+        slerp_key_[c] = k;
+      }
+      slerp_[c].at(detail::intervalFraction(t0, t1, t), out);
+      return;
+    }
+    detail::interpolateLinear(channel.path, dim, a, b, detail::intervalFraction(t0, t1, t), out);
   }
 
   const Skeleton& skeleton_;
@@ -192,6 +280,9 @@ class Poser {
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
   std::vector<double> value_;
+  size_t widest_ = 4;
+  std::vector<float> pair_;        // views: per channel, keys pair_key_ and pair_key_ + 1, widest_ floats each
+  std::vector<size_t> pair_key_;
 };
 
 }  // namespace
@@ -299,10 +390,15 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     for (const ChannelRef& c : *channels) {
       if (!c.curve) continue;
       const std::vector<float>& times = c.curve->times;
-      if (std::any_of(added.begin(), added.end(), [&](const std::vector<float>* other) { return *other == times; }))
-        continue;
-      added.push_back(&times);
-      incoming.assign(times.begin(), times.end());
+      if (c.view.kept != nullptr) {
+        incoming.resize(c.view.kept->size());
+        for (size_t j = 0; j < incoming.size(); ++j) incoming[j] = times[(*c.view.kept)[j]];
+      } else {
+        if (std::any_of(added.begin(), added.end(), [&](const std::vector<float>* other) { return *other == times; }))
+          continue;
+        added.push_back(&times);
+        incoming.assign(times.begin(), times.end());
+      }
       if (!std::is_sorted(incoming.begin(), incoming.end())) std::sort(incoming.begin(), incoming.end());
       if (std::includes(keys.begin(), keys.end(), incoming.begin(), incoming.end())) continue;
       merged.clear();

@@ -20,6 +20,7 @@
 #include <iterator>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
@@ -78,16 +79,17 @@ void storedValues(const float* values, size_t count, ComponentType type, float* 
     return;
   }
   for (size_t i = 0; i < count; ++i) {
-    const float x = std::clamp(values[i], -1.0f, 1.0f) * 32767.0f;
-    if (!(std::fabs(x) <= 32767.0f)) {
+    const float x = std::min(std::max(values[i], -1.0f), 1.0f) * 32767.0f;
+    if (!(x == x)) {
       out[i] = storedValue(values[i], type);  // NaN
       continue;
     }
     // std::lround(x), halfway cases away from zero: in double, x + 0.5 (or - 0.5) is
     // exact for |x| >= 2^-30 (24 bits of x, from 2^14 down), and below that rounds
-    // to within 2^-52 of 0.5, which still truncates to 0.
-    const int16_t v = int16_t(double(x) + (x >= 0.0f ? 0.5 : -0.5));
-    out[i] = std::max(float(v) / 32767.0f, -1.0f);
+    // to within 2^-52 of 0.5, which still truncates to 0. (5 times quicker than the
+    // clamp, lround and decode of storedValue.)
+    const double rounded = double(x) + std::copysign(0.5, double(x));
+    out[i] = std::max(float(int32_t(rounded)) / 32767.0f, -1.0f);
   }
 }
 
@@ -180,13 +182,43 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     edit_of[{edit.animation, edit.sampler}] = &edit;
   }
 
+  // Identical new accessors (component type, input or output, type and bytes) are
+  // written once: found by a hash of their bytes, then compared (no copy of them).
   std::vector<NewAccessor> new_accessors;
-  std::map<std::tuple<int, bool, std::string, std::vector<uint8_t>>, int> new_index_of;
+  std::unordered_multimap<uint64_t, int> new_index_of;
+  auto hashOf = [](int component_code, bool is_input, const std::string& type, const std::vector<uint8_t>& bytes) {
+    uint64_t hash = 1469598103934665603ull;  // FNV-1a, 8 bytes at a time
+    size_t i = 0;
+    for (; i + 8 <= bytes.size(); i += 8) {
+      uint64_t word;
+      std::memcpy(&word, bytes.data() + i, 8);
+      hash = (hash ^ word) * 1099511628211ull;
+    }
+    for (; i < bytes.size(); ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+    hash = (hash ^ uint64_t(uint32_t(component_code))) * 1099511628211ull;
+    hash = (hash ^ uint64_t(is_input)) * 1099511628211ull;
+    return hash ^ std::hash<std::string>()(type);
+  };
+  // The index of the new accessor with these fields and bytes, or -1.
+  auto findAccessor = [&](uint64_t hash, int component_code, bool is_input, const std::string& type,
+                          const std::vector<uint8_t>& bytes) {
+    const auto range = new_index_of.equal_range(hash);
+    for (auto it = range.first; it != range.second; ++it) {
+      const NewAccessor& other = new_accessors[size_t(it->second)];
+      if (other.component_code == component_code && other.is_input == is_input && other.type == type &&
+          other.bytes == bytes)
+        return it->second;
+    }
+    return -1;
+  };
   auto addAccessor = [&](NewAccessor accessor) {
-    auto key = std::make_tuple(accessor.component_code, accessor.is_input, accessor.type, accessor.bytes);
-    auto [it, inserted] = new_index_of.emplace(std::move(key), int(new_accessors.size()));
-    if (inserted) new_accessors.push_back(std::move(accessor));
-    return it->second;
+    const uint64_t hash = hashOf(accessor.component_code, accessor.is_input, accessor.type, accessor.bytes);
+    const int found = findAccessor(hash, accessor.component_code, accessor.is_input, accessor.type, accessor.bytes);
+    if (found >= 0) return found;
+    const int index = int(new_accessors.size());
+    new_index_of.emplace(hash, index);
+    new_accessors.push_back(std::move(accessor));
+    return index;
   };
   // (animation, sampler) -> new accessor indices, -1 where the sampler is unchanged.
   std::vector<std::vector<std::pair<int, int>>> rewritten(doc.animations.size());
@@ -202,6 +234,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     input.count = kept.size();
     input.min = source.times[kept[0]];
     input.max = source.times[kept.back()];
+    input.bytes.reserve(4 * kept.size());
     for (uint32_t k : kept) encodeComponent(source.times[k], ComponentType::kFloat, &input.bytes);
     NewAccessor output;
     // Repaired (renormalized) rotations are written as floats: quantizing them again
@@ -214,6 +247,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
     const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
     const bool cubic_out = interpolation == Interpolation::kCubicSpline;
+    output.bytes.reserve(kept.size() * (cubic_out ? source.stride() : curve.dimension) * componentBytes(stored));
     for (uint32_t k : kept) {
       const float* p = cubic_out ? source.values.data() + size_t(k) * source.stride() : source.keyValue(k);
       const size_t n = cubic_out ? source.stride() : curve.dimension;
@@ -315,7 +349,9 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       const uint32_t first_input = doc.animations[group[0].first].samplers[group[0].second].input_accessor;
       bool one_accessor = true;  // already: nothing to gain, unless a rewritten sampler has these times
       for (const auto& [a, s] : group) one_accessor = one_accessor && doc.animations[a].samplers[s].input_accessor == first_input;
-      if (one_accessor && new_index_of.count(std::make_tuple(kFloatCode, true, std::string("SCALAR"), times)) == 0)
+      const std::string scalar = "SCALAR";
+      if (one_accessor &&
+          findAccessor(hashOf(kFloatCode, true, scalar, times), kFloatCode, true, scalar, times) < 0)
         continue;
       for (const auto& [a, s] : group) {
         const Sampler& sampler = doc.animations[a].samplers[s];
@@ -397,6 +433,12 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
 
   // 3. One output buffer: old views (verbatim), then the new times and values.
   std::vector<uint8_t> bin;
+  uint64_t new_bytes = 0;  // what the new accessors add, at most (reserved with the old)
+  for (const NewAccessor& accessor : new_accessors) new_bytes += accessor.bytes.size() + 3;
+  // And room for what goes before the BIN chunk in a GLB (its header, the JSON, the
+  // chunk header), so that the file is made in bin's own memory (see 5): at most
+  // the input's JSON and 512 bytes a new accessor, more than any edit adds.
+  if (format == FileFormat::kGlb) new_bytes += 28 + 3 + doc.json_bytes + 512 * new_accessors.size() + 65536;
   std::vector<int> view_map(view_count, -1);
   std::vector<uint64_t> view_offset(view_count, 0);
   const Json& views_in = rootArray(doc.json, "bufferViews");
@@ -410,7 +452,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     std::vector<uint64_t> buffer_base(doc.buffers.size(), 0);
     uint64_t total = 0;
     for (size_t b = 0; b < doc.buffers.size(); ++b) total = ((total + 3) & ~uint64_t(3)) + bufferSize(doc, b);
-    bin.reserve(size_t(total));
+    bin.reserve(size_t(total + new_bytes));
     for (size_t b = 0; b < doc.buffers.size(); ++b) {
       const uint64_t size = bufferSize(doc, b);
       bin.resize((bin.size() + 3) & ~size_t(3), 0);
@@ -423,6 +465,10 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       view_offset[v] = buffer_base[std::min(viewBuffer(v), doc.buffers.size() - 1)] + viewField(v, "byteOffset");
     }
   } else {
+    uint64_t total = new_bytes;
+    for (size_t v = 0; v < view_count; ++v)
+      if (view_kept[v]) total += viewField(v, "byteLength") + 6;
+    bin.reserve(size_t(total));
     int next_view = 0;
     for (size_t v = 0; v < view_count; ++v) {
       if (!view_kept[v]) continue;
@@ -451,6 +497,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       if (new_view < 0) new_view_offset = bin.size(), new_view = next_view_index++;
       accessor.byte_offset = bin.size() - new_view_offset;
       bin.insert(bin.end(), accessor.bytes.begin(), accessor.bytes.end());
+      std::vector<uint8_t>().swap(accessor.bytes);  // in bin now
     }
   }
   if (new_view >= 0) new_view_length = bin.size() - new_view_offset;
@@ -560,29 +607,43 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   std::vector<uint8_t>& main_bytes = files[0].bytes;
   if (format == FileFormat::kGltf) {
     main_bytes.assign(text.begin(), text.end());
-    if (!bin.empty()) files.push_back(OutputFile{bin_name, bin});
+    if (!bin.empty()) files.push_back(OutputFile{bin_name, std::move(bin)});
   } else {
     const size_t json_padded = (text.size() + 3) & ~size_t(3);
     const size_t bin_padded = (bin.size() + 3) & ~size_t(3);
     const size_t total = 12 + 8 + json_padded + (bin.empty() ? 0 : 8 + bin_padded);
     if (total > UINT32_MAX) return outputFailure("the GLB would exceed 4 GiB");
-    main_bytes.reserve(total);
+    // The header, the JSON chunk and the BIN chunk's header, then bin. Where bin has
+    // the room (reserved in 3), they go in front of it in its own memory: a large
+    // buffer (a copy of a long take) is not held twice.
+    std::vector<uint8_t> head;
+    head.reserve(28 + json_padded);
     auto put32 = [&](uint32_t v) {
       const uint8_t* b = reinterpret_cast<const uint8_t*>(&v);
-      main_bytes.insert(main_bytes.end(), b, b + 4);
+      head.insert(head.end(), b, b + 4);
     };
     put32(0x46546C67);
     put32(2);
     put32(uint32_t(total));
     put32(uint32_t(json_padded));
     put32(0x4E4F534A);
-    main_bytes.insert(main_bytes.end(), text.begin(), text.end());
-    main_bytes.resize(main_bytes.size() + (json_padded - text.size()), ' ');
-    if (!bin.empty()) {
+    head.insert(head.end(), text.begin(), text.end());
+    head.resize(head.size() + (json_padded - text.size()), ' ');
+    if (bin.empty()) {
+      main_bytes = std::move(head);
+    } else {
       put32(uint32_t(bin_padded));
       put32(0x004E4942);
-      main_bytes.insert(main_bytes.end(), bin.begin(), bin.end());
-      main_bytes.resize(main_bytes.size() + (bin_padded - bin.size()), 0);
+      bin.resize(bin_padded, 0);
+      if (bin.capacity() >= head.size() + bin.size()) {
+        bin.insert(bin.begin(), head.begin(), head.end());  // within its capacity: moved, not copied
+        main_bytes = std::move(bin);
+      } else {
+        main_bytes = std::move(head);
+        main_bytes.reserve(total);
+        main_bytes.insert(main_bytes.end(), bin.begin(), bin.end());
+      }
+      std::vector<uint8_t>().swap(bin);
     }
   }
 

@@ -226,16 +226,11 @@ void storedKeys(const Curve& input, const StorageChoice& choice, size_t first, s
 void makeCompact(const Curve& input, StorageChoice* choice) {
   const size_t stride = input.stride(), n = input.keyCount();
   std::vector<uint32_t> keys;
-  std::vector<float> values;
+  std::vector<float> values, rounded(input.values.size());
+  gltf::storedValues(input.values.data(), input.values.size(), choice->type, rounded.data());
   for (size_t k = 0; k < n; ++k) {
     const float* stored = &choice->curve.values[k * stride];
-    const float* in = &input.values[k * stride];
-    bool plain = true;
-    for (size_t i = 0; i < stride && plain; ++i) {
-      const float rounded = gltf::storedValue(in[i], choice->type);
-      plain = std::memcmp(&rounded, &stored[i], sizeof(float)) == 0;
-    }
-    if (plain) continue;
+    if (std::memcmp(&rounded[k * stride], stored, stride * sizeof(float)) == 0) continue;
     if (keys.size() >= n / 16) return;  // many: held in full
     keys.push_back(uint32_t(k));
     values.insert(values.end(), stored, stored + stride);
@@ -443,6 +438,28 @@ const Curve& storedCurveInto(const gltf::Sampler& sampler, const StorageChoice& 
   return *scratch;
 }
 
+// KeyView::values of a compact stored curve: each key's values as stored.
+struct StoredKeyValues {
+  const Curve* input = nullptr;
+  const StorageChoice* choice = nullptr;
+};
+
+void storedKeyValues(const void* context, size_t key, float* out) {
+  const StoredKeyValues& stored = *static_cast<const StoredKeyValues*>(context);
+  const Curve& input = *stored.input;
+  if (input.interpolation != Interpolation::kCubicSpline) {
+    if (stored.choice->exception_keys.empty())
+      gltf::storedValues(input.keyValue(key), input.dimension, stored.choice->type, out);
+    else
+      storedKeys(input, *stored.choice, key, 1, out);
+    return;
+  }
+  thread_local std::vector<float> whole;  // in-tangent, value, out-tangent
+  whole.resize(input.stride());
+  storedKeys(input, *stored.choice, key, 1, whole.data());
+  std::copy_n(whole.data() + input.dimension, input.dimension, out);
+}
+
 // One stored curve a thread (see reduceSampler).
 Curve& threadStoredCurve() {
   thread_local Curve scratch;
@@ -530,15 +547,24 @@ Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, 
   const size_t out_offset = result.interpolation == Interpolation::kCubicSpline ? dim : 0;
   std::vector<float> times(result.kept.size());
   out.values.assign(result.kept.size() * out_stride, 0.0f);
-  std::vector<float> key(in_stride);
-  float* buffer = key.data();
   for (size_t i = 0; i < result.kept.size(); ++i) {
     const size_t k = result.kept[i];
     times[i] = input.times[k];
-    storedKeys(input, choice, k, 1, buffer);
+    const float* key = input.values.data() + k * in_stride;
     float* dst = out.values.data() + i * out_stride;
-    if (whole_key) std::copy_n(buffer, out_stride, dst);
-    else std::copy_n(buffer + in_offset, dim, dst + out_offset);
+    if (whole_key) std::copy_n(key, out_stride, dst);
+    else std::copy_n(key + in_offset, dim, dst + out_offset);
+  }
+  // Rounded all at once (a LINEAR output of a CUBICSPLINE input has zero tangents:
+  // rounded, still zero), then the exceptions among the kept keys.
+  gltf::storedValues(out.values.data(), out.values.size(), choice.type, out.values.data());
+  for (size_t e = 0; e < choice.exception_keys.size(); ++e) {
+    const auto it = std::lower_bound(result.kept.begin(), result.kept.end(), choice.exception_keys[e]);
+    if (it == result.kept.end() || *it != choice.exception_keys[e]) continue;
+    const float* key = &choice.exception_values[e * in_stride];
+    float* dst = out.values.data() + size_t(it - result.kept.begin()) * out_stride;
+    if (whole_key) std::copy_n(key, out_stride, dst);
+    else std::copy_n(key + in_offset, dim, dst + out_offset);
   }
   out.times = std::move(times);
   return out;
@@ -1036,18 +1062,42 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   WorldErrorOptions world_options;
   world_options.shell_distance = shell;
   world_options.threads = options.threads;
+  // The reductions verified: a result's own curve (a fit, one key), else its kept
+  // keys of the curve as stored, read in place (KeyView), else (a CUBICSPLINE input
+  // kept whole) made in `reduced`.
   std::vector<Curve> reduced(samplers);
+  std::vector<StoredKeyValues> stored_values(samplers);
   // Quick verifications (see kFullRounds) measure the key times only.
   bool quick = false;
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
-    detail::parallelFor(samplers, options.threads, [&](size_t s) {
-      if (base[s] >= 0 && !results[s].kept.empty())
-        reduced[s] = reducedCurve(animation.samplers[s], storage[s], tolerance[s], results[s]);
-    });
+    std::vector<const Curve*> curve_of(samplers, nullptr);
+    std::vector<KeyView> view_of(samplers);
+    for (size_t s = 0; s < samplers; ++s) {
+      const SimplifyResult& r = results[s];
+      if (base[s] < 0 || r.kept.empty()) continue;
+      const gltf::Sampler& sampler = animation.samplers[s];
+      const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
+      if (r.curve.keyCount() > 0) {
+        curve_of[s] = &r.curve;
+      } else if (r.interpolation == Interpolation::kCubicSpline) {
+        reduced[s] = reducedCurve(sampler, storage[s], tolerance[s], r);
+        curve_of[s] = &reduced[s];
+      } else {
+        curve_of[s] = choice.original || choice.compact ? &sampler.curve : &choice.curve;
+        view_of[s].kept = &r.kept;
+        view_of[s].interpolation = r.interpolation;
+        if (!choice.original && choice.compact) {
+          stored_values[s] = StoredKeyValues{&sampler.curve, &choice};
+          view_of[s].values = storedKeyValues;
+          view_of[s].context = &stored_values[s];
+        }
+      }
+    }
     std::vector<ChannelRef> candidate;
     for (const gltf::Channel& channel : animation.channels)
       if (channel.core_path && !results[channel.sampler].kept.empty())
-        candidate.push_back(ChannelRef{channel.node, channel.path, &reduced[channel.sampler]});
+        candidate.push_back(
+            ChannelRef{channel.node, channel.path, curve_of[channel.sampler], view_of[channel.sampler]});
     ++plan.passes;
     const auto start = std::chrono::steady_clock::now();
     WorldErrorOptions with = world_options;
@@ -1725,7 +1775,14 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       edit.interpolation = simplified[s].interpolation;
       edit.drop = edit.kept.empty();
       const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
-      if (!edit.drop && (!choice.original || simplified[s].curve.keyCount() > 0)) {
+      // Kept keys of a compact stored curve that it rounds plainly (none of its
+      // exceptions): the writer's own rounding of the input's values to the type
+      // writes the same codes (GltfSaveEdit.StoredCodesReadBackAsThemselves), so no
+      // replacement curve is made.
+      bool plain = choice.compact && simplified[s].curve.keyCount() == 0;
+      for (size_t e = 0; plain && e < choice.exception_keys.size(); ++e)
+        plain = !std::binary_search(edit.kept.begin(), edit.kept.end(), choice.exception_keys[e]);
+      if (!edit.drop && !plain && (!choice.original || simplified[s].curve.keyCount() > 0)) {
         // The curve as verified: kept keys as stored (rounded), a fitted CUBICSPLINE,
         // or a constant's one key.
         edit.replace = true;

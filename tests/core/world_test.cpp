@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "animopt/curve.h"
 #include "animopt/world.h"
 
 namespace animopt {
@@ -129,6 +130,78 @@ TEST(World, TheSameResultOnEveryThreadCount) {
     EXPECT_EQ(many.worst.axis, one.worst.axis) << threads;
     EXPECT_EQ(many.worst.time, one.worst.time) << threads;
     EXPECT_EQ(many.sample_count, one.sample_count) << threads;
+  }
+}
+
+// Values of a view's keys: the curve's own, rounded to steps of 1/1000 (as a stored
+// type would be).
+void roundedKeyValues(const void* context, size_t key, float* out) {
+  const Curve& curve = *static_cast<const Curve*>(context);
+  for (uint32_t i = 0; i < curve.dimension; ++i) out[i] = std::round(curve.keyValue(key)[i] * 1000.0f) / 1000.0f;
+}
+
+// Kept keys read in place (KeyView) measure exactly as the curve made of them:
+// LINEAR and STEP, rounded values or the curve's own, one key, every thread count.
+TEST(World, KeyViewsMeasureAsTheCurvesTheyStandFor) {
+  const Skeleton s = smallChain();
+  std::vector<float> times, angles;
+  Curve move;
+  move.path = Path::kTranslation;
+  move.dimension = 3;
+  for (int k = 0; k < 2000; ++k) {
+    times.push_back(float(k) / 120.0f);
+    angles.push_back(float(std::sin(k * 0.013) + 0.002 * std::sin(k * 0.71)));
+    move.values.insert(move.values.end(),
+                       {2.0f + 0.1f * float(std::sin(k * 0.02)), 0.05f * float(std::cos(k * 0.3)), 0.0f});
+  }
+  move.times = times;
+  const Curve turn = rotationCurve(times, angles);
+  std::vector<uint32_t> kept_turn, kept_move, one = {700};
+  for (uint32_t k = 3; k < 2000; k += 1 + (k * 7) % 13) kept_turn.push_back(k);  // not from the first key
+  for (uint32_t k = 0; k < 2000; k += 9) kept_move.push_back(k);
+  auto made = [](const Curve& curve, const std::vector<uint32_t>& kept, Interpolation interpolation, bool rounded) {
+    Curve out = selectKeys(curve, kept, interpolation);
+    for (size_t j = 0; rounded && j < kept.size(); ++j)
+      roundedKeyValues(&curve, kept[j], &out.values[j * curve.dimension]);
+    return out;
+  };
+  const std::vector<ChannelRef> original = {{0, Path::kRotation, &turn}, {1, Path::kTranslation, &move}};
+  const std::vector<int> identity = {0, 1, 2};
+  for (const Interpolation interpolation : {Interpolation::kLinear, Interpolation::kStep}) {
+    for (const bool rounded : {false, true}) {
+      const Curve turn_made = made(turn, kept_turn, interpolation, rounded);
+      const Curve move_made = made(move, kept_move, interpolation, rounded);
+      const Curve one_made = made(turn, one, interpolation, rounded);
+      auto viewOf = [&](const Curve& curve, const std::vector<uint32_t>& kept) {
+        KeyView view;
+        view.kept = &kept;
+        view.interpolation = interpolation;
+        if (rounded) view.values = roundedKeyValues, view.context = &curve;
+        return view;
+      };
+      const std::vector<ChannelRef> curves = {{0, Path::kRotation, &turn_made}, {1, Path::kTranslation, &move_made},
+                                              {2, Path::kRotation, &one_made}};
+      const std::vector<ChannelRef> views = {{0, Path::kRotation, &turn, viewOf(turn, kept_turn)},
+                                             {1, Path::kTranslation, &move, viewOf(move, kept_move)},
+                                             {2, Path::kRotation, &turn, viewOf(turn, one)}};
+      for (int threads : {1, 2}) {
+        WorldErrorOptions options;
+        options.shell_distance = 0.1;
+        options.threads = threads;
+        options.by_time = true;
+        const WorldError expected = measureWorldError(s, original, s, curves, identity, options);
+        const WorldError error = measureWorldError(s, original, s, views, identity, options);
+        EXPECT_GT(expected.max_error, 0.0);
+        EXPECT_EQ(error.max_error, expected.max_error);
+        EXPECT_EQ(error.rms_error, expected.rms_error);
+        EXPECT_EQ(error.p99_error, expected.p99_error);
+        EXPECT_EQ(error.node_max_error, expected.node_max_error);
+        EXPECT_EQ(error.worst.node, expected.worst.node);
+        EXPECT_EQ(error.worst.time, expected.worst.time);
+        EXPECT_EQ(error.sample_count, expected.sample_count);
+        EXPECT_EQ(error.time_max_error, expected.time_max_error);
+      }
+    }
   }
 }
 

@@ -398,6 +398,29 @@ TEST(GltfSaveEdit, FloatRotationWrittenAsShort) {
   EXPECT_EQ(componentBytes(ComponentType::kShort), 2u);
 }
 
+// Every code of every normalized type reads back as a value that stores as the
+// same code: so a value and its stored value are written alike.
+TEST(GltfSaveEdit, StoredCodesReadBackAsThemselves) {
+  struct Range {
+    ComponentType type;
+    int lo, hi;
+  };
+  for (const Range& r : {Range{ComponentType::kByte, -127, 127}, Range{ComponentType::kUnsignedByte, 0, 255},
+                         Range{ComponentType::kShort, -32767, 32767},
+                         Range{ComponentType::kUnsignedShort, 0, 65535}}) {
+    const double scale = r.type == ComponentType::kByte ? 127.0
+                         : r.type == ComponentType::kUnsignedByte ? 255.0
+                         : r.type == ComponentType::kShort ? 32767.0
+                                                           : 65535.0;
+    size_t differ = 0;
+    for (int code = r.lo; code <= r.hi; ++code) {
+      const float value = storedValue(float(double(code) / scale), r.type);
+      differ += storedValue(value, r.type) != value || std::lround(double(value) * scale) != code;
+    }
+    EXPECT_EQ(differ, 0u) << int(r.type);
+  }
+}
+
 // storedValues gives storedValue's bits: at every code's midpoints (the rounding's
 // ties) and one float either side, out of range, tiny values, and random values.
 TEST(GltfSaveEdit, StoredValuesMatchStoredValue) {
