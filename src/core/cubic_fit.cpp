@@ -31,8 +31,52 @@ struct Fitter {
   std::vector<float> values;  // key values, rotations sign-aligned
   // The original at every point a span checks: point 4k + q is key k's interval at
   // q / 4 of the way (q = 0: key k itself). Evaluated once, with the arithmetic of
-  // every later check; rotations also as unit 4-vectors, for the quick test.
+  // every later check; rotations also as unit 4-vectors, for the quick test (where
+  // `units`). Held for the keys a span from the current key can reach only: point p
+  // in slot p % kRing (spans are at most kCubicSpan keys, 4 kCubicSpan points), so
+  // a long take costs no more scratch than a short one.
+  static constexpr size_t kRing = 4 * 512;
+  static_assert(kRing >= 4 * (kCubicSpan + 1) + 4, "a span's points fit in the ring");
   std::vector<double> point_times, point_values, point_units;
+  bool units = false;
+  size_t filled = 0;  // keys whose points are made
+  double pointTime(size_t p) const { return point_times[p % kRing]; }
+  const double* pointValue(size_t p) const { return &point_values[(p % kRing) * dim]; }
+  const double* pointUnit(size_t p) const { return &point_units[(p % kRing) * 4]; }
+
+  // Points of key k (and of its interval to k + 1).
+  void fillKey(size_t k) {
+    const Curve& c = *curve;
+    const size_t n = c.keyCount();
+    constexpr size_t kPoints = kSubsamples + 1;
+    const double a = c.times[k];
+    // Rotations: slerp's per-pair part once for the key's points (Slerp::at gives
+    // evaluateCurveInInterval's bits).
+    Slerp slerp;
+    if (c.path == Path::kRotation && k + 1 < n) {
+      const float* va = c.keyValue(k);
+      const float* vb = c.keyValue(k + 1);
+      const double da[4] = {va[0], va[1], va[2], va[3]}, db[4] = {vb[0], vb[1], vb[2], vb[3]};
+      slerp = Slerp(da, db);
+    }
+    for (size_t q = 0; q < kPoints && (q == 0 || k + 1 < n); ++q) {
+      const size_t p = (k * kPoints + q) % kRing;
+      const double t = q == 0 ? a : a + (double(c.times[k + 1]) - a) * double(q) / double(kSubsamples + 1);
+      point_times[p] = t;
+      double* v = &point_values[p * dim];
+      const double b = q == 0 ? a : double(c.times[k + 1]);
+      if (c.path == Path::kRotation && q > 0 && t > a && t < b) slerp.at(detail::intervalFraction(a, b, t), v);
+      else evaluateCurveInInterval(c, k, t, v);
+      if (units) {
+        const double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+        for (int x = 0; x < 4; ++x) point_units[p * 4 + x] = length > 0 ? v[x] / length : (x == 3 ? 1.0 : 0.0);
+      }
+    }
+  }
+  // Makes the points of every key up to `last`.
+  void fillTo(size_t last) {
+    while (filled <= last) fillKey(filled++);
+  }
   double tan2_quarter = 0.0;  // rotations: tan^2(tolerance / 4); 0: no quick test
   Curve span;                 // two-key CUBICSPLINE scratch
   // The span as evaluateHermite reads it, in doubles: v0, v1 - v0, d b_0, d a_1 per
@@ -121,7 +165,7 @@ struct Fitter {
     // (the original is LINEAR there; a cubic is not), where a verification looks.
     double worst = 0, worst_time = c.times[i];
     const bool quick = tan2_quarter > 0 && !measure;
-    if (measure && !point_units.empty()) {
+    if (measure && units) {
       // Rotations: halfAngleRatio orders the errors; the angle itself only where it
       // comes within rounding of the largest, with the same first-largest rule as below.
       r.resize(4 * (j - i));
@@ -129,8 +173,8 @@ struct Fitter {
       for (size_t k = i, slot = 0; k < j; ++k)
         for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
           const size_t p = k * (kSubsamples + 1) + size_t(q);
-          evalSpan(point_times[p], out);
-          r[slot] = detail::halfAngleRatio(&point_units[p * 4], out);
+          evalSpan(pointTime(p), out);
+          r[slot] = detail::halfAngleRatio(pointUnit(p), out);
           top = std::max(top, r[slot]);
         }
       const double near_top = top * (1.0 - 1e-6);
@@ -138,9 +182,9 @@ struct Fitter {
         for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q, ++slot) {
           if (r[slot] < near_top) continue;
           const size_t p = k * (kSubsamples + 1) + size_t(q);
-          evalSpan(point_times[p], out);
-          const double e = valueError(c.path, dim, out, &point_values[p * dim]);
-          if (!(e <= worst)) worst = e, worst_time = point_times[p];
+          evalSpan(pointTime(p), out);
+          const double e = valueError(c.path, dim, out, pointValue(p));
+          if (!(e <= worst)) worst = e, worst_time = pointTime(p);
         }
       *error = worst;
       *error_time = worst_time;
@@ -149,14 +193,14 @@ struct Fitter {
     for (size_t k = i; k < j; ++k) {
       for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q) {
         const size_t p = k * (kSubsamples + 1) + size_t(q);
-        const double t = point_times[p];
-        const double* original = &point_values[p * dim];
+        const double t = pointTime(p);
+        const double* original = pointValue(p);
         evalSpan(t, out);
         if (quick && out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3] > 0.25) {
           // evaluateCurveInInterval normalized `out` (a rotation, not of length 0); the
           // quick test's margin is far above that rounding, and where it cannot tell,
           // the angle does.
-          const int within = detail::rotationWithinQuick(&point_units[p * 4], out, tan2_quarter);
+          const int within = detail::rotationWithinQuick(pointUnit(p), out, tan2_quarter);
           if (within == 0) return false;
           if (within == 1) continue;
         }
@@ -196,39 +240,14 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
         for (int x = 0; x < 4; ++x) q[x] = -q[x];
     }
   }
-  // The points spans are checked at (see Fitter::point_times).
-  constexpr size_t kPoints = kSubsamples + 1;
-  f.point_times.resize((n - 1) * kPoints + 1);
-  f.point_values.resize(f.point_times.size() * dim);
-  for (size_t k = 0; k < n; ++k) {
-    const double a = curve.times[k];
-    // Rotations: slerp's per-pair part once for the key's points (Slerp::at gives
-    // evaluateCurveInInterval's bits).
-    Slerp slerp;
-    if (curve.path == Path::kRotation && k + 1 < n) {
-      const float* va = curve.keyValue(k);
-      const float* vb = curve.keyValue(k + 1);
-      const double da[4] = {va[0], va[1], va[2], va[3]}, db[4] = {vb[0], vb[1], vb[2], vb[3]};
-      slerp = Slerp(da, db);
-    }
-    for (size_t q = 0; q < kPoints && (q == 0 || k + 1 < n); ++q) {
-      const size_t p = k * kPoints + q;
-      const double t = q == 0 ? a : a + (double(curve.times[k + 1]) - a) * double(q) / double(kSubsamples + 1);
-      f.point_times[p] = t;
-      const double b = q == 0 ? a : double(curve.times[k + 1]);
-      if (curve.path == Path::kRotation && q > 0 && t > a && t < b) slerp.at(detail::intervalFraction(a, b, t), &f.point_values[p * dim]);
-      else evaluateCurveInInterval(curve, k, t, &f.point_values[p * dim]);
-    }
-  }
+  // The points spans are checked at (see Fitter::point_times), made as the fit moves on.
+  f.point_times.resize(Fitter::kRing);
+  f.point_values.resize(Fitter::kRing * dim);
   if (curve.path == Path::kRotation && tolerance < 3.14159265358979323846) {
     const double quarter_tan = std::tan(0.25 * tolerance);
     f.tan2_quarter = quarter_tan * quarter_tan;
-    f.point_units.resize(f.point_times.size() * 4);
-    for (size_t p = 0; p < f.point_times.size(); ++p) {
-      const double* v = &f.point_values[p * 4];
-      const double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-      for (int x = 0; x < 4; ++x) f.point_units[p * 4 + x] = length > 0 ? v[x] / length : (x == 3 ? 1.0 : 0.0);
-    }
+    f.units = true;
+    f.point_units.resize(Fitter::kRing * 4);
     if (!(f.tan2_quarter > 0)) f.tan2_quarter = 0.0;
   }
   f.span.path = curve.path;
@@ -249,6 +268,7 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
     // the straight line, exact but for rounding; for rotations nlerp, not slerp): the
     // result's max_error says so.
     const size_t last = std::min(n - 1, i + size_t(kCubicSpan));
+    f.fillTo(last);
     size_t good = i + 1, bad = last + 1;
     double error = 0, error_time = 0, e = 0, et = 0;
     for (size_t step = 2;; step *= 2) {

@@ -755,6 +755,35 @@ TEST(CubicFit, RandomCurvesHoldTheToleranceAtKeysAndBetween) {
   EXPECT_LT(over[3], fits / 5 / 3);  // at 1e-2, most fits hold
 }
 
+// Curves much longer than the fit's ring of points (512 keys' worth): the points of
+// far keys are made as the fit moves on, and every span still holds as measured.
+TEST(CubicFit, LongCurvesHoldTheToleranceAtKeysAndBetween) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<float> times, rotations, vectors;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = k / 120.0;
+    times.push_back(float(t));
+    const double angle = 0.8 * std::sin(0.7 * t) + 0.3 * std::sin(2.3 * t) + 2e-4 * noise(rng);
+    const double ax = std::sin(0.1 * t), ay = std::cos(0.13 * t), az = 0.5;
+    const double length = std::sqrt(ax * ax + ay * ay + az * az);
+    for (double c : {ax, ay, az}) rotations.push_back(float(c / length * std::sin(angle / 2)));
+    rotations.push_back(float(std::cos(angle / 2)));
+    for (double c : {std::sin(t), std::cos(1.7 * t), 0.1 * t}) vectors.push_back(float(c + 1e-4 * noise(rng)));
+  }
+  const Curve rotation = testing_curves::makeCurve(Path::kRotation, Interpolation::kLinear, 4, times, rotations);
+  const Curve vector = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, vectors);
+  size_t over = 0;
+  for (const double tolerance : {1e-3, 1e-2}) {
+    checkCubicFit(vector, tolerance, 0.0, HUGE_VAL, &over);
+    checkCubicFit(rotation, tolerance, 0.0, HUGE_VAL, &over);
+    checkCubicFit(rotation, tolerance, 1.0 / 32767, 1.0, &over);
+    if (testing::Test::HasFatalFailure()) return;
+    EXPECT_LT(fitCubicSpline(rotation, tolerance).kept.size(), rotation.keyCount() / 8) << tolerance;
+  }
+  EXPECT_EQ(over, 0u);
+}
+
 TEST(CubicFit, SmoothCurveNeedsFarFewerKeys) {
   // One second of a sine at 120 keys a second: the split keeps dozens of keys at
   // 1e-3, the cubic a handful.
