@@ -311,6 +311,7 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
     if (s > 0) std::copy_n(&in_tangent[(s - 1) * dim], dim, key);
     if (s + 1 < m) std::copy_n(&out_tangent[s * dim], dim, key + 2 * dim);
   }
+  result.kept.shrink_to_fit();  // held long: no slack
   result.ok = true;
   return result;
 }

@@ -626,6 +626,7 @@ SimplifyResult finishKept(Workspace& ws, const std::vector<uint8_t>& kept, Metho
   const size_t n = ws.key_count;
   SimplifyResult result;
   result.interpolation = Interpolation::kLinear;
+  result.kept.reserve(n - size_t(std::count(kept.begin(), kept.end(), uint8_t(0))));  // held long: no slack
   for (size_t k = 0; k < n; ++k) {
     if (kept[k]) result.kept.push_back(uint32_t(k));
   }
@@ -817,6 +818,7 @@ SimplifyResult CurveSimplifier::simplify(const Curve& curve, double tolerance, M
     // No workspace needed: finishKept's optimal and cubic parts do not apply.
     SimplifyResult result;
     result.interpolation = Interpolation::kLinear;
+    result.kept.reserve(n - size_t(std::count(kept.begin(), kept.end(), uint8_t(0))));  // held long: no slack
     for (size_t k = 0; k < n; ++k)
       if (kept[k]) result.kept.push_back(uint32_t(k));
     result.split_keys = uint32_t(result.kept.size());

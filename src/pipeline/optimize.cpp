@@ -1162,6 +1162,8 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       (*tolerance)[s] = 0;
     }
   };
+  // A trial that holds moves into best_results: every step makes `results` anew
+  // (run, runWith) before it reads it.
   std::vector<SimplifyResult> results, best_results;
   std::vector<double> best_tolerance;
   WorldError best_error;
@@ -1241,7 +1243,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       }
       found = true;
       found_factor = factor;
-      best_results = results;
+      best_results = std::move(results);
       best_tolerance = tolerance;
       best_error = error;
     }
@@ -1282,7 +1284,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       if (share > found_share && found_share > 0) guided_power = std::log(share / found_share) / std::log(factor / found_factor);
       found_factor = factor;
       found_share = share;
-      best_results = results;
+      best_results = std::move(results);
       best_tolerance = tolerance;
       best_error = std::move(error);
     }
@@ -1297,7 +1299,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
         continue;
       }
       found_factor = factor;
-      best_results = results;
+      best_results = std::move(results);
       best_tolerance = tolerance;
       best_error = std::move(error);
     }
@@ -1336,7 +1338,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           error = verify(results, trial);
           if (!failingNodes(error).empty()) break;
         }
-        best_results = results;
+        best_results = std::move(results);
         best_tolerance = trial;
         best_error = error;
       }
@@ -1360,7 +1362,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
         everyKey(&results, &tolerance);
         error = verify(results, tolerance);
       }
-      best_results = results;
+      best_results = std::move(results);
       best_tolerance = tolerance;
       best_error = error;
     }
@@ -1385,7 +1387,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
         if (estimatedAnimationBytes(animation, storage, trial, results) >= split_bytes) break;
         WorldError error = verify(results, trial);
         if (failingNodes(error).empty()) {
-          best_results = results;
+          best_results = std::move(results);
           best_tolerance = trial;
           best_error = std::move(error);
           break;
@@ -1399,7 +1401,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           if (estimatedAnimationBytes(animation, storage, retry, results) >= split_bytes) break;
           error = verify(results, retry);
           if (failingNodes(error).empty()) {
-            best_results = results;
+            best_results = std::move(results);
             best_tolerance = retry;
             best_error = std::move(error);
           }
