@@ -618,6 +618,16 @@ void prepare(Workspace& ws, const Curve& curve, const SimplifyOptions& options, 
   ws.rebuilt.resize(curve.dimension);
 }
 
+// The indices of the keys flagged in `kept`, ascending, without spare capacity
+// (results are held long).
+std::vector<uint32_t> keptIndices(const std::vector<uint8_t>& kept) {
+  std::vector<uint32_t> indices;
+  indices.reserve(kept.size() - size_t(std::count(kept.begin(), kept.end(), uint8_t(0))));
+  for (size_t k = 0; k < kept.size(); ++k)
+    if (kept[k]) indices.push_back(uint32_t(k));
+  return indices;
+}
+
 // Where the recursive split kept `kept` (flags): the result, with kOptimal's keys
 // where asked, CUBICSPLINE originals kept whole where that is not larger, measured
 // where asked.
@@ -626,10 +636,7 @@ SimplifyResult finishKept(Workspace& ws, const std::vector<uint8_t>& kept, Metho
   const size_t n = ws.key_count;
   SimplifyResult result;
   result.interpolation = Interpolation::kLinear;
-  result.kept.reserve(n - size_t(std::count(kept.begin(), kept.end(), uint8_t(0))));  // held long: no slack
-  for (size_t k = 0; k < n; ++k) {
-    if (kept[k]) result.kept.push_back(uint32_t(k));
-  }
+  result.kept = keptIndices(kept);
   result.split_keys = uint32_t(result.kept.size());
   if (method == Method::kOptimal && ws.options.criterion == Criterion::kAbsolute && result.kept.size() > 2) {
     std::vector<uint32_t> optimal;
@@ -818,9 +825,7 @@ SimplifyResult CurveSimplifier::simplify(const Curve& curve, double tolerance, M
     // No workspace needed: finishKept's optimal and cubic parts do not apply.
     SimplifyResult result;
     result.interpolation = Interpolation::kLinear;
-    result.kept.reserve(n - size_t(std::count(kept.begin(), kept.end(), uint8_t(0))));  // held long: no slack
-    for (size_t k = 0; k < n; ++k)
-      if (kept[k]) result.kept.push_back(uint32_t(k));
+    result.kept = keptIndices(kept);
     result.split_keys = uint32_t(result.kept.size());
     if (measure) measureInto(curve, result);
     return result;

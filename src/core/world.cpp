@@ -116,13 +116,11 @@ class Poser {
                                         [](double value, float time) { return value < double(time); }) -
                        times.begin());
       } else {
-        size_t lo = 0, hi = n;
-        while (lo < hi) {
-          const size_t mid = lo + (hi - lo) / 2;
-          if (t < double(keyTime(channel, mid))) hi = mid;
-          else lo = mid + 1;
-        }
-        after = lo;
+        const std::vector<uint32_t>& kept = *channel.view.kept;
+        const std::vector<float>& times = channel.curve->times;
+        after = size_t(std::upper_bound(kept.begin(), kept.end(), t,
+                                        [&](double value, uint32_t key) { return value < double(times[key]); }) -
+                       kept.begin());
       }
       cursor_[c] = after > 0 ? std::min(after - 1, n >= 2 ? n - 2 : 0) : 0;
       slerp_key_[c] = SIZE_MAX;

@@ -840,14 +840,13 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   std::vector<uint8_t> patched;
   if (meshopt || numbers || draco_indices) {
     const std::string json = for_tiny.dump();
-    const size_t json_chunk = doc.format == FileFormat::kGlb ? size_t(readU32(data + 12)) : 0;
-    if (owned && doc.format == FileFormat::kGlb && json.size() <= json_chunk) {
-      // The file's own bytes, which `owned` holds: the JSON chunk written over in
-      // place (padded with spaces, as GLB pads it), the other chunks where they are.
-      // No second copy of a large file.
-      uint8_t* chunk = owned->data() + 20;
+    if (owned && doc.format == FileFormat::kGlb && json.size() <= json_size) {
+      // The file's own bytes, which `owned` holds: the JSON chunk (where
+      // parseContainer found it) written over in place, padded with spaces as GLB
+      // pads it, the other chunks where they are. No second copy of a large file.
+      uint8_t* chunk = owned->data() + (json_text - data);
       std::memcpy(chunk, json.data(), json.size());
-      std::memset(chunk + json.size(), ' ', json_chunk - json.size());
+      std::memset(chunk + json.size(), ' ', json_size - json.size());
     } else {
       patched = rebuildContainer(json, data, size, doc.format);
     }

@@ -433,12 +433,13 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
 
   // 3. One output buffer: old views (verbatim), then the new times and values.
   std::vector<uint8_t> bin;
-  uint64_t new_bytes = 0;  // what the new accessors add, at most (reserved with the old)
-  for (const NewAccessor& accessor : new_accessors) new_bytes += accessor.bytes.size() + 3;
-  // And room for what goes before the BIN chunk in a GLB (its header, the JSON, the
-  // chunk header), so that the file is made in bin's own memory (see 5): at most
-  // the input's JSON and 512 bytes a new accessor, more than any edit adds.
-  if (format == FileFormat::kGlb) new_bytes += 28 + 3 + doc.json_bytes + 512 * new_accessors.size() + 65536;
+  // Reserved beyond the old bytes: the new accessors (each 4-aligned) and, in a GLB,
+  // room for what goes before the BIN chunk (header, JSON, chunk header), so that
+  // the file is made in bin's own memory (see 5): at most the input's JSON and 512
+  // bytes a new accessor, more than any edit adds.
+  uint64_t room = 0;
+  for (const NewAccessor& accessor : new_accessors) room += accessor.bytes.size() + 3;
+  if (format == FileFormat::kGlb) room += 28 + doc.json_bytes + 512 * new_accessors.size() + 65536;
   std::vector<int> view_map(view_count, -1);
   std::vector<uint64_t> view_offset(view_count, 0);
   const Json& views_in = rootArray(doc.json, "bufferViews");
@@ -452,7 +453,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     std::vector<uint64_t> buffer_base(doc.buffers.size(), 0);
     uint64_t total = 0;
     for (size_t b = 0; b < doc.buffers.size(); ++b) total = ((total + 3) & ~uint64_t(3)) + bufferSize(doc, b);
-    bin.reserve(size_t(total + new_bytes));
+    bin.reserve(size_t(total + room));
     for (size_t b = 0; b < doc.buffers.size(); ++b) {
       const uint64_t size = bufferSize(doc, b);
       bin.resize((bin.size() + 3) & ~size_t(3), 0);
@@ -465,7 +466,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       view_offset[v] = buffer_base[std::min(viewBuffer(v), doc.buffers.size() - 1)] + viewField(v, "byteOffset");
     }
   } else {
-    uint64_t total = new_bytes;
+    uint64_t total = room;
     for (size_t v = 0; v < view_count; ++v)
       if (view_kept[v]) total += viewField(v, "byteLength") + 6;
     bin.reserve(size_t(total));

@@ -448,10 +448,7 @@ void storedKeyValues(const void* context, size_t key, float* out) {
   const StoredKeyValues& stored = *static_cast<const StoredKeyValues*>(context);
   const Curve& input = *stored.input;
   if (input.interpolation != Interpolation::kCubicSpline) {
-    if (stored.choice->exception_keys.empty())
-      gltf::storedValues(input.keyValue(key), input.dimension, stored.choice->type, out);
-    else
-      storedKeys(input, *stored.choice, key, 1, out);
+    storedKeys(input, *stored.choice, key, 1, out);
     return;
   }
   thread_local std::vector<float> whole;  // in-tangent, value, out-tangent
@@ -534,30 +531,15 @@ Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, 
   const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
   if (choice.original || !choice.compact)
     return selectKeys(choice.original ? sampler.curve : choice.curve, result.kept, result.interpolation);
-  // selectKeys of the stored curve, from the kept keys alone.
+  // selectKeys of the stored curve, from the kept keys alone: the input's, rounded
+  // (zero tangents stay zero), then the exceptions among them.
   const Curve& input = sampler.curve;
-  Curve out;
-  out.path = input.path;
-  out.interpolation = result.interpolation;
-  out.dimension = input.dimension;
+  Curve out = selectKeys(input, result.kept, result.interpolation);
+  gltf::storedValues(out.values.data(), out.values.size(), choice.type, out.values.data());
   const size_t dim = input.dimension, in_stride = input.stride(), out_stride = out.stride();
-  const bool whole_key = (input.interpolation == Interpolation::kCubicSpline) ==
-                         (result.interpolation == Interpolation::kCubicSpline);
+  const bool whole_key = in_stride == out_stride;  // selectKeys' rule: the same layout, or the value alone
   const size_t in_offset = input.interpolation == Interpolation::kCubicSpline ? dim : 0;
   const size_t out_offset = result.interpolation == Interpolation::kCubicSpline ? dim : 0;
-  std::vector<float> times(result.kept.size());
-  out.values.assign(result.kept.size() * out_stride, 0.0f);
-  for (size_t i = 0; i < result.kept.size(); ++i) {
-    const size_t k = result.kept[i];
-    times[i] = input.times[k];
-    const float* key = input.values.data() + k * in_stride;
-    float* dst = out.values.data() + i * out_stride;
-    if (whole_key) std::copy_n(key, out_stride, dst);
-    else std::copy_n(key + in_offset, dim, dst + out_offset);
-  }
-  // Rounded all at once (a LINEAR output of a CUBICSPLINE input has zero tangents:
-  // rounded, still zero), then the exceptions among the kept keys.
-  gltf::storedValues(out.values.data(), out.values.size(), choice.type, out.values.data());
   for (size_t e = 0; e < choice.exception_keys.size(); ++e) {
     const auto it = std::lower_bound(result.kept.begin(), result.kept.end(), choice.exception_keys[e]);
     if (it == result.kept.end() || *it != choice.exception_keys[e]) continue;
@@ -566,7 +548,6 @@ Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, 
     if (whole_key) std::copy_n(key, out_stride, dst);
     else std::copy_n(key + in_offset, dim, dst + out_offset);
   }
-  out.times = std::move(times);
   return out;
 }
 
