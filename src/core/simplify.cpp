@@ -491,6 +491,10 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
     std::fill(lo.begin(), lo.end(), -HUGE_VAL);
     std::fill(hi.begin(), hi.end(), HUGE_VAL);
     bool boxes_meet = true;
+    // Rotations: the end's tangent (and its half angle), made for span [i, j - 1],
+    // is that of an interior sample of [i, j].
+    size_t end_sample = SIZE_MAX;
+    double end_reach = 0.0;
     const uint32_t last = std::min<uint64_t>(n - 1, uint64_t(i) + kOptimalSpan);
     for (uint32_t j = i + 1; j <= last && boxes_meet; ++j) {
       if (rotation && ws.path_prefix[size_t(j) * spk] - ws.path_prefix[size_t(i) * spk] >= kPi) break;
@@ -508,8 +512,13 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
           double r = tolerance * inv_dt;
           if (rotation) {
             double* tangent = &tangents[3 * (s - size_t(i) * spk)];
-            const double reach = relativeLog(&ws.sample_units[size_t(i) * spk * 4], &ws.sample_units[s * 4], tangent);
-            if (s == size_t(j) * spk) break;  // the end: no box
+            const double reach = s == end_sample ? end_reach
+                                                 : relativeLog(&ws.sample_units[size_t(i) * spk * 4], &ws.sample_units[s * 4], tangent);
+            if (s == size_t(j) * spk) {  // the end: no box
+              end_sample = s;
+              end_reach = reach;
+              break;
+            }
             double& limit = limits[s - size_t(i) * spk];
             limit = HUGE_VAL;
             if (reach > kTangentReach) continue;
@@ -557,16 +566,23 @@ bool optimalKeys(Workspace& ws, const std::vector<uint8_t>& split_kept, std::vec
         const double* wj = &tangents[3 * (size_t(j - i) * spk)];
         const double tj = ws.key_times[j];
         holds = true;
-        for (size_t s = size_t(i) * spk + 1; s < size_t(j) * spk && !fails; ++s) {
+        // Each interior sample either holds, fails the span, or leaves it to accept;
+        // the middle first, where a span that fails mostly does (the answer is the
+        // same in any order).
+        auto check = [&](size_t s) {
           const double u = detail::intervalFraction(ti, tj, ws.sample_times[s]);
           const double* w = &tangents[3 * (s - size_t(i) * spk)];
           const double dx = u * wj[0] - w[0], dy = u * wj[1] - w[1], dz = u * wj[2] - w[2];
           const double distance2 = dx * dx + dy * dy + dz * dz;
-          if (distance2 <= holds2) continue;
+          if (distance2 <= holds2) return;
           holds = false;
           const double limit = limits[s - size_t(i) * spk];
           fails = distance2 > limit * limit;
-        }
+        };
+        const size_t first = size_t(i) * spk + 1, end = size_t(j) * spk, middle = (first + end) / 2;
+        if (middle < end) check(middle);
+        for (size_t s = first; s < end && !fails; ++s)
+          if (s != middle) check(s);
       }
       if (fails || (!holds && !accept(ws, segment))) continue;
       best[j] = best[i] + 1;
