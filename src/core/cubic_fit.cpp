@@ -190,24 +190,34 @@ struct Fitter {
       *error_time = worst_time;
       return worst <= tolerance;
     }
-    for (size_t k = i; k < j; ++k) {
-      for (int q = k == i ? 1 : 0; q <= kSubsamples; ++q) {
-        const size_t p = k * (kSubsamples + 1) + size_t(q);
-        const double t = pointTime(p);
-        const double* original = pointValue(p);
-        evalSpan(t, out);
+    // Points 4i + 1 to 4j - 1: key i's own point is exact, and so is key j's.
+    const size_t first = i * (kSubsamples + 1) + 1, end = j * (kSubsamples + 1);
+    if (!measure) {
+      // Only whether every point holds: every kStride-th point first, where a span
+      // that fails mostly fails at once (the answer is the same in any order).
+      constexpr size_t kStride = 8;
+      auto holds = [&](size_t p) {
+        evalSpan(pointTime(p), out);
         if (quick && out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3] > 0.25) {
           // evaluateCurveInInterval normalized `out` (a rotation, not of length 0); the
           // quick test's margin is far above that rounding, and where it cannot tell,
           // the angle does.
           const int within = detail::rotationWithinQuick(pointUnit(p), out, tan2_quarter);
-          if (within == 0) return false;
-          if (within == 1) continue;
+          if (within >= 0) return within == 1;
         }
-        const double e = valueError(c.path, dim, out, original);
-        if (!(e <= tolerance) && !measure) return false;
-        if (!(e <= worst)) worst = e, worst_time = t;
-      }
+        return valueError(c.path, dim, out, pointValue(p)) <= tolerance;
+      };
+      for (size_t p = first + kStride / 2; p < end; p += kStride)
+        if (!holds(p)) return false;
+      for (size_t p = first; p < end; ++p)
+        if ((p - first) % kStride != kStride / 2 && !holds(p)) return false;
+      return true;
+    }
+    for (size_t p = first; p < end; ++p) {
+      const double t = pointTime(p);
+      evalSpan(t, out);
+      const double e = valueError(c.path, dim, out, pointValue(p));
+      if (!(e <= worst)) worst = e, worst_time = t;
     }
     *error = worst;
     *error_time = worst_time;
