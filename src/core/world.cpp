@@ -60,6 +60,38 @@ std::vector<double> restWorld(const Skeleton& skeleton) {
   return world;
 }
 
+// parent * composeTrs(t, q, s) into out (parent null: the TRS matrix itself): the
+// same products and sums as composeTrs then multiplyAffine, without the local matrix
+// in between (the pose's inner loop).
+inline void composeWorld(const double* parent, const double* t, const double* q, const double* s, double* out) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double n2 = x * x + y * y + z * z + w * w;
+  double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  if (n2 > 0) {
+    const double k = 2.0 / n2;
+    r[0] = 1 - k * (y * y + z * z), r[1] = k * (x * y + z * w), r[2] = k * (x * z - y * w);
+    r[3] = k * (x * y - z * w), r[4] = 1 - k * (x * x + z * z), r[5] = k * (y * z + x * w);
+    r[6] = k * (x * z + y * w), r[7] = k * (y * z - x * w), r[8] = 1 - k * (x * x + y * y);
+  }
+  double local[12];  // columns 0-2 (rotation times scale), then the translation
+  for (int c = 0; c < 3; ++c)
+    for (int row = 0; row < 3; ++row) local[c * 3 + row] = r[c * 3 + row] * s[c];
+  local[9] = t[0], local[10] = t[1], local[11] = t[2];
+  if (parent == nullptr) {
+    for (int c = 0; c < 4; ++c) {
+      for (int row = 0; row < 3; ++row) out[c * 4 + row] = local[c * 3 + row];
+      out[c * 4 + 3] = c == 3 ? 1 : 0;
+    }
+    return;
+  }
+  for (int c = 0; c < 4; ++c) {
+    const double* b = &local[c * 3];
+    for (int row = 0; row < 3; ++row)
+      out[c * 4 + row] = parent[row] * b[0] + parent[4 + row] * b[1] + parent[8 + row] * b[2] + (c == 3 ? parent[12 + row] : 0.0);
+    out[c * 4 + 3] = c == 3 ? 1 : 0;
+  }
+}
+
 double distance3(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
   return std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -150,17 +182,17 @@ class Poser {
       }
     }
     // poseToWorld's arithmetic, on the moving nodes only.
-    double local[16];
     for (size_t i : moving_order_) {
+      const int parent = skeleton_.parent[i];
+      const double* parent_world = parent < 0 ? nullptr : &world_[size_t(parent) * 16];
       if (skeleton_.has_matrix[i] && !animated_[i]) {
-        std::copy(&skeleton_.rest_matrix[i * 16], &skeleton_.rest_matrix[i * 16] + 16, local);
+        const double* local = &skeleton_.rest_matrix[i * 16];
+        if (parent_world) multiplyAffine(parent_world, local, &world_[i * 16]);
+        else std::copy(local, local + 16, &world_[i * 16]);
       } else {
         const double* p = &trs_[i * 10];
-        composeTrs(p, p + 3, p + 7, local);
+        composeWorld(parent_world, p, p + 3, p + 7, &world_[i * 16]);
       }
-      const int parent = skeleton_.parent[i];
-      if (parent < 0) std::copy(local, local + 16, &world_[i * 16]);
-      else multiplyAffine(&world_[size_t(parent) * 16], local, &world_[i * 16]);
     }
   }
 
