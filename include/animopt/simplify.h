@@ -152,8 +152,15 @@ struct CubicFit {
 // of O(kCubicSpan) each. Fewer keys than the linear reduction where the curve is
 // smooth, but each key stores three values. Stops (exceeded) as soon as it would keep
 // more than max_keys keys: a caller that only wants a fit below some size is spared
-// the rest.
+// the rest. pace (optional, ascending key indices, first and last included): the
+// reduction max_keys stands for; the fit then also stops once it falls so far behind
+// that reduction's pace that winning is not to be expected: more than
+// kCubicPaceSlack * max_keys * (pace's keys up to the fit's last kept key) / pace.size()
+// + kCubicPaceKeys keys so far.
+constexpr double kCubicPaceSlack = 1.25;
+constexpr size_t kCubicPaceKeys = 32;
 CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum = 0.0,
-                        double tangent_limit = HUGE_VAL, size_t max_keys = SIZE_MAX);
+                        double tangent_limit = HUGE_VAL, size_t max_keys = SIZE_MAX,
+                        const std::vector<uint32_t>* pace = nullptr);
 
 }  // namespace animopt

@@ -228,7 +228,7 @@ struct Fitter {
 }  // namespace
 
 CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum, double tangent_limit,
-                        size_t max_keys) {
+                        size_t max_keys, const std::vector<uint32_t>* pace) {
   CubicFit result;
   const size_t n = curve.keyCount();
   const uint32_t dim = curve.dimension;
@@ -271,6 +271,8 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
   result.curve.dimension = dim;
   std::vector<float> out_tangent, in_tangent;  // per kept span
   result.kept.push_back(0);
+  const size_t pace_keys = pace != nullptr && max_keys != SIZE_MAX ? pace->size() : 0;
+  size_t paced = 0;  // pace's keys up to the last kept one
   size_t i = 0;
   while (i + 1 < n) {
     // The longest feasible span from i: doubling, then bisection. A span of two
@@ -304,7 +306,12 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
     in_tangent.insert(in_tangent.end(), key1, key1 + dim);
     if (!(error <= result.max_error)) result.max_error = error, result.max_error_time = error_time;
     result.kept.push_back(uint32_t(good));
-    if (result.kept.size() > max_keys) {
+    // The pace's keys up to this one, and the fit's allowance there.
+    while (paced < pace_keys && (*pace)[paced] <= good) ++paced;
+    const double allowance =
+        pace_keys > 0 ? kCubicPaceSlack * double(max_keys) * double(paced) / double(pace_keys) + double(kCubicPaceKeys)
+                      : HUGE_VAL;
+    if (result.kept.size() > max_keys || double(result.kept.size()) > allowance) {
       result.kept.clear();
       result.exceeded = true;
       return result;

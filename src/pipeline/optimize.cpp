@@ -637,7 +637,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
     const uint64_t linear_bytes = result.kept.size() * (4 + value_bytes);
     const size_t max_keys = size_t((linear_bytes - 1) / (4 + 3 * value_bytes));
     CubicFit fit =
-        fitCubicSpline(source, simplify_options.tolerance, quantum, quantum > 0 ? 1.0 : HUGE_VAL, max_keys);
+        fitCubicSpline(source, simplify_options.tolerance, quantum, quantum > 0 ? 1.0 : HUGE_VAL, max_keys, &result.kept);
     if (fit.ok && fit.max_error <= simplify_options.tolerance &&
         fit.kept.size() * (4 + 3 * value_bytes) < linear_bytes) {
       SimplifyResult cubic;

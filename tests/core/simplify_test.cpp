@@ -813,6 +813,41 @@ TEST(CubicFit, SmoothCurveNeedsFarFewerKeys) {
             2u);
 }
 
+// The pace: a fit far behind the reduction it has to beat stops early; one that
+// keeps up is the fit without a pace, key for key.
+TEST(CubicFit, StopsWhereItFallsBehindThePace) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<float> times, values;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k / 120.0;
+    times.push_back(float(t));
+    for (double c : {std::sin(t), std::cos(1.7 * t), 0.1 * t}) values.push_back(float(c + 2e-4 * noise(rng)));
+  }
+  const Curve curve = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, values);
+  const CubicFit free = fitCubicSpline(curve, 1e-3);
+  ASSERT_TRUE(free.ok);
+  const size_t keys = free.kept.size();
+  ASSERT_GT(keys, kCubicPaceKeys + 10);  // more than the allowance at the start
+  // A pace spread evenly over the curve, with room for the fit's own keys: the same fit.
+  std::vector<uint32_t> even;
+  for (uint32_t k = 0; k < 4000; k += 7) even.push_back(k);
+  even.push_back(3999);
+  const CubicFit paced = fitCubicSpline(curve, 1e-3, 0.0, HUGE_VAL, keys, &even);
+  ASSERT_TRUE(paced.ok);
+  EXPECT_EQ(paced.kept, free.kept);
+  // Room for the same keys overall, but a pace that keeps nearly all of them at the
+  // end: the fit is far behind it on the way and stops.
+  std::vector<uint32_t> late = {0};
+  for (uint32_t k = 3600; k < 4000; ++k) late.push_back(k);
+  const CubicFit behind = fitCubicSpline(curve, 1e-3, 0.0, HUGE_VAL, keys, &late);
+  EXPECT_FALSE(behind.ok);
+  EXPECT_TRUE(behind.exceeded);
+  EXPECT_TRUE(behind.kept.empty());
+  // Without the pace that room is enough.
+  EXPECT_TRUE(fitCubicSpline(curve, 1e-3, 0.0, HUGE_VAL, keys).ok);
+}
+
 TEST(CubicFit, OnlyLinearCurvesOfTwoKeysOrMore) {
   const Curve step = testing_curves::makeCurve(Path::kTranslation, Interpolation::kStep, 3, {0, 1, 2},
                                                {0, 0, 0, 1, 1, 1, 2, 2, 2});
