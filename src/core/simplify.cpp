@@ -180,6 +180,9 @@ void findSplit(Workspace& ws, Segment& segment) {
     const uint32_t cdim = ws.candidate_dimension;
     const double* ca = &ws.candidates[size_t(a) * cdim];
     const double* cb = &ws.candidates[size_t(b) * cdim];
+    // The first key of largest sqrt(sum): the root only where the sum grows past the
+    // largest so far (below it the root cannot be larger either).
+    double largest_sum = -1.0;
     for (uint32_t k = from; k < to; ++k) {
       const double u = detail::intervalFraction(ws.key_times[a], ws.key_times[b], ws.key_times[k]);
       const double* ck = &ws.candidates[size_t(k) * cdim];
@@ -188,10 +191,12 @@ void findSplit(Workspace& ws, Segment& segment) {
         const double d = ck[i] - (ca[i] + u * (cb[i] - ca[i]));
         sum += d * d;
       }
+      if (!(sum > largest_sum)) continue;
       const double deviation = std::sqrt(sum);
       if (deviation > segment.deviation) {
         segment.deviation = deviation;
         segment.split = k;
+        largest_sum = sum;
       }
     }
     return;
@@ -225,22 +230,47 @@ void findSplit(Workspace& ws, Segment& segment) {
   segment.significance = segment.deviation / chord;
 }
 
+// A rotation segment whose original path spans pi or more (see top).
+bool spansHalfTurn(const Workspace& ws, const Segment& segment) {
+  if (ws.path_prefix.empty()) return false;
+  const double start = ws.path_prefix[size_t(segment.first) * ws.samples_per_key];
+  const double end = ws.path_prefix[size_t(segment.last) * ws.samples_per_key];
+  return end - start >= kPi;
+}
+
+// The interior key whose path length from the start is nearest the middle of the
+// segment's path (ties: the lower index). The path is non-decreasing along the keys,
+// so its distance to the middle falls, then rises: a binary search finds the first key
+// at or past the middle, and the key before it, or the first of the keys that share
+// its path length, may be nearer.
+uint32_t pathMiddle(const Workspace& ws, const Segment& segment) {
+  const size_t spk = ws.samples_per_key;
+  auto path = [&](uint32_t k) { return ws.path_prefix[size_t(k) * spk]; };
+  const double middle = 0.5 * (path(segment.first) + path(segment.last));
+  uint32_t lo = segment.first + 1, hi = segment.last;  // the first key in [lo, hi) at or past the middle
+  while (lo < hi) {
+    const uint32_t mid = lo + (hi - lo) / 2;
+    if (path(mid) < middle) lo = mid + 1;
+    else hi = mid;
+  }
+  const uint32_t after = lo;  // segment.last where every interior key is before the middle
+  if (after == segment.first + 1) return after;
+  // The key before: the first of those with its path length.
+  const double before_path = path(after - 1);
+  uint32_t first_equal = segment.first + 1, upper = after - 1;
+  while (first_equal < upper) {
+    const uint32_t mid = first_equal + (upper - first_equal) / 2;
+    if (path(mid) < before_path) first_equal = mid + 1;
+    else upper = mid;
+  }
+  if (after == segment.last) return first_equal;
+  return std::abs(before_path - middle) <= std::abs(path(after) - middle) ? first_equal : after;
+}
+
 // Rotation segments spanning pi or more of path split at their path's middle (see top).
 void findSplitOrPathMiddle(Workspace& ws, Segment& segment) {
   findSplit(ws, segment);
-  if (ws.path_prefix.empty()) return;
-  const double start = ws.path_prefix[size_t(segment.first) * ws.samples_per_key];
-  const double end = ws.path_prefix[size_t(segment.last) * ws.samples_per_key];
-  if (end - start < kPi) return;
-  const double middle = 0.5 * (start + end);
-  double best = -1.0;
-  for (uint32_t k = segment.first + 1; k < segment.last; ++k) {
-    const double distance = std::abs(ws.path_prefix[size_t(k) * ws.samples_per_key] - middle);
-    if (best < 0.0 || distance < best) {
-      best = distance;
-      segment.split = k;
-    }
-  }
+  if (spansHalfTurn(ws, segment)) segment.split = pathMiddle(ws, segment);
 }
 
 // valueError(rotation, sample s, rebuilt) <= tolerance for a unit `rebuilt`: the
@@ -323,18 +353,20 @@ double maxDeviation(Workspace& ws, const Segment& segment) {
   if (curve.path == Path::kRotation) {
     const double da[4] = {e.va[0], e.va[1], e.va[2], e.va[3]}, db[4] = {e.vb[0], e.vb[1], e.vb[2], e.vb[3]};
     const Slerp slerp(da, db);
-    ws.ratios.resize(std::max<size_t>(ws.ratios.size(), 4 * (e.s1 - e.s0)));
-    double* rebuilt = ws.ratios.data();  // 4 a sample, then their ratios in place
+    ws.ratios.resize(std::max<size_t>(ws.ratios.size(), 5 * (e.s1 - e.s0)));
+    double* rebuilt = ws.ratios.data();  // 4 a sample, then each sample's ratio
+    double* ratio = rebuilt + 4 * (e.s1 - e.s0);
     double top = 0.0;
     for (size_t s = e.s0 + 1; s < e.s1; ++s) {
       double* r = rebuilt + 4 * (s - e.s0 - 1);
       slerp.at(detail::intervalFraction(e.ta, e.tb, ws.sample_times[s]), r);
-      top = std::max(top, detail::halfAngleRatio(&ws.sample_units[s * 4], r));
+      ratio[s - e.s0 - 1] = detail::halfAngleRatio(&ws.sample_units[s * 4], r);
+      top = std::max(top, ratio[s - e.s0 - 1]);
     }
     const double near_top = top * (1.0 - 1e-6);
     for (size_t s = e.s0 + 1; s < e.s1; ++s) {
-      const double* r = rebuilt + 4 * (s - e.s0 - 1);
-      if (detail::halfAngleRatio(&ws.sample_units[s * 4], r) >= near_top) largest = std::max(largest, valueError(Path::kRotation, 4, &ws.sample_values[s * 4], r));
+      if (ratio[s - e.s0 - 1] >= near_top)
+        largest = std::max(largest, valueError(Path::kRotation, 4, &ws.sample_values[s * 4], rebuilt + 4 * (s - e.s0 - 1)));
     }
     return largest;
   }
@@ -791,10 +823,14 @@ std::vector<double> CurveSimplifier::exactReach(const Curve& curve, uint32_t* de
   while (!stack.empty()) {
     Pending p = stack.back();
     stack.pop_back();
-    findSplitOrPathMiddle(ws, p.segment);
+    // A half turn of path: no tolerance accepts the segment, and it splits at its
+    // path's middle (findSplit's deviation is of no use here).
+    const bool half_turn = spansHalfTurn(ws, p.segment);
+    if (half_turn) p.segment.split = pathMiddle(ws, p.segment);
+    else findSplit(ws, p.segment);
     const uint32_t k = p.segment.split;
     deepest = std::max(deepest, p.segment.depth + 1);
-    const double r = std::min(p.reach, maxDeviation(ws, p.segment));
+    const double r = std::min(p.reach, half_turn ? HUGE_VAL : maxDeviation(ws, p.segment));
     reach[k] = r;
     push(p.segment.first, k, p.segment.depth + 1, r);
     push(k, p.segment.last, p.segment.depth + 1, r);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "animopt/error.h"
@@ -151,6 +152,60 @@ TEST(SimplifyCurve, SpinSplitsBelowHalfTurn) {
                                      std::vector<float>(times.begin(), times.begin() + 18),
                                      std::vector<float>(values.begin(), values.begin() + 72));
   EXPECT_EQ(simplify(short_spin, 1e-4).kept, (Keys{0, 17}));
+}
+
+TEST(CurveSimplifier, SpinsWithPausesSplitAtTheirPathMiddles) {
+  // Five turns about a wandering axis with pauses (keys that repeat, so the path
+  // stalls: the nearest key to a middle is then the first of a pause) and a little noise: the split tree finds each half-turn segment's path
+  // middle (a binary search over the path) where simplifyCurve's split does.
+  std::mt19937 rng(21);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<float> times, values;
+  double angle = 0.0;
+  for (int k = 0; k < 900; ++k) {
+    times.push_back(float(k) / 30.0f);
+    const bool pause = (k / 40) % 3 == 1 || k % 4 != 0;  // long pauses, and steps
+    if (!pause) angle += 2.0 * kPi * 5.0 / 150.0 + 0.002 * noise(rng);
+    for (float c : quatAxisAngle(std::sin(0.2 * angle), std::cos(0.3 * angle), 0.5, angle)) values.push_back(c);
+  }
+  const Curve curve = makeCurve(Path::kRotation, Interpolation::kLinear, 4, times, values);
+  const CurveSimplifier simplifier(curve);
+  size_t kept_total = 0;
+  for (double tolerance : {1e-4, 1e-3, 1e-2, 0.1, 1.0}) {
+    const SimplifyResult direct = simplify(curve, tolerance);
+    EXPECT_EQ(simplifier.simplify(tolerance).kept, direct.kept) << tolerance;
+    kept_total += direct.kept.size();
+  }
+  EXPECT_GT(kept_total, 50u);
+  // At 3 radians every segment shorter than a half turn of path holds (a path of
+  // length L < pi strays at most L / 2 from its chord), so the keys kept are the path
+  // middles alone: at each step the key whose path length is nearest the middle of
+  // its segment's (the lower on a tie), found here by a plain scan.
+  std::vector<double> path(curve.keyCount(), 0.0);
+  for (size_t k = 1; k < curve.keyCount(); ++k) {
+    const float* a = curve.keyValue(k - 1);
+    const float* b = curve.keyValue(k);
+    const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
+    path[k] = path[k - 1] + rotationAngle(da, db);
+  }
+  Keys expected = {0, uint32_t(curve.keyCount() - 1)};
+  std::vector<std::pair<uint32_t, uint32_t>> pending = {{0, uint32_t(curve.keyCount() - 1)}};
+  while (!pending.empty()) {
+    const auto [first, last] = pending.back();
+    pending.pop_back();
+    if (path[last] - path[first] < kPi) continue;
+    const double middle = 0.5 * (path[first] + path[last]);
+    uint32_t split = first + 1;
+    for (uint32_t k = first + 1; k < last; ++k)
+      if (std::abs(path[k] - middle) < std::abs(path[split] - middle)) split = k;
+    expected.push_back(split);
+    pending.push_back({first, split});
+    pending.push_back({split, last});
+  }
+  std::sort(expected.begin(), expected.end());
+  EXPECT_GE(expected.size(), 11u);  // 5 turns: 10 half turns at least
+  EXPECT_EQ(simplify(curve, 3.0).kept, expected);
+  EXPECT_EQ(simplifier.simplify(3.0).kept, expected);
 }
 
 TEST(SimplifyCurve, CubicBecomesLinearOnlyWithinTolerance) {
