@@ -1235,6 +1235,10 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     // further; after a failure, between the two, aiming at 95%). Each step verified
     // like any other. These steps reduce with the split alone and no cubic fits, the
     // quick parts; step 4 then runs the chosen method with fits at the factor found.
+    // They stop once the factor that held and the one that failed are within
+    // kGuidedBracket of each other: a step between them would save a few percent of
+    // the bytes at most (the 10-minute reference input: 1%, and it failed), for a
+    // verification.
     const double verification_cost = quick ? expected : double(best_error.sample_count) * double(best_error.point_count);
     const bool guided = found && heavy && verification_cost <= kGuidedVerification;
     if (guided) {
@@ -1242,11 +1246,13 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       split_options.cubic = false;
     }
     double found_share = found ? worstShare(best_error) : 0.0, failed_share = 0;
+    constexpr double kGuidedBracket = 1.25;
     for (int step = 0; guided && step < kGuidedSteps; ++step) {
       double factor = 0;
       if (failed_factor > 0) {
         if (failed_share > found_share && found_share > 0)
           guided_power = std::log(failed_share / found_share) / std::log(failed_factor / found_factor);
+        if (failed_factor < found_factor * kGuidedBracket) break;  // (the power measured stays of use)
         factor = found_factor * std::pow(0.95 / std::max(found_share, 1e-300), 1.0 / guided_power);
         factor = std::min(failed_factor / 1.02, std::max(found_factor * 1.02, factor));
       } else {
