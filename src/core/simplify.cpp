@@ -69,7 +69,7 @@ struct Workspace {
   std::vector<double> sample_units;   // rotation: the reference values normalized
   double tan2_quarter_tolerance = 0.0;  // rotation: tan^2(tolerance / 4)
   uint32_t candidate_dimension = 0;
-  std::vector<double> candidates;     // raw values or continuous axis-angle
+  std::vector<float> candidates;      // raw values or continuous axis-angle (floats: what they are made as)
   std::vector<double> normalized;     // kLowe: (time, candidates) scaled, 1 + candidate_dimension each
   std::vector<double> rebuilt;        // dimension
   std::vector<double> direction;      // kLowe chord, 1 + candidate_dimension
@@ -125,11 +125,13 @@ void buildCandidates(Workspace& ws) {
   const uint32_t cdim = ws.candidate_dimension;
   ws.candidates.resize(n * cdim);
   if (curve.path == Path::kRotation) {
-    std::vector<float> quaternions(4 * n);
-    std::vector<float> axis_angle(4 * n);
-    for (size_t k = 0; k < n; ++k) std::memcpy(&quaternions[4 * k], curve.keyValue(k), 4 * sizeof(float));
-    quaternionsToAxisAngle(quaternions.data(), n, axis_angle.data());
-    for (size_t i = 0; i < 4 * n; ++i) ws.candidates[i] = axis_angle[i];
+    // The key values in place where they lie 4 floats apart (LINEAR, STEP).
+    std::vector<float> quaternions;
+    if (curve.stride() != 4) {
+      quaternions.resize(4 * n);
+      for (size_t k = 0; k < n; ++k) std::memcpy(&quaternions[4 * k], curve.keyValue(k), 4 * sizeof(float));
+    }
+    quaternionsToAxisAngle(curve.stride() == 4 ? curve.values.data() : quaternions.data(), n, ws.candidates.data());
   } else {
     for (size_t k = 0; k < n; ++k) {
       const float* v = curve.keyValue(k);
@@ -148,11 +150,11 @@ void buildCandidates(Workspace& ws) {
     double lo = ws.candidates[i];
     double hi = lo;
     for (size_t k = 1; k < n; ++k) {
-      lo = std::min(lo, ws.candidates[k * cdim + i]);
-      hi = std::max(hi, ws.candidates[k * cdim + i]);
+      lo = std::min(lo, double(ws.candidates[k * cdim + i]));
+      hi = std::max(hi, double(ws.candidates[k * cdim + i]));
     }
     const double scale = hi > lo ? 1.0 / (hi - lo) : 1.0;
-    for (size_t k = 0; k < n; ++k) ws.normalized[k * ndim + 1 + i] = ws.candidates[k * cdim + i] * scale;
+    for (size_t k = 0; k < n; ++k) ws.normalized[k * ndim + 1 + i] = double(ws.candidates[k * cdim + i]) * scale;
   }
 }
 
@@ -178,17 +180,17 @@ void findSplit(Workspace& ws, Segment& segment) {
   segment.significance = 0.0;
   if (ws.options.criterion == Criterion::kAbsolute) {
     const uint32_t cdim = ws.candidate_dimension;
-    const double* ca = &ws.candidates[size_t(a) * cdim];
-    const double* cb = &ws.candidates[size_t(b) * cdim];
+    const float* ca = &ws.candidates[size_t(a) * cdim];
+    const float* cb = &ws.candidates[size_t(b) * cdim];
     // The first key of largest sqrt(sum): the root only where the sum grows past the
     // largest so far (below it the root cannot be larger either).
     double largest_sum = -1.0;
     for (uint32_t k = from; k < to; ++k) {
       const double u = detail::intervalFraction(ws.key_times[a], ws.key_times[b], ws.key_times[k]);
-      const double* ck = &ws.candidates[size_t(k) * cdim];
+      const float* ck = &ws.candidates[size_t(k) * cdim];
       double sum = 0.0;
       for (uint32_t i = 0; i < cdim; ++i) {
-        const double d = ck[i] - (ca[i] + u * (cb[i] - ca[i]));
+        const double d = double(ck[i]) - (double(ca[i]) + u * (double(cb[i]) - double(ca[i])));
         sum += d * d;
       }
       if (!(sum > largest_sum)) continue;
