@@ -51,10 +51,29 @@ ComponentType toComponentType(int component_type) {
   }
 }
 
+// A bufferView's bytes, in memory or (a buffer evicted to its file: see
+// Document::Impl::buffers) read from the file a range at a time.
 struct ViewRange {
-  const uint8_t* data = nullptr;
+  const Document::Impl* doc = nullptr;
+  size_t buffer = 0;
+  uint64_t offset = 0;  // in the buffer
   uint64_t length = 0;
   uint64_t stride = 0;  // 0: tightly packed
+  std::vector<uint8_t> scratch;
+
+  // Bytes [from, from + count) of the view (within its length) at *out, valid until
+  // the next call.
+  Status bytes(uint64_t from, uint64_t count, const uint8_t** out) {
+    const bool evicted = buffer < doc->sources.size() && doc->sources[buffer].file;
+    if (!evicted) {
+      *out = doc->buffers[buffer].data() + offset + from;
+      return Status();
+    }
+    scratch.resize(size_t(count));
+    ANIMOPT_RETURN_IF_ERROR(copyBufferBytes(*doc, buffer, offset + from, count, scratch.data()));
+    *out = scratch.data();
+    return Status();
+  }
 };
 
 Status readBufferView(const Document::Impl& doc, const Json& object, const char* key, const std::string& place,
@@ -71,15 +90,17 @@ Status readBufferView(const Document::Impl& doc, const Json& object, const char*
   ANIMOPT_RETURN_IF_ERROR(readUnsigned(view, "byteOffset", false, &offset, view_place));
   ANIMOPT_RETURN_IF_ERROR(readUnsigned(view, "byteLength", true, &length, view_place));
   ANIMOPT_RETURN_IF_ERROR(readUnsigned(view, "byteStride", false, &stride, view_place));
-  const std::vector<uint8_t>& buffer = doc.buffers[size_t(buffer_index)];
+  const uint64_t buffer_size = bufferSize(doc, size_t(buffer_index));
   if (length == 0) return invalidInput(view_place + ": byteLength is 0");
-  if (offset > buffer.size() || length > buffer.size() - offset)
+  if (offset > buffer_size || length > buffer_size - offset)
     return invalidInput(view_place + ": bytes " + std::to_string(offset) + ".." + std::to_string(offset + length) +
-                        " exceed buffer " + std::to_string(buffer_index) + " (" + std::to_string(buffer.size()) +
+                        " exceed buffer " + std::to_string(buffer_index) + " (" + std::to_string(buffer_size) +
                         " bytes)");
   if (view.contains("byteStride") && (stride < 4 || stride > 252 || stride % 4 != 0))
     return invalidInput(view_place + ": byteStride " + std::to_string(stride) + " is not a multiple of 4 in 4..252");
-  out->data = buffer.data() + offset;
+  out->doc = &doc;
+  out->buffer = size_t(buffer_index);
+  out->offset = offset;
   out->length = length;
   out->stride = stride;
   return Status();
@@ -239,10 +260,17 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
       return invalidInput(where + ": " + std::to_string(count) + " elements of " + std::to_string(element_bytes) +
                           " bytes at offset " + std::to_string(byte_offset) + " exceed its bufferView (" +
                           std::to_string(view.length) + " bytes)");
+    // In blocks of about 1 MB where the bytes are read from the file.
     float* dst = out->values.data();
-    for (uint64_t i = 0; i < count; ++i) {
-      const uint8_t* element = view.data + byte_offset + i * stride;
-      for (uint32_t c = 0; c < components; ++c) *dst++ = decodeComponent(element + c * component_bytes, component_type);
+    const uint64_t block = std::max<uint64_t>(1, (uint64_t(1) << 20) / stride);
+    for (uint64_t first = 0; first < count; first += block) {
+      const uint64_t n = std::min(block, count - first);
+      const uint8_t* base = nullptr;
+      ANIMOPT_RETURN_IF_ERROR(view.bytes(byte_offset + first * stride, (n - 1) * stride + element_bytes, &base));
+      for (uint64_t i = 0; i < n; ++i) {
+        const uint8_t* element = base + i * stride;
+        for (uint32_t c = 0; c < components; ++c) *dst++ = decodeComponent(element + c * component_bytes, component_type);
+      }
     }
   }
 
@@ -276,9 +304,13 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
       return invalidInput(sparse_place + " indices: " + std::to_string(sparse_count) + " indices exceed their bufferView");
     if (value_offset > value_view.length || sparse_count > (value_view.length - value_offset) / element_bytes)
       return invalidInput(sparse_place + " values: " + std::to_string(sparse_count) + " values exceed their bufferView");
+    const uint8_t* index_data = nullptr;
+    const uint8_t* value_data = nullptr;
+    ANIMOPT_RETURN_IF_ERROR(index_view.bytes(index_offset, sparse_count * index_bytes, &index_data));
+    ANIMOPT_RETURN_IF_ERROR(value_view.bytes(value_offset, sparse_count * element_bytes, &value_data));
     uint64_t previous = 0;
     for (uint64_t i = 0; i < sparse_count; ++i) {
-      const uint8_t* p = index_view.data + index_offset + i * index_bytes;
+      const uint8_t* p = index_data + i * index_bytes;
       uint64_t target = 0;
       if (index_bytes == 1) target = *p;
       else if (index_bytes == 2) { uint16_t v; std::memcpy(&v, p, 2); target = v; }
@@ -289,7 +321,7 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
       if (i > 0 && target <= previous)
         return invalidInput(sparse_place + ": indices not strictly increasing at " + std::to_string(i));
       previous = target;
-      const uint8_t* element = value_view.data + value_offset + i * element_bytes;
+      const uint8_t* element = value_data + i * element_bytes;
       for (uint32_t c = 0; c < components; ++c)
         out->values[size_t(target * components + c)] = decodeComponent(element + c * component_bytes, component_type);
     }

@@ -33,10 +33,10 @@ struct Document::Impl {
 
   Json json;                                 // the input's document, key order kept
   // Resolved bytes of each buffer. A buffer that is a range of an input file (a
-  // GLB's BIN chunk or an external .bin, loaded by loadFile) is emptied once the
-  // curves are decoded and read again from the file when it is written (sources):
-  // the curves are the working copy of the animation data, and the rest of the
-  // buffer is only needed then. Read buffers through bufferSize / copyBufferBytes /
+  // GLB's BIN chunk or an external .bin, loaded by loadFile) is not held: the
+  // curves are decoded from the file, and the rest is read again from it when the
+  // document is written (sources). The curves are the working copy of the
+  // animation data. Read buffers through bufferSize / copyBufferBytes /
   // makeBuffersResident.
   std::vector<std::vector<uint8_t>> buffers;
   std::vector<BufferSource> sources;         // per buffer, or empty: every buffer in memory

@@ -573,6 +573,20 @@ std::vector<uint8_t> rebuildContainer(const std::string& json, const uint8_t* da
   return out;
 }
 
+// A GLB of the JSON text and `length` bytes of a BIN chunk (padded with zeros).
+std::vector<uint8_t> glbWithBin(const std::string& json, const uint8_t* bin, size_t length) {
+  const size_t json_padded = (json.size() + 3) & ~size_t(3), bin_padded = (length + 3) & ~size_t(3);
+  std::vector<uint8_t> out(12 + 8 + json_padded + 8 + bin_padded, 0);
+  std::memcpy(out.data() + 20, json.data(), json.size());
+  std::memset(out.data() + 20 + json.size(), ' ', json_padded - json.size());
+  const uint32_t header[5] = {kGlbMagic, 2, uint32_t(out.size()), uint32_t(json_padded), kChunkJson};
+  std::memcpy(out.data(), header, sizeof header);
+  const uint32_t bin_header[2] = {uint32_t(bin_padded), kChunkBin};
+  std::memcpy(out.data() + 20 + json_padded, bin_header, sizeof bin_header);
+  std::memcpy(out.data() + 28 + json_padded, bin, length);
+  return out;
+}
+
 // What tinygltf would refuse with a message naming no place: checked first.
 Status checkBufferViewsJson(const Json& root) {
   const Json& views = rootArray(root, "bufferViews");
@@ -733,10 +747,10 @@ Status checkViewRanges(const Document::Impl& doc) {
     (void)readUnsigned(views[v], "byteLength", false, &length, "");
     (void)readUnsigned(views[v], "buffer", false, &buffer, "");
     if (buffer >= doc.buffers.size()) continue;
-    const bool meshopt_fallback = doc.buffers[size_t(buffer)].size() <= 1 && !views[v].contains("extensions") &&
+    const uint64_t size = bufferSize(doc, size_t(buffer));
+    const bool meshopt_fallback = size <= 1 && !views[v].contains("extensions") &&
                                   rootArray(doc.json, "buffers")[size_t(buffer)].contains("extensions");
     if (meshopt_fallback) continue;
-    const uint64_t size = doc.buffers[size_t(buffer)].size();
     if (offset > size || length > size - offset)
       return invalidInput("bufferView " + std::to_string(v) + ": bytes " + std::to_string(offset) + ".." +
                           std::to_string(offset + length) + " exceed buffer " + std::to_string(buffer) + " (" +
@@ -837,8 +851,55 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
               primitive["indices"].get<uint64_t>() < no_view.size() && no_view[primitive["indices"].get<uint64_t>()])
             primitive.erase("indices");
   }
+  // Buffers that stay in their files (loadFile, no meshopt to decode): a GLB's BIN
+  // chunk that buffer 0 is, and external files that one buffer each reads. tinygltf
+  // reads a copy of the JSON in which they are cut to the bytes it reads itself (the
+  // images in their bufferViews, whose bytes it does not decode; else 1 byte), the
+  // curves are decoded from the files (Document::Impl::sources), and so no second
+  // copy of a large buffer is ever held: the file's bytes go before the curves are
+  // made.
+  uint64_t bin_length = 0;           // buffer 0's byteLength, where it stays in the GLB file
+  std::vector<uint64_t> left(rootArray(doc.json, "buffers").size(), 0);  // per buffer: its byteLength where left
+  std::vector<std::pair<std::string, uint64_t>> tiny_sizes = external;  // what tinygltf reads of each file
+  if (file && owned && !meshopt) {
+    const Json& buffers_json = rootArray(doc.json, "buffers");
+    if (doc.format == FileFormat::kGlb && bin_size != SIZE_MAX && !buffers_json.empty() && buffers_json[0].is_object() &&
+        !buffers_json[0].contains("uri") && buffers_json[0].contains("byteLength") &&
+        buffers_json[0]["byteLength"].is_number_unsigned() && buffers_json[0]["byteLength"].get<uint64_t>() > 0 &&
+        buffers_json[0]["byteLength"].get<uint64_t>() <= bin_size)
+      left[0] = bin_length = buffers_json[0]["byteLength"].get<uint64_t>();
+    for (size_t i = 0; i < external.size(); ++i) {
+      const size_t uses = size_t(std::count_if(external.begin(), external.end(),
+                                               [&](const auto& e) { return e.first == external[i].first; }));
+      if (uses == 1 && external_buffers[i] < left.size()) left[external_buffers[i]] = external[i].second;
+    }
+  }
+  std::vector<uint64_t> tiny_length(left.size(), 0);  // per buffer left: the bytes tinygltf gets
+  if (std::any_of(left.begin(), left.end(), [](uint64_t l) { return l > 0; })) {
+    const Json& views = rootArray(doc.json, "bufferViews");
+    for (size_t b = 0; b < left.size(); ++b)
+      if (left[b] > 0) tiny_length[b] = 1;
+    for (const Json& image : rootArray(doc.json, "images")) {
+      uint64_t v = 0, buffer = 0, offset = 0, length = 0;
+      if (!image.is_object() || !readUnsigned(image, "bufferView", true, &v, "").ok() || v >= views.size()) continue;
+      (void)readUnsigned(views[size_t(v)], "buffer", false, &buffer, "");
+      (void)readUnsigned(views[size_t(v)], "byteOffset", false, &offset, "");
+      (void)readUnsigned(views[size_t(v)], "byteLength", false, &length, "");
+      if (buffer < left.size() && left[buffer] > 0)
+        tiny_length[buffer] = std::max(tiny_length[buffer], std::min(left[buffer], offset + length));
+    }
+    if (!(meshopt || numbers || draco_indices)) for_tiny = doc.json;
+    for (size_t b = 0; b < left.size(); ++b)
+      if (left[b] > 0) for_tiny["buffers"][b]["byteLength"] = tiny_length[b];
+    for (size_t i = 0; i < external.size(); ++i)
+      if (left[external_buffers[i]] > 0) tiny_sizes[i].second = tiny_length[external_buffers[i]];
+  }
+  const uint64_t tiny_bin = bin_length > 0 ? tiny_length[0] : 0;  // the BIN bytes tinygltf gets
+  const bool cut = std::any_of(left.begin(), left.end(), [](uint64_t l) { return l > 0; });
   std::vector<uint8_t> patched;
-  if (meshopt || numbers || draco_indices) {
+  if (bin_length > 0) {
+    patched = glbWithBin(for_tiny.dump(), data + bin_offset, size_t(tiny_bin));
+  } else if (meshopt || numbers || draco_indices || cut) {
     const std::string json = for_tiny.dump();
     if (owned && doc.format == FileFormat::kGlb && json.size() <= json_size) {
       // The file's own bytes, which `owned` holds: the JSON chunk (where
@@ -852,24 +913,39 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
     }
   }
   TinyLoadResult tiny = !patched.empty() ? tinyLoad(patched.data(), patched.size(), doc.format == FileFormat::kGlb,
-                                                    base_dir, options.max_file_bytes, external)
+                                                    base_dir, options.max_file_bytes, tiny_sizes)
                                          : tinyLoad(data, size, doc.format == FileFormat::kGlb, base_dir,
-                                                    options.max_file_bytes, external);
+                                                    options.max_file_bytes, tiny_sizes);
   if (!tiny.ok) {
     std::string message = firstLine(tiny.error.empty() ? std::string("tinygltf could not load the file") : tiny.error);
     return invalidInput(message);
   }
   doc.buffers = std::move(tiny.buffers);
+  if (cut && doc.buffers.size() == left.size()) {
+    // The buffers left in their files are read from there from now on.
+    doc.sources.resize(doc.buffers.size());
+    if (bin_length > 0) doc.sources[0] = BufferSource{file, bin_offset, bin_length};
+    for (size_t i = 0; i < external.size(); ++i) {
+      const size_t b = external_buffers[i];
+      if (left[b] == 0) continue;
+      for (const auto& [path, opened] : tiny.opened)
+        if (path == external[i].first && opened->size >= left[b]) doc.sources[b] = BufferSource{opened, 0, left[b]};
+      if (!doc.sources[b].file) return invalidInput("buffer " + std::to_string(b) + ": '" + external[i].first + "' could not be read");
+    }
+    for (size_t b = 0; b < left.size(); ++b)
+      if (left[b] > 0) std::vector<uint8_t>().swap(doc.buffers[b]);
+  }
   // What will be read again from files (loadFile only): the BIN chunk where buffer 0
   // holds it verbatim, and external buffers (the first bytes of the file tinygltf read).
   std::vector<BufferSource> sources(doc.buffers.size());
   const Json& buffers_json = rootArray(doc.json, "buffers");
-  if (file && bin_size != SIZE_MAX && !doc.buffers.empty() && !buffers_json.empty() && buffers_json[0].is_object() &&
-      !buffers_json[0].contains("uri") && doc.buffers[0].size() <= bin_size &&
+  if (bin_length == 0 && file && bin_size != SIZE_MAX && !doc.buffers.empty() && !buffers_json.empty() &&
+      buffers_json[0].is_object() && !buffers_json[0].contains("uri") && doc.buffers[0].size() <= bin_size &&
       std::memcmp(doc.buffers[0].data(), data + bin_offset, doc.buffers[0].size()) == 0)
     sources[0] = BufferSource{file, bin_offset, doc.buffers[0].size()};
   for (size_t i = 0; file && i < external.size(); ++i) {
     const size_t b = external_buffers[i];
+    if (cut && b < left.size() && left[b] > 0) continue;  // in its file already
     for (const auto& [path, opened] : tiny.opened)
       if (b < doc.buffers.size() && path == external[i].first && opened->size >= doc.buffers[b].size()) {
         sources[b] = BufferSource{opened, 0, doc.buffers[b].size()};
@@ -884,7 +960,7 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   for (size_t b = 0; b < buffers.size(); ++b) {
     auto uri = buffers[b].find("uri");
     if (uri != buffers[b].end() && uri->is_string() && uri->get<std::string>().rfind("data:", 0) != 0)
-      doc.file_bytes += doc.buffers[b].size();
+      doc.file_bytes += bufferSize(doc, b);
   }
   if (meshopt) ANIMOPT_RETURN_IF_ERROR(decodeMeshopt(doc, options.max_decoded_bytes));
   ANIMOPT_RETURN_IF_ERROR(checkViewRanges(doc));

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -603,10 +604,76 @@ TEST_F(SaveFileTest, BinChunkIsReadAgainFromTheOpenFile) {
   EXPECT_EQ(readFile(dir_.file("out.glb")), glb);
 }
 
+// The curves of a GLB loaded from its file are decoded from the file (tinygltf gets
+// the head and the BIN up to the images it reads, and no copy of the rest): a strided
+// view, a sparse accessor and an image in a bufferView after the animation data read
+// as from memory, the image's bytes are written as they are, and a file cut short
+// after loading fails the write with a clear error instead of reading garbage.
+TEST_F(SaveFileTest, CurvesAreDecodedFromTheFile) {
+  GltfBuilder b = basicDocument();
+  // Sampler 0's output: interleaved with padding (stride 16), with a sparse key 3.
+  const std::vector<float> padded = {0, 0, 0, 9, 2, 0, 0, 9, 2, 1, 0, 9, 3, 1, 0, 9, 4, 0, 0, 9};
+  const int strided = b.addAccessor(b.addView(toBytes(padded), 16), kFloat, "VEC3", 5);
+  const int indices = b.addView(toBytes(std::vector<uint8_t>{3, 0, 0, 0}));
+  const int values = b.addView(toBytes(std::vector<float>{7, 8, 9}));
+  b.accessor(strided)["sparse"] = {{"count", 1},
+                                   {"indices", {{"bufferView", indices}, {"componentType", kUnsignedByte}}},
+                                   {"values", {{"bufferView", values}}}};
+  b.sampler(0)["output"] = strided;
+  std::vector<uint8_t> png(100);
+  for (size_t i = 0; i < png.size(); ++i) png[i] = uint8_t(i * 7 + 1);
+  const int image_view = b.addView(png);
+  b.push("images", {{"bufferView", image_view}, {"mimeType", "image/png"}});
+  const std::vector<uint8_t> glb = b.glb();
+  writeFile(dir_.file("views.glb"), glb);
+  Result<Document> from_file = loadFile(dir_.file("views.glb"));
+  ASSERT_LOADS(from_file);
+  Result<Document> from_memory = loadMemory(glb.data(), glb.size(), dir_.path(), "views.glb");
+  ASSERT_LOADS(from_memory);
+  const Document::Impl& impl = from_file->impl();
+  ASSERT_EQ(impl.sources.size(), 1u);
+  ASSERT_TRUE(impl.sources[0].file);
+  EXPECT_TRUE(impl.buffers[0].empty());
+  EXPECT_EQ(bufferBytes(impl, 0), from_memory->impl().buffers[0]);
+  ASSERT_EQ(from_file->animations()[0].samplers.size(), 3u);
+  for (size_t s = 0; s < 3; ++s) {
+    const Curve& a = from_file->animations()[0].samplers[s].curve;
+    const Curve& m = from_memory->animations()[0].samplers[s].curve;
+    EXPECT_EQ(a.values, m.values) << s;
+    EXPECT_EQ(std::vector<float>(a.times), std::vector<float>(m.times)) << s;
+  }
+  EXPECT_EQ(from_file->animations()[0].samplers[0].curve.values,
+            (std::vector<float>{0, 0, 0, 2, 0, 0, 2, 1, 0, 7, 8, 9, 4, 0, 0}));
+  Result<std::vector<OutputFile>> a = saveMemory(from_file.value(), edits_, FileFormat::kGlb, "out.glb");
+  Result<std::vector<OutputFile>> m = saveMemory(from_memory.value(), edits_, FileFormat::kGlb, "out.glb");
+  ASSERT_TRUE(a.ok() && m.ok());
+  EXPECT_EQ(a.value()[0].bytes, m.value()[0].bytes);
+  const std::vector<uint8_t>& out = a.value()[0].bytes;
+  EXPECT_NE(std::search(out.begin(), out.end(), png.begin(), png.end()), out.end());
+  // The same as .gltf with an external .bin: decoded from that file too.
+  ASSERT_TRUE(saveFile(from_memory.value(), {}, dir_.file("views.gltf")).ok());
+  Result<Document> external = loadFile(dir_.file("views.gltf"));
+  ASSERT_LOADS(external);
+  ASSERT_EQ(external->impl().sources.size(), 1u);
+  EXPECT_TRUE(external->impl().sources[0].file);
+  EXPECT_TRUE(external->impl().buffers[0].empty());
+  for (size_t s = 0; s < 3; ++s)
+    EXPECT_EQ(external->animations()[0].samplers[s].curve.values, from_memory->animations()[0].samplers[s].curve.values)
+        << s;
+  Result<std::vector<OutputFile>> e = saveMemory(external.value(), edits_, FileFormat::kGlb, "out.glb");
+  ASSERT_TRUE(e.ok());
+  EXPECT_EQ(e.value()[0].bytes, m.value()[0].bytes);
+  // Cut short after loading: the write fails and says why.
+  writeFile(dir_.file("views.glb"), std::vector<uint8_t>(glb.begin(), glb.begin() + 64));
+  Result<std::vector<OutputFile>> cut = saveMemory(from_file.value(), edits_, FileFormat::kGlb, "out.glb");
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.status().code(), StatusCode::kOutputFailure);
+}
+
 // A GLB that writes integers as floats ("count": 5.0): tinygltf is given plain
-// integers, written over the file's own JSON chunk in place (no copy of the whole
-// file). The document reads as the one with integers, the BIN chunk is still read
-// again from the file, and the output keeps the input's JSON (the floats too).
+// integers (with the head of the file; the BIN chunk stays in the file). The
+// document reads as the one with integers, the BIN chunk is still read again from
+// the file, and the output keeps the input's JSON (the floats too).
 TEST_F(SaveFileTest, IntegralFloatsArePatchedInPlace) {
   GltfBuilder floats = basicDocument();
   for (int a = 0; a < 4; ++a) floats.accessor(a)["count"] = floats.accessor(a)["count"].get<double>();
