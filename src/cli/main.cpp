@@ -258,6 +258,7 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
   if (!doc.ok()) return doc.status();
   const double load_seconds = since(start);
   progress->show(prefix + input + ": simplifying and verifying");
+  malloc_trim(0);  // the load's scratch (as before writing, below)
   animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
   animopt::gltf::DracoStats draco;
   if (cli.draco) {
@@ -267,6 +268,10 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
   animopt::gltf::SaveStats stats;
   progress->show(prefix + input + ": writing");
   start = std::chrono::steady_clock::now();
+  // The search's scratch is free by now, in pieces between live blocks (see main's
+  // mallopt): handed back to the system before the output's buffers are made, so
+  // that they do not add to the peak.
+  malloc_trim(0);
   Status status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
                                           result.generator, /*never_larger=*/true);
   if (!status.ok()) return status;

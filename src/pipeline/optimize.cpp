@@ -20,6 +20,7 @@
 #include <tuple>
 #include <cstdio>
 #include <cstring>
+#include <malloc.h>
 
 namespace animopt {
 namespace {
@@ -716,6 +717,7 @@ class SimplifyCache {
     // The split alone is a cut of the tree, as quick to redo as to copy out: not held
     // (the guided search's steps would fill the cache with results it never asks for again).
     if (method == Method::kRecursiveSplit && !cubic) return;
+    if (!hold_results) return;
     const size_t keys = result.kept.size() + result.curve.keyCount();
     if (held_ + keys > kMaxKeys) return;
     if (results_.emplace(key(sampler, tolerance, method, cubic), result).second) held_ += keys;
@@ -753,6 +755,13 @@ class SimplifyCache {
     return *trees_.emplace(key, std::move(built)).first->second;
   }
 
+  // Lets go of sampler s's split tree for storage choice `choice` (made again where
+  // asked for).
+  void dropTree(size_t s, size_t choice) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    trees_.erase(std::make_pair(s, choice));
+  }
+
   // Lets go of every result and tree held (they are made again where asked for).
   void release() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -762,12 +771,27 @@ class SimplifyCache {
   }
 
  public:
+  // Memory, where a search knows better: results are not held (insert does nothing),
+  // trees are dropped once a reduction has used them (see reduceSampler).
+  bool hold_results = true;
+  bool drop_trees = false;
   // Time spent simplifying (misses only; thread time summed) and verifying, seconds.
   double simplify_seconds = 0.0;
   double verify_seconds = 0.0;
   // Sample times x points measured by every verification so far (see kRefineWork).
   double verified_work = 0.0;
 };
+
+// Hands the heap's free pages back to the system (glibc's malloc_trim, which walks
+// every thread's arena too). The tool keeps what it frees on its heap (see main's
+// mallopt), so a search's phases would each add their own scratch to the peak: before
+// each verification, what the reductions before it let go is given back. Costs a
+// walk of the free lists.
+void releaseFreeMemory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -796,30 +820,32 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
   result = simplifySampler(sampler, storage[s], tolerance, options, restValueOf(doc, a, s), true, &tree,
                            /*measure=*/false, &stored);
   cache->insert(s, tolerance, options.method, options.cubic, result, secondsSince(start));
+  if (cache->drop_trees) cache->dropTree(s, choice);
   return result;
 }
 
 // An animation keeps at least one channel: when every sampler was dropped, the
-// first is simplified instead.
-void keepOneChannel(const gltf::Document& doc, uint32_t a, const std::vector<int>& rest_node,
-                    const std::vector<SamplerStorage>& storage, const std::vector<double>& tolerance,
-                    const OptimizeOptions& options, std::vector<SimplifyResult>* results) {
+// first is simplified instead. Returns the sampler replaced, or -1.
+int keepOneChannel(const gltf::Document& doc, uint32_t a, const std::vector<int>& rest_node,
+                   const std::vector<SamplerStorage>& storage, const std::vector<double>& tolerance,
+                   const OptimizeOptions& options, std::vector<SimplifyResult>* results) {
   const gltf::Animation& animation = doc.animations()[a];
   for (const gltf::Channel& channel : animation.channels)
-    if (!channel.core_path || !(*results)[channel.sampler].kept.empty()) return;
-  if (animation.channels.empty()) return;
+    if (!channel.core_path || !(*results)[channel.sampler].kept.empty()) return -1;
+  if (animation.channels.empty()) return -1;
   const uint32_t s = animation.channels[0].sampler;
   (*results)[s] = simplifySampler(animation.samplers[s], storage[s], std::max(tolerance[s], 0.0), options,
                                   restValueOf(doc, a, s));
+  return int(s);
 }
 
 // A one-key sampler is written at its curve's first time (so that such samplers
 // share one times accessor); an animation would then end earlier where every
 // sampler that reaches its end became one key: the first of those keeps its first
-// and last keys instead.
-void keepDuration(const gltf::Document& doc, uint32_t a, const std::vector<SamplerStorage>& storage,
-                  const std::vector<double>& tolerance, const OptimizeOptions& options,
-                  std::vector<SimplifyResult>* results) {
+// and last keys instead. Returns the sampler replaced, or -1.
+int keepDuration(const gltf::Document& doc, uint32_t a, const std::vector<SamplerStorage>& storage,
+                 const std::vector<double>& tolerance, const OptimizeOptions& options,
+                 std::vector<SimplifyResult>* results) {
   const gltf::Animation& animation = doc.animations()[a];
   float end = -HUGE_VALF, reached = -HUGE_VALF;
   int candidate = -1;
@@ -837,10 +863,11 @@ void keepDuration(const gltf::Document& doc, uint32_t a, const std::vector<Sampl
         candidate = int(s);
     }
   }
-  if (candidate < 0 || reached >= end) return;
+  if (candidate < 0 || reached >= end) return -1;
   const size_t s = size_t(candidate);
   (*results)[s] = simplifySampler(animation.samplers[s], storage[s], std::max(tolerance[s], 0.0), options, nullptr,
                                   false);
+  return candidate;
 }
 
 // The times a sampler's kept keys are written at (see keepDuration).
@@ -952,6 +979,7 @@ bool shareFullKeySets(const gltf::Animation& animation, const std::vector<Sample
 // World-bound mode for one animation: base tolerances from the hierarchy, a global
 // factor searched upwards while the verified bound holds, and tightening where it
 // does not. Fills tolerance and simplified per sampler; returns the final measure.
+// From `start` (a plan searched before), its results are taken (moved from it).
 struct WorldPlan {
   std::vector<double> tolerance;
   std::vector<SimplifyResult> simplified;
@@ -964,7 +992,7 @@ struct WorldPlan {
 WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_t a, const OptimizeOptions& options,
                     const std::vector<SamplerStorage>& storage, const std::vector<double>& node_bound, double shell,
                     const std::vector<double>& levers, const std::vector<double>& parent_scales,
-                    Method search_method, bool refine, SimplifyCache* cache, const WorldPlan* start = nullptr) {
+                    Method search_method, bool refine, SimplifyCache* cache, WorldPlan* start = nullptr) {
   constexpr double kPi = 3.14159265358979323846;
   const gltf::Animation& animation = doc.animations()[a];
   const size_t nodes = doc.nodes().size();
@@ -1051,6 +1079,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // Quick verifications (see kFullRounds) measure the key times only.
   bool quick = false;
   auto verify = [&](const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
+    releaseFreeMemory();
     std::vector<const Curve*> curve_of(samplers, nullptr);
     std::vector<KeyView> view_of(samplers);
     for (size_t s = 0; s < samplers; ++s) {
@@ -1108,13 +1137,34 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // result (step 4).
   OptimizeOptions split_options = options;
   split_options.method = search_method;
-  auto runWith = [&](const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
+  // fixed (optional): the samplers the last two passes replaced (see rerunChanged).
+  auto runWith = [&](const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out,
+                     std::vector<uint8_t>* fixed = nullptr) {
     out->assign(samplers, SimplifyResult());
     detail::parallelFor(samplers, options.threads, [&](size_t s) {
       if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with, cache);
     });
-    keepOneChannel(doc, a, rest_node, storage, tolerance, with, out);
-    keepDuration(doc, a, storage, tolerance, with, out);
+    const int one = keepOneChannel(doc, a, rest_node, storage, tolerance, with, out);
+    const int duration = keepDuration(doc, a, storage, tolerance, with, out);
+    if (fixed == nullptr) return;
+    fixed->assign(samplers, 0);
+    for (int s : {one, duration})
+      if (s >= 0) (*fixed)[size_t(s)] = 1;
+  };
+  // What runWith(with, tolerance, results) makes, where *results is runWith(with,
+  // before, ..., &fixed)'s: only the samplers whose tolerance changed, or that the
+  // last passes replaced, are reduced again; the others' results stay as they are
+  // (no memo needed for them).
+  auto rerunChanged = [&](const OptimizeOptions& with, const std::vector<double>& before,
+                          const std::vector<double>& tolerance, const std::vector<uint8_t>& fixed,
+                          std::vector<SimplifyResult>* results) {
+    detail::parallelFor(samplers, options.threads, [&](size_t s) {
+      if (!fixed[s] && std::memcmp(&before[s], &tolerance[s], sizeof(double)) == 0) return;
+      (*results)[s] = base[s] >= 0 ? reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with, cache)
+                                   : SimplifyResult();
+    });
+    keepOneChannel(doc, a, rest_node, storage, tolerance, with, results);
+    keepDuration(doc, a, storage, tolerance, with, results);
   };
   auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     runWith(split_options, tolerance, out);
@@ -1166,7 +1216,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // Steps 1 to 4 search a plan; from `start` (a plan searched before), only the
   // budget steps (5) and the shared key times (6) run.
   if (start != nullptr) {
-    best_results = start->simplified;
+    best_results = std::move(start->simplified);  // the plan's results move here (not held twice)
     best_tolerance = start->tolerance;
     best_error = start->error;
     found = start->found;
@@ -1365,12 +1415,20 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
       const uint64_t split_bytes = estimatedAnimationBytes(animation, storage, best_tolerance, best_results);
       // Guided (heavy): once at the factor found, then once more (below).
       std::vector<double> scales = {1.0, 0.8, 0.64, 0.5};
-      if (guided) scales = {1.0};
+      std::vector<uint8_t> fixed;
+      if (guided) {
+        scales = {1.0};
+        // Memory: the retry below reduces only what changes, so the memo holds no
+        // copies of these results, and each split tree goes once its sampler is done
+        // (the retry builds again the few it needs).
+        cache->hold_results = false;
+        cache->drop_trees = true;
+      }
       for (size_t attempt = 0; attempt < scales.size(); ++attempt) {
         const double scale = scales[attempt];
         std::vector<double> trial = best_tolerance;
         for (double& t : trial) t = t < 0 ? t : t * scale;
-        runWith(options, trial, &results);
+        runWith(options, trial, &results, &fixed);
         if (estimatedAnimationBytes(animation, storage, trial, results) >= split_bytes) break;
         WorldError error = verify(results, trial);
         if (failingNodes(error).empty()) {
@@ -1384,7 +1442,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           // above the failing nodes only (the others' results are at hand).
           std::vector<double> retry = trial;
           tightenAbove(error, tighterScale(error, 0.95), &retry);
-          runWith(options, retry, &results);
+          rerunChanged(options, trial, retry, fixed, &results);
           if (estimatedAnimationBytes(animation, storage, retry, results) >= split_bytes) break;
           error = verify(results, retry);
           if (failingNodes(error).empty()) {
@@ -1586,16 +1644,18 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     }
   }
   // 6. Shared key times where they cost fewer bytes, if the bound still holds.
-  results = best_results;
-  if (refine && options.share_key_times && shareFullKeySets(animation, storage, best_tolerance, &results)) {
-    WorldError error = verify(results, best_tolerance);
-    if (failingNodes(error).empty()) {
-      best_results = std::move(results);
-      best_error = std::move(error);
+  if (refine && options.share_key_times) {
+    results = best_results;
+    if (shareFullKeySets(animation, storage, best_tolerance, &results)) {
+      WorldError error = verify(results, best_tolerance);
+      if (failingNodes(error).empty()) {
+        best_results = std::move(results);
+        best_error = std::move(error);
+      }
     }
   }
   plan.tolerance = best_tolerance;
-  plan.simplified = best_results;
+  plan.simplified = std::move(best_results);
   plan.error = best_error;
   plan.found = found;
   plan.heavy = heavy;
@@ -1753,6 +1813,9 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
     const size_t first_edit = result.edits.size();
     bool any_change = false;
     std::vector<gltf::ComponentType> stored(animation.samplers.size());
+    // The edits take the results' kept keys and fitted curves (moved: a long take's
+    // are large); the report's rows read their counts from here.
+    std::vector<size_t> kept_count(animation.samplers.size(), 0);
     for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
       const gltf::Sampler& sampler = animation.samplers[s];
       stored[s] = sampler.output_component;
@@ -1760,9 +1823,9 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       gltf::SamplerEdit edit;
       edit.animation = a;
       edit.sampler = s;
-      edit.kept = simplified[s].kept;
+      const std::vector<uint32_t>& kept = simplified[s].kept;
       edit.interpolation = simplified[s].interpolation;
-      edit.drop = edit.kept.empty();
+      edit.drop = kept.empty();
       const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
       // Kept keys of a compact stored curve that it rounds plainly (none of its
       // exceptions): the writer's own rounding of the input's values to the type
@@ -1770,13 +1833,16 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       // replacement curve is made.
       bool plain = choice.compact && simplified[s].curve.keyCount() == 0;
       for (size_t e = 0; plain && e < choice.exception_keys.size(); ++e)
-        plain = !std::binary_search(edit.kept.begin(), edit.kept.end(), choice.exception_keys[e]);
+        plain = !std::binary_search(kept.begin(), kept.end(), choice.exception_keys[e]);
       if (!edit.drop && !plain && (!choice.original || simplified[s].curve.keyCount() > 0)) {
         // The curve as verified: kept keys as stored (rounded), a fitted CUBICSPLINE,
         // or a constant's one key.
         edit.replace = true;
-        edit.replacement = reducedCurve(sampler, storage[s], tolerance[s], simplified[s]);
+        edit.replacement = simplified[s].curve.keyCount() > 0 ? std::move(simplified[s].curve)
+                                                              : reducedCurve(sampler, storage[s], tolerance[s], simplified[s]);
       }
+      kept_count[s] = kept.size();
+      edit.kept = std::move(simplified[s].kept);
       if (!choice.original && !edit.drop) {
         edit.set_output_component = true;
         edit.output_component = stored[s] = choice.type;
@@ -1810,8 +1876,8 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       if (sampler.simplifiable) {
         const SimplifyResult& r = simplified[channel.sampler];
         row.interpolation_after = r.interpolation;
-        row.keys_after = r.kept.size();
-        row.dropped = r.kept.empty();
+        row.keys_after = kept_count[channel.sampler];
+        row.dropped = row.keys_after == 0;
         if (row.dropped) ++report.channels_dropped;
         const uint64_t values = uint64_t(sampler.curve.dimension) * (row.interpolation_after == Interpolation::kCubicSpline ? 3 : 1);
         row.bytes_after = row.keys_after * (4 + values * gltf::componentBytes(stored[channel.sampler]));
