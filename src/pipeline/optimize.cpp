@@ -1453,6 +1453,9 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
           break;
         }
       }
+      // Rounds after this one (below) hold their trees and results again.
+      cache->hold_results = true;
+      cache->drop_trees = false;
     }
     // A search on quick verifications ends with a full one of the plan found: first
     // with shared key times (step 6, done here so that it costs no verification of
