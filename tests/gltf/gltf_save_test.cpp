@@ -174,6 +174,42 @@ TEST(GltfSaveCopy, GlbLayout) {
   EXPECT_EQ(glb.size(), 12 + 8 + json_padded + 8 + 236);  // the 236-byte buffer copied whole
 }
 
+// The writer builds a GLB in the BIN's own memory, with a reserve for the head in
+// front of it (the input's JSON plus some). An output JSON far longer than the
+// input's (numbers written 1e9 come back as 1000000000.0) does not fit that reserve:
+// the head and the BIN are then put together in a new buffer, the same layout.
+TEST(GltfSaveCopy, HeadBeyondTheReserveIsPutTogetherAnew) {
+  GltfBuilder b = basicDocument();
+  b.node(0)["extras"] = {{"big", "NUMBERS"}};
+  std::string numbers = "[";
+  for (int i = 0; i < 12000; ++i) numbers += i ? ",1e9" : "1e9";
+  numbers += "]";
+  OJson root = b.json;
+  if (!b.bin.empty()) root["buffers"] = OJson::array({{{"byteLength", b.bin.size()}}});
+  std::string text = root.dump();
+  text.replace(text.find("\"NUMBERS\""), 9, numbers);
+  const std::vector<uint8_t> input = glbContainer(text, b.bin);
+  Result<Document> in = loadMemory(input.data(), input.size(), "", "in.glb");
+  ASSERT_LOADS(in);
+  SaveStats stats;
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), {}, FileFormat::kGlb, "x.glb", &stats);
+  ASSERT_TRUE(files.ok()) << files.status().message();
+  const std::vector<uint8_t>& glb = files.value()[0].bytes;
+  // Beyond the reserve: the input's JSON and 64 KiB more.
+  ASSERT_GT(stats.json_bytes, text.size() + 65536 + 28);
+  EXPECT_EQ(get32(glb, 8), glb.size());
+  const uint64_t json_padded = (stats.json_bytes + 3) & ~uint64_t(3);
+  EXPECT_EQ(get32(glb, 12), json_padded);
+  ASSERT_EQ(glb.size(), 12 + 8 + json_padded + 8 + 236);
+  EXPECT_EQ(get32(glb, 20 + json_padded), 236u);
+  EXPECT_TRUE(std::equal(b.bin.begin(), b.bin.end(), glb.begin() + 28 + json_padded));
+  Result<Document> again = loadMemory(glb.data(), glb.size(), "", "x.glb");
+  ASSERT_LOADS(again);
+  EXPECT_EQ(again->impl().json["nodes"][0]["extras"]["big"].size(), 12000u);
+  for (size_t s = 0; s < 3; ++s)
+    EXPECT_EQ(again->animations()[0].samplers[s].curve.values, in->animations()[0].samplers[s].curve.values) << s;
+}
+
 TEST(GltfSaveCopy, RepairedRotationsAreRewrittenNormalized) {
   GltfBuilder b = basicDocument();
   b.setFloat(3, 3, 2.0f);  // key 0 = (0, 0, 0, 2)
