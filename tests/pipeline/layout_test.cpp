@@ -2,12 +2,14 @@
 // every key and read one shared times accessor, where that costs fewer bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <set>
 
 #include "../gltf/gltf_builder.h"
+#include "animopt/error.h"
 #include "animopt/optimize.h"
 #include "animopt/sample.h"
 
@@ -129,6 +131,7 @@ TEST(Layout, SparseChannelsKeepTheirOwnTimes) {
   EXPECT_EQ(out->animations()[0].samplers[0].input_accessor, out->animations()[0].samplers[1].input_accessor);
   EXPECT_EQ(out->animationBytes(), 3 * 4 + 2 * 3 * 8);
 }
+
 
 }  // namespace
 }  // namespace animopt::gltf::testing
@@ -403,6 +406,50 @@ TEST(Quantization, ByteRotationsWhereTheToleranceAllows) {
   const ByteRun still = byteRun(200, 20.0, 0.02);
   EXPECT_LE(still.keys, 2u);  // the first and last (the animation keeps its duration)
   EXPECT_EQ(still.type, ComponentType::kShort);
+}
+
+// Slerp takes the short way, so two keys half a turn apart turn one way or the other
+// by the sign of their dot product, which rounding may flip. A rotation about Z held
+// at 0 degrees, then 180.0005 degrees on (dot -4.4e-6: the input turns back by
+// 179.9995 degrees): rounded to SHORT the second key's w (-4.4e-6) would be 0 and the
+// pair would turn the other way. It is stored one step below instead (the rounding
+// kept as an exception of the compact stored curve), and the output turns as the
+// input does between the keys too.
+TEST(Quantization, RoundingKeepsEachSlerpDirection) {
+  GltfBuilder b;
+  constexpr size_t kKeys = 40;
+  std::vector<float> times(kKeys), q;
+  for (size_t k = 0; k < kKeys; ++k) {
+    times[k] = float(k) / 30.0f;
+    const double degrees = k < 10 ? 0.0 : 180.0005 + 20.0 * std::sin(0.2 * double(k - 10));
+    const double half = degrees * M_PI / 360.0;
+    q.insert(q.end(), {0.0f, 0.0f, float(std::sin(half)), float(std::cos(half))});
+  }
+  ASSERT_LT(q[4 * 10 + 3], 0.0f);
+  ASSERT_GT(q[4 * 10 + 3], -0.5f / 32767);  // plain rounding would make it 0
+  b.push("animations", {{"name", "turn"}, {"channels", OJson::array()}, {"samplers", OJson::array()}});
+  const int node = b.addNode({{"name", "spinner"}});
+  b.addChannel(b.addSampler(b.addFloats(times, "SCALAR"), b.addFloats(q, "VEC4")), node, "rotation");
+  Result<Document> in = loadGlb(b);
+  ASSERT_LOADS(in);
+  OptimizeOptions options;
+  options.world_bound = false;
+  options.rotation_tolerance_deg = 0.05;
+  const OptimizeResult result = optimizeDocument(in.value(), options);
+  Result<Document> out = savedGlb(in.value(), result.edits);
+  ASSERT_LOADS(out);
+  const Sampler& sampler = out->animations()[0].samplers[0];
+  EXPECT_EQ(sampler.output_component, ComponentType::kShort);
+  const Curve& reduced = sampler.curve;
+  const auto at = std::find(reduced.times.begin(), reduced.times.end(), times[10]);
+  ASSERT_NE(at, reduced.times.end());
+  const size_t key = size_t(at - reduced.times.begin());
+  ASSERT_GT(key, 0u);
+  EXPECT_EQ(reduced.times[key - 1], times[9]);
+  EXPECT_FLOAT_EQ(reduced.keyValue(key)[3], -1.0f / 32767);
+  // Between the keys too (3 points each): within the tolerance, not half a turn off.
+  const CurveError error = measureCurveError(in->animations()[0].samplers[0].curve, reduced, 3);
+  EXPECT_LE(error.max_error, 0.05 * M_PI / 180.0) << "at t=" << error.time;
 }
 
 }  // namespace
