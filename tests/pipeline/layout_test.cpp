@@ -28,6 +28,14 @@ std::vector<float> noisyRotations(std::mt19937* rng, size_t keys) {
   return q;
 }
 
+// Per-channel bounds only (no world bound): rotations within `degrees`.
+OptimizeOptions rotationsWithin(double degrees) {
+  OptimizeOptions options;
+  options.world_bound = false;
+  options.rotation_tolerance_deg = degrees;
+  return options;
+}
+
 // `edits` of `in` written as GLB and loaded again (*bytes: the file, where asked).
 Result<Document> savedGlb(const Document& in, const std::vector<SamplerEdit>& edits,
                           std::vector<uint8_t>* bytes = nullptr) {
@@ -53,10 +61,7 @@ TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
   Result<Document> in = loadGlb(b);
   ASSERT_LOADS(in);
 
-  OptimizeOptions options;
-  options.world_bound = false;
-  options.rotation_tolerance_deg = 0.05;
-  const OptimizeResult result = optimizeDocument(in.value(), options);
+  const OptimizeResult result = optimizeDocument(in.value(), rotationsWithin(0.05));
   TempDir dir;
   Result<Document> out = savedGlb(in.value(), result.edits);
   ASSERT_LOADS(out);
@@ -84,7 +89,7 @@ TEST(Layout, MostlyKeptChannelsShareOneTimesAccessor) {
   }
   EXPECT_LT(out->animationBytes(), own_keys * 12);
   // --keep-layout: each channel keeps its own, fewer keys (and its own times).
-  OptimizeOptions own = options;
+  OptimizeOptions own = rotationsWithin(0.05);
   own.share_key_times = false;
   const OptimizeResult kept_layout = optimizeDocument(in.value(), own);
   Result<Document> own_out = savedGlb(in.value(), kept_layout.edits);
@@ -432,10 +437,7 @@ TEST(Quantization, RoundingKeepsEachSlerpDirection) {
   b.addChannel(b.addSampler(b.addFloats(times, "SCALAR"), b.addFloats(q, "VEC4")), node, "rotation");
   Result<Document> in = loadGlb(b);
   ASSERT_LOADS(in);
-  OptimizeOptions options;
-  options.world_bound = false;
-  options.rotation_tolerance_deg = 0.05;
-  const OptimizeResult result = optimizeDocument(in.value(), options);
+  const OptimizeResult result = optimizeDocument(in.value(), rotationsWithin(0.05));
   Result<Document> out = savedGlb(in.value(), result.edits);
   ASSERT_LOADS(out);
   const Sampler& sampler = out->animations()[0].samplers[0];
