@@ -561,13 +561,12 @@ Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, con
 // The same container (.gltf text, or GLB with the original BIN chunk) around new JSON text.
 std::vector<uint8_t> rebuildContainer(const std::string& json, const uint8_t* data, size_t size, FileFormat format) {
   if (format == FileFormat::kGltf) return std::vector<uint8_t>(json.begin(), json.end());
-  std::vector<uint8_t> out(12 + 8);
   const size_t padded = (json.size() + 3) & ~size_t(3);
-  out.insert(out.end(), json.begin(), json.end());
-  out.resize(20 + padded, ' ');
   // Chunks after the JSON chunk, as they are (parseContainer checked their lengths).
   const size_t rest = 12 + 8 + size_t(readU32(data + 12));
-  out.insert(out.end(), data + rest, data + size);
+  std::vector<uint8_t> out(20 + padded + (size - rest), uint8_t(' '));
+  std::memcpy(out.data() + 20, json.data(), json.size());
+  if (size > rest) std::memcpy(out.data() + 20 + padded, data + rest, size - rest);
   const uint32_t header[5] = {kGlbMagic, 2, uint32_t(out.size()), uint32_t(padded), kChunkJson};
   std::memcpy(out.data(), header, sizeof header);
   return out;
