@@ -292,9 +292,7 @@ bool rotationWithin(const Workspace& ws, size_t s, const double* rebuilt) {
 // A segment no tolerance accepts: its original rotation path spans pi or more, or
 // (kLowe) its significance is above the threshold.
 bool neverAccepted(const Workspace& ws, const Segment& segment) {
-  const size_t s0 = size_t(segment.first) * ws.samples_per_key;
-  const size_t s1 = size_t(segment.last) * ws.samples_per_key;
-  if (!ws.path_prefix.empty() && ws.path_prefix[s1] - ws.path_prefix[s0] >= kPi) return true;
+  if (spansHalfTurn(ws, segment)) return true;
   return ws.options.criterion == Criterion::kLowe && segment.significance > ws.options.lowe_threshold;
 }
 
@@ -825,14 +823,13 @@ std::vector<double> CurveSimplifier::exactReach(const Curve& curve, uint32_t* de
   while (!stack.empty()) {
     Pending p = stack.back();
     stack.pop_back();
-    // A half turn of path: no tolerance accepts the segment, and it splits at its
-    // path's middle (findSplit's deviation is of no use here).
-    const bool half_turn = spansHalfTurn(ws, p.segment);
-    if (half_turn) p.segment.split = pathMiddle(ws, p.segment);
+    // A half turn of path: it splits at its path's middle, and no tolerance accepts
+    // it (maxDeviation: infinity), so findSplit's deviation is of no use here.
+    if (spansHalfTurn(ws, p.segment)) p.segment.split = pathMiddle(ws, p.segment);
     else findSplit(ws, p.segment);
     const uint32_t k = p.segment.split;
     deepest = std::max(deepest, p.segment.depth + 1);
-    const double r = std::min(p.reach, half_turn ? HUGE_VAL : maxDeviation(ws, p.segment));
+    const double r = std::min(p.reach, maxDeviation(ws, p.segment));
     reach[k] = r;
     push(p.segment.first, k, p.segment.depth + 1, r);
     push(k, p.segment.last, p.segment.depth + 1, r);

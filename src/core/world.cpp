@@ -15,35 +15,6 @@
 namespace animopt {
 namespace {
 
-// Column-major 4x4 from a rotation matrix r (column-major 3x3), translation and scale.
-void composeColumns(const double* r, const double* t, const double* s, double* m) {
-  for (int c = 0; c < 3; ++c) {
-    for (int row = 0; row < 3; ++row) m[c * 4 + row] = r[c * 3 + row] * s[c];
-    m[c * 4 + 3] = 0;
-  }
-  m[12] = t[0];
-  m[13] = t[1];
-  m[14] = t[2];
-  m[15] = 1;
-}
-
-// Column-major 4x4 from TRS in double precision (the rotation normalized).
-void composeTrs(const double* t, const double* q, const double* s, double* m) {
-  const double x = q[0], y = q[1], z = q[2], w = q[3];
-  const double n2 = x * x + y * y + z * z + w * w;
-  if (!(n2 > 0)) {
-    const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    composeColumns(identity, t, s, m);
-    return;
-  }
-  // Products of two components, divided by |q|^2 once: no square root.
-  const double k = 2.0 / n2;
-  const double r[9] = {1 - k * (y * y + z * z), k * (x * y + z * w),     k * (x * z - y * w),
-                       k * (x * y - z * w),     1 - k * (x * x + z * z), k * (y * z + x * w),
-                       k * (x * z + y * w),     k * (y * z - x * w),     1 - k * (x * x + y * y)};
-  composeColumns(r, t, s, m);
-}
-
 // out = a * b for affine column-major matrices (last row 0 0 0 1).
 void multiplyAffine(const double* a, const double* b, double* out) {
   for (int c = 0; c < 4; ++c)
@@ -53,16 +24,10 @@ void multiplyAffine(const double* a, const double* b, double* out) {
   out[15] = 1;
 }
 
-std::vector<double> restWorld(const Skeleton& skeleton) {
-  std::vector<double> world(skeleton.nodeCount() * 16, 0.0);
-  const std::vector<double> rest = restPose(skeleton);
-  poseToWorld(skeleton, rest.data(), nullptr, world.data());
-  return world;
-}
-
-// parent * composeTrs(t, q, s) into out (parent null: the TRS matrix itself): the
-// same products and sums as composeTrs then multiplyAffine, without the local matrix
-// in between (the pose's inner loop).
+// parent * TRS into out (parent null: the TRS matrix itself), column-major, in double
+// precision (the rotation normalized: products of two components divided by |q|^2
+// once, no square root), with multiplyAffine's products and sums but without the
+// local matrix in between.
 inline void composeWorld(const double* parent, const double* t, const double* q, const double* s, double* out) {
   const double x = q[0], y = q[1], z = q[2], w = q[3];
   const double n2 = x * x + y * y + z * z + w * w;
@@ -90,6 +55,28 @@ inline void composeWorld(const double* parent, const double* t, const double* q,
       out[c * 4 + row] = parent[row] * b[0] + parent[4 + row] * b[1] + parent[8 + row] * b[2] + (c == 3 ? parent[12 + row] : 0.0);
     out[c * 4 + 3] = c == 3 ? 1 : 0;
   }
+}
+
+// World matrix of node i (its parent's made already): its rest matrix where it has
+// one and is not animated (animated null: none is), else its TRS in `pose`.
+inline void nodeWorld(const Skeleton& skeleton, size_t i, const double* pose, const uint8_t* animated, double* world) {
+  const int parent = skeleton.parent[i];
+  const double* parent_world = parent < 0 ? nullptr : world + size_t(parent) * 16;
+  if (skeleton.has_matrix[i] && !(animated && animated[i])) {
+    const double* local = &skeleton.rest_matrix[i * 16];
+    if (parent_world) multiplyAffine(parent_world, local, world + i * 16);
+    else std::copy(local, local + 16, world + i * 16);
+    return;
+  }
+  const double* p = pose + i * 10;
+  composeWorld(parent_world, p, p + 3, p + 7, world + i * 16);
+}
+
+std::vector<double> restWorld(const Skeleton& skeleton) {
+  std::vector<double> world(skeleton.nodeCount() * 16, 0.0);
+  const std::vector<double> rest = restPose(skeleton);
+  poseToWorld(skeleton, rest.data(), nullptr, world.data());
+  return world;
 }
 
 double distance3(const double* a, const double* b) {
@@ -182,18 +169,7 @@ class Poser {
       }
     }
     // poseToWorld's arithmetic, on the moving nodes only.
-    for (size_t i : moving_order_) {
-      const int parent = skeleton_.parent[i];
-      const double* parent_world = parent < 0 ? nullptr : &world_[size_t(parent) * 16];
-      if (skeleton_.has_matrix[i] && !animated_[i]) {
-        const double* local = &skeleton_.rest_matrix[i * 16];
-        if (parent_world) multiplyAffine(parent_world, local, &world_[i * 16]);
-        else std::copy(local, local + 16, &world_[i * 16]);
-      } else {
-        const double* p = &trs_[i * 10];
-        composeWorld(parent_world, p, p + 3, p + 7, &world_[i * 16]);
-      }
-    }
+    for (size_t i : moving_order_) nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_.data());
   }
 
   // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z) of node i, world space.
@@ -218,6 +194,17 @@ class Poser {
     return c.node >= 0 && size_t(c.node) < skeleton_.nodeCount() && c.curve && keyCount(c) > 0;
   }
 
+  // Slerp from a to b (channel c's keys k and k + 1) at u; the pair's part is made
+  // once while k stays.
+  void slerpPair(size_t c, size_t k, const float* a, const float* b, double u, double* out) {
+    if (slerp_key_[c] != k) {
+      const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
+      slerp_[c] = Slerp(da, db);
+      slerp_key_[c] = k;
+    }
+    slerp_[c].at(u, out);
+  }
+
   // The value of channel c's curve at t (into value_).
   void poseCurve(size_t c, double t) {
     const Curve& curve = *channels_[c].curve;
@@ -227,14 +214,8 @@ class Poser {
     if (path == Path::kRotation && curve.interpolation == Interpolation::kLinear && k + 1 < curve.keyCount() &&
         t > double(curve.times[k]) && t < double(curve.times[k + 1])) {
       // What evaluateCurveInInterval computes (slerp), with the key pair's part once.
-      if (slerp_key_[c] != k) {
-        const float* a = curve.keyValue(k);
-        const float* b = curve.keyValue(k + 1);
-        const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
-        slerp_[c] = Slerp(da, db);
-        slerp_key_[c] = k;
-      }
-      slerp_[c].at(detail::intervalFraction(curve.times[k], curve.times[k + 1], t), value_.data());
+      slerpPair(c, k, curve.keyValue(k), curve.keyValue(k + 1),
+                detail::intervalFraction(curve.times[k], curve.times[k + 1], t), value_.data());
     } else {
       evaluateCurveInInterval(curve, k, t, value_.data());
     }
@@ -287,12 +268,7 @@ class Poser {
       return;
     }
     if (channel.path == Path::kRotation) {
-      if (slerp_key_[c] != k) {
-        const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
-        slerp_[c] = Slerp(da, db);
-        slerp_key_[c] = k;
-      }
-      slerp_[c].at(detail::intervalFraction(t0, t1, t), out);
+      slerpPair(c, k, a, b, detail::intervalFraction(t0, t1, t), out);
       return;
     }
     detail::interpolateLinear(channel.path, dim, a, b, detail::intervalFraction(t0, t1, t), out);
@@ -330,19 +306,7 @@ std::vector<double> restPose(const Skeleton& skeleton) {
 }
 
 void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* animated, double* world) {
-  double local[16];
-  for (int node : skeleton.order) {
-    const size_t i = size_t(node);
-    if (skeleton.has_matrix[i] && !(animated && animated[i])) {
-      std::copy(&skeleton.rest_matrix[i * 16], &skeleton.rest_matrix[i * 16] + 16, local);
-    } else {
-      const double* p = pose + i * 10;
-      composeTrs(p, p + 3, p + 7, local);
-    }
-    const int parent = skeleton.parent[i];
-    if (parent < 0) std::copy(local, local + 16, world + i * 16);
-    else multiplyAffine(world + size_t(parent) * 16, local, world + i * 16);
-  }
+  for (int node : skeleton.order) nodeWorld(skeleton, size_t(node), pose, animated, world);
 }
 
 void worldPoint(const double* m, int axis, double shell, double* out) {

@@ -56,6 +56,7 @@ ComponentType toComponentType(int component_type) {
 struct ViewRange {
   const Document::Impl* doc = nullptr;
   size_t buffer = 0;
+  const uint8_t* resident = nullptr;  // the buffer's bytes, where it is in memory
   uint64_t offset = 0;  // in the buffer
   uint64_t length = 0;
   uint64_t stride = 0;  // 0: tightly packed
@@ -64,9 +65,8 @@ struct ViewRange {
   // Bytes [from, from + count) of the view (within its length) at *out, valid until
   // the next call.
   Status bytes(uint64_t from, uint64_t count, const uint8_t** out) {
-    const bool evicted = buffer < doc->sources.size() && doc->sources[buffer].file;
-    if (!evicted) {
-      *out = doc->buffers[buffer].data() + offset + from;
+    if (resident) {
+      *out = resident + offset + from;
       return Status();
     }
     scratch.resize(size_t(count));
@@ -100,6 +100,7 @@ Status readBufferView(const Document::Impl& doc, const Json& object, const char*
     return invalidInput(view_place + ": byteStride " + std::to_string(stride) + " is not a multiple of 4 in 4..252");
   out->doc = &doc;
   out->buffer = size_t(buffer_index);
+  out->resident = residentBytes(doc, size_t(buffer_index));
   out->offset = offset;
   out->length = length;
   out->stride = stride;

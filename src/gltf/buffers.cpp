@@ -59,6 +59,10 @@ Status changed() { return outputFailure("the input file changed while it was bei
 
 }  // namespace
 
+const uint8_t* residentBytes(const Document::Impl& doc, size_t b) {
+  return sourceOf(doc, b) ? nullptr : doc.buffers[b].data();
+}
+
 uint64_t bufferSize(const Document::Impl& doc, size_t b) {
   if (const BufferSource* source = sourceOf(doc, b)) return source->size;
   return b < doc.buffers.size() ? doc.buffers[b].size() : 0;

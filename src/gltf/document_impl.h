@@ -58,6 +58,8 @@ struct Document::Impl {
   std::vector<uint8_t> released_views;
 };
 
+// Buffer b's bytes where it is in memory; null where it is read from its file.
+const uint8_t* residentBytes(const Document::Impl& doc, size_t b);
 // Size of buffer b, in memory or not.
 uint64_t bufferSize(const Document::Impl& doc, size_t b);
 // Copies bytes [offset, offset + length) of buffer b (within its size) to `out`;

@@ -558,31 +558,38 @@ Status parseContainer(const uint8_t* data, size_t size, Document::Impl& doc, con
   return Status();
 }
 
+// A GLB's header and JSON chunk (padded with spaces) for `json`, followed by `tail`
+// bytes of zeros for the caller's chunks: out.data() + *tail_at.
+std::vector<uint8_t> glbHead(const std::string& json, size_t tail, size_t* tail_at) {
+  const size_t padded = (json.size() + 3) & ~size_t(3);
+  std::vector<uint8_t> out(20 + padded + tail, 0);
+  std::memcpy(out.data() + 20, json.data(), json.size());
+  std::memset(out.data() + 20 + json.size(), ' ', padded - json.size());
+  const uint32_t header[5] = {kGlbMagic, 2, uint32_t(out.size()), uint32_t(padded), kChunkJson};
+  std::memcpy(out.data(), header, sizeof header);
+  *tail_at = 20 + padded;
+  return out;
+}
+
 // The same container (.gltf text, or GLB with the original BIN chunk) around new JSON text.
 std::vector<uint8_t> rebuildContainer(const std::string& json, const uint8_t* data, size_t size, FileFormat format) {
   if (format == FileFormat::kGltf) return std::vector<uint8_t>(json.begin(), json.end());
-  const size_t padded = (json.size() + 3) & ~size_t(3);
   // Chunks after the JSON chunk, as they are (parseContainer checked their lengths).
   const size_t rest = 12 + 8 + size_t(readU32(data + 12));
-  std::vector<uint8_t> out(20 + padded + (size - rest), uint8_t(' '));
-  std::memcpy(out.data() + 20, json.data(), json.size());
-  if (size > rest) std::memcpy(out.data() + 20 + padded, data + rest, size - rest);
-  const uint32_t header[5] = {kGlbMagic, 2, uint32_t(out.size()), uint32_t(padded), kChunkJson};
-  std::memcpy(out.data(), header, sizeof header);
+  size_t at = 0;
+  std::vector<uint8_t> out = glbHead(json, size - rest, &at);
+  if (size > rest) std::memcpy(out.data() + at, data + rest, size - rest);
   return out;
 }
 
 // A GLB of the JSON text and `length` bytes of a BIN chunk (padded with zeros).
 std::vector<uint8_t> glbWithBin(const std::string& json, const uint8_t* bin, size_t length) {
-  const size_t json_padded = (json.size() + 3) & ~size_t(3), bin_padded = (length + 3) & ~size_t(3);
-  std::vector<uint8_t> out(12 + 8 + json_padded + 8 + bin_padded, 0);
-  std::memcpy(out.data() + 20, json.data(), json.size());
-  std::memset(out.data() + 20 + json.size(), ' ', json_padded - json.size());
-  const uint32_t header[5] = {kGlbMagic, 2, uint32_t(out.size()), uint32_t(json_padded), kChunkJson};
-  std::memcpy(out.data(), header, sizeof header);
+  const size_t bin_padded = (length + 3) & ~size_t(3);
+  size_t at = 0;
+  std::vector<uint8_t> out = glbHead(json, 8 + bin_padded, &at);
   const uint32_t bin_header[2] = {uint32_t(bin_padded), kChunkBin};
-  std::memcpy(out.data() + 20 + json_padded, bin_header, sizeof bin_header);
-  std::memcpy(out.data() + 28 + json_padded, bin, length);
+  std::memcpy(out.data() + at, bin_header, sizeof bin_header);
+  std::memcpy(out.data() + at + 8, bin, length);
   return out;
 }
 
@@ -873,8 +880,9 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
       if (uses == 1 && external_buffers[i] < left.size()) left[external_buffers[i]] = external[i].second;
     }
   }
+  const bool cut = std::any_of(left.begin(), left.end(), [](uint64_t l) { return l > 0; });
   std::vector<uint64_t> tiny_length(left.size(), 0);  // per buffer left: the bytes tinygltf gets
-  if (std::any_of(left.begin(), left.end(), [](uint64_t l) { return l > 0; })) {
+  if (cut) {
     const Json& views = rootArray(doc.json, "bufferViews");
     for (size_t b = 0; b < left.size(); ++b)
       if (left[b] > 0) tiny_length[b] = 1;
@@ -893,11 +901,9 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
     for (size_t i = 0; i < external.size(); ++i)
       if (left[external_buffers[i]] > 0) tiny_sizes[i].second = tiny_length[external_buffers[i]];
   }
-  const uint64_t tiny_bin = bin_length > 0 ? tiny_length[0] : 0;  // the BIN bytes tinygltf gets
-  const bool cut = std::any_of(left.begin(), left.end(), [](uint64_t l) { return l > 0; });
   std::vector<uint8_t> patched;
   if (bin_length > 0) {
-    patched = glbWithBin(for_tiny.dump(), data + bin_offset, size_t(tiny_bin));
+    patched = glbWithBin(for_tiny.dump(), data + bin_offset, size_t(tiny_length[0]));
   } else if (meshopt || numbers || draco_indices || cut) {
     const std::string json = for_tiny.dump();
     if (owned && doc.format == FileFormat::kGlb && json.size() <= json_size) {
@@ -920,7 +926,8 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
     return invalidInput(message);
   }
   doc.buffers = std::move(tiny.buffers);
-  if (cut && doc.buffers.size() == left.size()) {
+  if (doc.buffers.size() != left.size()) return invalidInput("buffers could not be resolved");
+  if (cut) {
     // The buffers left in their files are read from there from now on.
     doc.sources.resize(doc.buffers.size());
     if (bin_length > 0) doc.sources[0] = BufferSource{file, bin_offset, bin_length};
@@ -944,7 +951,7 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
     sources[0] = BufferSource{file, bin_offset, doc.buffers[0].size()};
   for (size_t i = 0; file && i < external.size(); ++i) {
     const size_t b = external_buffers[i];
-    if (cut && b < left.size() && left[b] > 0) continue;  // in its file already
+    if (left[b] > 0) continue;  // in its file already
     for (const auto& [path, opened] : tiny.opened)
       if (b < doc.buffers.size() && path == external[i].first && opened->size >= doc.buffers[b].size()) {
         sources[b] = BufferSource{opened, 0, doc.buffers[b].size()};
@@ -953,7 +960,6 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
   }
   if (owned) std::vector<uint8_t>().swap(*owned);  // `data` is gone from here on
   std::vector<uint8_t>().swap(patched);
-  if (doc.buffers.size() != rootArray(doc.json, "buffers").size()) return invalidInput("buffers could not be resolved");
   // External buffers count in the size of the input.
   const Json& buffers = rootArray(doc.json, "buffers");
   for (size_t b = 0; b < buffers.size(); ++b) {

@@ -435,8 +435,9 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
   std::vector<uint8_t> bin;
   // Reserved beyond the old bytes: the new accessors (each 4-aligned) and, in a GLB,
   // room for what goes before the BIN chunk (header, JSON, chunk header), so that
-  // the file is made in bin's own memory (see 5): at most the input's JSON and 512
-  // bytes a new accessor, more than any edit adds.
+  // the file is made in bin's own memory (see 5): the input's JSON, 512 bytes a new
+  // accessor and 64 KiB. A JSON that grows more (numbers the input wrote shorter
+  // than they are written back) is put together with bin in a new buffer instead.
   uint64_t room = 0;
   for (const NewAccessor& accessor : new_accessors) room += accessor.bytes.size() + 3;
   if (format == FileFormat::kGlb) room += 28 + doc.json_bytes + 512 * new_accessors.size() + 65536;

@@ -1137,12 +1137,18 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
   // result (step 4).
   OptimizeOptions split_options = options;
   split_options.method = search_method;
-  // fixed (optional): the samplers the last two passes replaced (see rerunChanged).
-  auto runWith = [&](const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out,
-                     std::vector<uint8_t>* fixed = nullptr) {
-    out->assign(samplers, SimplifyResult());
+  // Every sampler reduced at its tolerance into *out, or (redo) only those flagged,
+  // the others' results staying as they are; then the two passes that may each
+  // replace one result. fixed (optional): the samplers those passes replaced.
+  auto reduceAll = [&](const OptimizeOptions& with, const std::vector<double>& tolerance,
+                       std::vector<SimplifyResult>* out, const std::vector<uint8_t>* redo,
+                       std::vector<uint8_t>* fixed) {
+    if (redo) out->resize(samplers);
+    else out->assign(samplers, SimplifyResult());  // what it held goes first
     detail::parallelFor(samplers, options.threads, [&](size_t s) {
-      if (base[s] >= 0) (*out)[s] = reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with, cache);
+      if (redo && !(*redo)[s]) return;
+      (*out)[s] = base[s] >= 0 ? reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with, cache)
+                               : SimplifyResult();
     });
     const int one = keepOneChannel(doc, a, rest_node, storage, tolerance, with, out);
     const int duration = keepDuration(doc, a, storage, tolerance, with, out);
@@ -1151,20 +1157,18 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     for (int s : {one, duration})
       if (s >= 0) (*fixed)[size_t(s)] = 1;
   };
+  auto runWith = [&](const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out,
+                     std::vector<uint8_t>* fixed = nullptr) { reduceAll(with, tolerance, out, nullptr, fixed); };
   // What runWith(with, tolerance, results) makes, where *results is runWith(with,
   // before, ..., &fixed)'s: only the samplers whose tolerance changed, or that the
-  // last passes replaced, are reduced again; the others' results stay as they are
-  // (no memo needed for them).
+  // last passes replaced, are reduced again (no memo needed for the others).
   auto rerunChanged = [&](const OptimizeOptions& with, const std::vector<double>& before,
                           const std::vector<double>& tolerance, const std::vector<uint8_t>& fixed,
                           std::vector<SimplifyResult>* results) {
-    detail::parallelFor(samplers, options.threads, [&](size_t s) {
-      if (!fixed[s] && std::memcmp(&before[s], &tolerance[s], sizeof(double)) == 0) return;
-      (*results)[s] = base[s] >= 0 ? reduceSampler(doc, a, s, rest_node, storage, tolerance[s], with, cache)
-                                   : SimplifyResult();
-    });
-    keepOneChannel(doc, a, rest_node, storage, tolerance, with, results);
-    keepDuration(doc, a, storage, tolerance, with, results);
+    std::vector<uint8_t> redo(samplers, 0);
+    for (size_t s = 0; s < samplers; ++s)
+      redo[s] = fixed[s] || std::memcmp(&before[s], &tolerance[s], sizeof(double)) != 0;
+    reduceAll(with, tolerance, results, &redo, nullptr);
   };
   auto run = [&](const std::vector<double>& tolerance, std::vector<SimplifyResult>* out) {
     runWith(split_options, tolerance, out);
