@@ -182,12 +182,20 @@ struct OptimizeReport {
   std::vector<ChannelReport> channels;
   std::vector<std::string> warnings;
   double seconds = 0.0;
-  // Of `seconds` (world bound): simplifying channels, verifying plans.
+  // Of `seconds` (world bound): simplifying channels (the sum over the threads, each
+  // reduction timed where it runs: thread time), verifying plans (wall time, and the
+  // processor time summed over the verification's threads).
   double simplify_seconds = 0.0;
   double verify_seconds = 0.0;
-  // Set by the caller that loads and writes (the CLI): seconds, or -1.
+  double verify_cpu_seconds = 0.0;
+  // Set by the caller that loads and writes (the CLI): seconds, or -1. load_seconds
+  // leaves out curve_seconds, the load's decoding of the animation curves.
   double load_seconds = -1.0;
+  double curve_seconds = -1.0;
   double write_seconds = -1.0;
+  // One joint (a node a translation, rotation or scale channel moves) at one frame
+  // (a distinct key time of its animation), summed over the animations.
+  uint64_t bone_samples = 0;
   OptimizeOptions options;
   bool already_optimized = false;  // the input came from optimize at the same bound: unchanged
 };

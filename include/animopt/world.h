@@ -76,6 +76,7 @@ struct WorldError {
   std::vector<double> node_max_error;  // per node of the first skeleton: largest error of its points
   size_t sample_count = 0;             // times
   size_t point_count = 0;              // points per time
+  double cpu_seconds = 0.0;            // the measure's processor time, summed over its threads
   // With options.by_time: every sample time, the largest error there and the node
   // it is at (-1: none measured).
   std::vector<double> times;

@@ -276,7 +276,8 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
                                           result.generator, /*never_larger=*/true);
   if (!status.ok()) return status;
   animopt::OptimizeReport& report = result.report;
-  report.load_seconds = load_seconds;
+  report.curve_seconds = doc->curveSeconds();
+  report.load_seconds = std::max(0.0, load_seconds - report.curve_seconds);
   report.write_seconds = since(start);
   if (stats.kept_input) animopt::reportKeptInput(&report);
   animopt::applySaveStats(stats, output, &report);

@@ -2,6 +2,8 @@
 // transforms, world = parent world * local).
 #include "animopt/world.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -77,6 +79,13 @@ std::vector<double> restWorld(const Skeleton& skeleton) {
   const std::vector<double> rest = restPose(skeleton);
   poseToWorld(skeleton, rest.data(), nullptr, world.data());
   return world;
+}
+
+// The calling thread's processor time, seconds.
+double threadCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
 }
 
 double distance3(const double* a, const double* b) {
@@ -431,6 +440,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     ErrorSite worst;
     double sum_squares = 0;
     size_t count = 0;
+    double cpu_seconds = 0;
   };
   std::vector<Part> parts(chunks);
   if (options.by_time) {
@@ -439,6 +449,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     result.time_worst_node.assign(times.size(), -1);
   }
   detail::parallelFor(chunks, options.threads, [&](size_t c) {
+    const double cpu_start = threadCpuSeconds();
     Part& part = parts[c];
     part.node_max.assign(n, 0.0);
     Poser pa(sa, a), pb(sb, b);
@@ -493,12 +504,14 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
         record(i, 3, t, error * error);
       }
     }
+    part.cpu_seconds = threadCpuSeconds() - cpu_start;
   });
   double sum_squares = 0;
   size_t count = 0;
   for (Part& part : parts) {
     sum_squares += part.sum_squares;
     count += part.count;
+    result.cpu_seconds += part.cpu_seconds;
     for (size_t node = 0; node < n; ++node) result.node_max_error[node] = std::max(result.node_max_error[node], part.node_max[node]);
     if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
   }

@@ -30,6 +30,7 @@ struct Document::Impl {
   uint64_t json_bytes = 0;
   uint64_t animation_bytes = 0;
   std::vector<uint64_t> animation_bytes_per;  // per animation
+  double curve_seconds = 0.0;                 // of the load: decoding the animation curves
 
   Json json;                                 // the input's document, key order kept
   // Resolved bytes of each buffer. A buffer that is a range of an input file (a

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -32,6 +33,7 @@ uint64_t Document::fileBytes() const { return impl_->file_bytes; }
 uint64_t Document::animationBytes() const { return impl_->animation_bytes; }
 const std::vector<uint64_t>& Document::animationBytesPerAnimation() const { return impl_->animation_bytes_per; }
 uint64_t Document::jsonBytes() const { return impl_->json_bytes; }
+double Document::curveSeconds() const { return impl_->curve_seconds; }
 std::string Document::generator() const {
   auto asset = impl_->json.find("asset");
   if (asset == impl_->json.end() || !asset->is_object()) return std::string();
@@ -151,7 +153,9 @@ class Loader {
     ANIMOPT_RETURN_IF_ERROR(readMeshes());
     ANIMOPT_RETURN_IF_ERROR(readNodes());
     ANIMOPT_RETURN_IF_ERROR(readSkins());
+    const auto start = std::chrono::steady_clock::now();
     ANIMOPT_RETURN_IF_ERROR(readAnimations());
+    doc_.curve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     computeWorldAndReference(doc_);
     return Status();
   }

@@ -778,6 +778,7 @@ class SimplifyCache {
   // Time spent simplifying (misses only; thread time summed) and verifying, seconds.
   double simplify_seconds = 0.0;
   double verify_seconds = 0.0;
+  double verify_cpu_seconds = 0.0;
   // Sample times x points measured by every verification so far (see kRefineWork).
   double verified_work = 0.0;
 };
@@ -976,6 +977,33 @@ bool shareFullKeySets(const gltf::Animation& animation, const std::vector<Sample
   return changed;
 }
 
+// The distinct key times of the channels: the times a verification measures at.
+size_t sampleTimeCount(const std::vector<ChannelRef>& channels) {
+  std::vector<const KeyTimes*> distinct;
+  std::vector<float> keys;
+  for (const ChannelRef& c : channels) {
+    if (!c.curve ||
+        std::any_of(distinct.begin(), distinct.end(), [&](const KeyTimes* d) { return *d == c.curve->times; }))
+      continue;
+    distinct.push_back(&c.curve->times);
+    keys.insert(keys.end(), c.curve->times.begin(), c.curve->times.end());
+  }
+  std::sort(keys.begin(), keys.end());
+  return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+}
+
+// Bone-samples of an animation: the nodes its translation, rotation and scale
+// channels move, times its distinct key times (one joint at one frame each).
+uint64_t boneSamples(const gltf::Document& doc, uint32_t a) {
+  const std::vector<ChannelRef> channels = gltf::channelsOf(doc, a);
+  std::vector<int> joints;
+  for (const ChannelRef& c : channels)
+    if (c.curve && c.path != Path::kWeights) joints.push_back(c.node);
+  std::sort(joints.begin(), joints.end());
+  const size_t count = size_t(std::unique(joints.begin(), joints.end()) - joints.begin());
+  return count == 0 ? 0 : uint64_t(count) * sampleTimeCount(channels);
+}
+
 // World-bound mode for one animation: base tolerances from the hierarchy, a global
 // factor searched upwards while the verified bound holds, and tightening where it
 // does not. Fills tolerance and simplified per sampler; returns the final measure.
@@ -1115,6 +1143,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     WorldError error = measureWorldError(sk, original, sk, candidate, identity, with);
     for (Curve& curve : reduced) curve = Curve();  // not held while the next plan is simplified
     cache->verify_seconds += secondsSince(start);
+    cache->verify_cpu_seconds += error.cpu_seconds;
     cache->verified_work += double(error.sample_count) * double(error.point_count);
     return error;
   };
@@ -1230,17 +1259,7 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
     // a reduction's key times are among the original's. Where that makes the search
     // guided (below), it reduces with the split alone and no cubic fits from the start.
     {
-      std::vector<const KeyTimes*> distinct;
-      std::vector<float> keys;
-      for (const ChannelRef& c : original) {
-        if (!c.curve || std::any_of(distinct.begin(), distinct.end(),
-                                    [&](const KeyTimes* d) { return *d == c.curve->times; }))
-          continue;
-        distinct.push_back(&c.curve->times);
-        keys.insert(keys.end(), c.curve->times.begin(), c.curve->times.end());
-      }
-      std::sort(keys.begin(), keys.end());
-      const size_t unique = size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+      const size_t unique = sampleTimeCount(original);
       std::vector<uint8_t> moved(nodes, 0);
       size_t points = 0;
       for (const ChannelRef& c : original)
@@ -1742,6 +1761,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized);
     });
     AnimationReport animation_report;
+    report.bone_samples += boneSamples(doc, a);
     // Every key as it is: the input's layout, error 0.
     auto keepEverything = [&] {
       for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
@@ -1782,6 +1802,7 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
       plan = std::move(refined);
       report.simplify_seconds += cache.simplify_seconds;
       report.verify_seconds += cache.verify_seconds;
+      report.verify_cpu_seconds += cache.verify_cpu_seconds;
       tolerance = std::move(plan.tolerance);
       simplified = std::move(plan.simplified);
       // The plan's results come unmeasured (see reduceSampler).

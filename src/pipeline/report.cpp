@@ -70,11 +70,26 @@ std::string reportSummary(const OptimizeReport& r) {
 
 std::string reportTable(const OptimizeReport& r) {
   std::string out = format("  reference size %.6g (%s)\n", r.reference_size, r.reference_basis.c_str());
-  out += format("  time: optimize %.3f s (simplify %.3f s, verify %.3f s)", r.seconds, r.simplify_seconds,
+  out += format("  time: optimize %.3f s (simplify %.3f s thread time, verify %.3f s)", r.seconds, r.simplify_seconds,
                 r.verify_seconds);
   if (r.load_seconds >= 0) out += format(", load %.3f s", r.load_seconds);
+  if (r.curve_seconds >= 0) out += format(", curves %.3f s", r.curve_seconds);
   if (r.write_seconds >= 0) out += format(", write %.3f s", r.write_seconds);
   out += "\n";
+  if (r.bone_samples > 0) {
+    // Bone-samples a second of each stage on one core: wall time for the stages that
+    // run on one thread, thread time for simplify and verify.
+    const double n = double(r.bone_samples);
+    auto rate = [&](double seconds) { return seconds > 0 ? format("%.3g M/s", n / seconds / 1e6) : std::string("-"); };
+    out += format("  bone-samples %.4g M, per core:", n / 1e6);
+    if (r.load_seconds >= 0) out += " load " + rate(r.load_seconds) + ",";
+    if (r.curve_seconds >= 0) out += " curves " + rate(r.curve_seconds) + ",";
+    if (r.world_bound)
+      out += " simplify " + rate(r.simplify_seconds) + ", verify " + rate(r.verify_cpu_seconds) +
+             ", simplify + verify " + rate(r.simplify_seconds + r.verify_cpu_seconds) + ",";
+    if (r.write_seconds >= 0) out += " write " + rate(r.write_seconds) + ",";
+    out.back() = '\n';
+  }
   if (r.world_bound) {
     out += format("  world bound %.6g, shell distance %.6g\n", r.max_error, r.shell_distance);
     for (const AnimationReport& a : r.animations)
@@ -202,9 +217,12 @@ std::string reportJson(const OptimizeReport& r) {
   j["seconds"] = r.seconds;
   // Per stage; load and write where the caller measured them (else null).
   j["stages"] = {{"load", r.load_seconds >= 0 ? Json(r.load_seconds) : Json()},
+                 {"curves", r.curve_seconds >= 0 ? Json(r.curve_seconds) : Json()},
                  {"simplify", r.simplify_seconds},
                  {"verify", r.verify_seconds},
+                 {"verify_cpu", r.verify_cpu_seconds},
                  {"write", r.write_seconds >= 0 ? Json(r.write_seconds) : Json()}};
+  j["bone_samples"] = r.bone_samples;
   return j.dump(2) + "\n";
 }
 

@@ -138,7 +138,7 @@ add_test(NAME cli.threads_same_bytes
     cmp '${WORK}/threads/1.glb' '${WORK}/threads/0.glb'
     ANIMOPT_HUGEPAGES=0 '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/small_pages.glb' -q
     cmp '${WORK}/threads/1.glb' '${WORK}/threads/small_pages.glb'
-    grep -q 'time: optimize .* s (simplify .* s, verify .* s), load .* s, write .* s' '${WORK}/threads/v.txt'
+    grep -q 'time: optimize .* s (simplify .* s thread time, verify .* s), load .* s, curves .* s, write .* s' '${WORK}/threads/v.txt'
     grep -q '\"stages\"' '${WORK}/threads/r.json'
     if '${TOOL}' optimize '${SAMPLES}/rigid.gltf' -o '${WORK}/threads/x.glb' -j -1 2>/dev/null; then exit 1; fi")
 

@@ -6,13 +6,16 @@
 # - the output holds the bound measured by `compare` (3 points between keys), and the
 #   error optimize reports is that same full measure (to its 4 printed digits);
 # - at most 8 verifications, fewer than 45% of the keys;
-# - the same bytes with 1 and 2 threads.
+# - the same bytes with 1 and 2 threads;
+# - the report's stages: 40 joints x 7201 frames of bone-samples, the curves' decoding
+#   timed apart from the load, the verification's processor time.
 set -u
 tool="$1"; make_mocap="$2"; work="$3/long_take"
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 "$make_mocap" "$work/in.glb" --seconds 60 --joints 40 > /dev/null || fail "make_mocap"
-"$tool" optimize "$work/in.glb" -o "$work/j1.glb" -j 1 -v > "$work/j1.txt" || fail "optimize -j 1"
+"$tool" optimize "$work/in.glb" -o "$work/j1.glb" -j 1 -v --report "$work/j1.json" > "$work/j1.txt" ||
+  fail "optimize -j 1"
 "$tool" optimize "$work/in.glb" -o "$work/j2.glb" -j 2 -q || fail "optimize -j 2"
 cmp -s "$work/j1.glb" "$work/j2.glb" || fail "-j 1 and -j 2 wrote different bytes"
 "$tool" compare "$work/in.glb" "$work/j1.glb" > "$work/compare.txt"
@@ -27,4 +30,11 @@ passes=$(grep -o '[0-9]* verifications' "$work/j1.txt" | awk '{print $1}')
 [[ -n "$passes" && $passes -le 8 ]] || fail "verifications: '$passes', expected at most 8"
 keys=$(grep -o 'keys 295241 -> [0-9]*' "$work/j1.txt" | awk '{print $NF}')
 [[ -n "$keys" && $keys -lt 132858 ]] || fail "keys after: '$keys', expected fewer than 45% of 295241"
+grep -q '"bone_samples": 288040$' "$work/j1.json" || fail "bone_samples: expected 40 x 7201 = 288040"
+grep -q 'bone-samples 0.288 M, per core: load [0-9.e+]* M/s, curves [0-9.e+]* M/s, simplify [0-9.e+]* M/s' "$work/j1.txt" ||
+  fail "no per-stage bone-samples a second in -v"
+for stage in load curves simplify verify verify_cpu write; do
+  value=$(grep -o "\"$stage\": [0-9.e+-]*" "$work/j1.json" | awk '{print $2}')
+  awk -v v="$value" 'BEGIN { exit !(v != "" && v > 0) }' || fail "stages.$stage: '$value', expected a positive time"
+done
 echo "ok: world error $reported (compare $measured), $passes verifications, $keys of 295241 keys"

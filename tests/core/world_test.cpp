@@ -99,6 +99,8 @@ TEST(World, PercentileOfALongClipIsThatOfEveryValue) {
   std::nth_element(all.begin(), all.begin() + ptrdiff_t(rank), all.end());
   EXPECT_NEAR(error.p99_error, all[rank], 0.005 * all[rank]);
   EXPECT_LE(error.p99_error, error.max_error);
+  // 400,000 poses of two versions took processor time, and a measure of it exists.
+  EXPECT_GT(error.cpu_seconds, 0.0);
 }
 
 TEST(World, TheSameResultOnEveryThreadCount) {

@@ -305,6 +305,16 @@ TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
   EXPECT_LE(worst["max_error"].get<double>(), worst["tolerance"].get<double>());
   EXPECT_GE(worst["time"].get<double>(), 0.0);
   EXPECT_LE(worst["time"].get<double>(), 3.0);
+  // Bone-samples: 'Walk' moves nodes 0-23 (Hips by rotation and translation, Head
+  // by rotation and scale: one joint each) at 361 frames; 'Wave' moves 3 joints at
+  // 121 frames, and its morph weights are no joint.
+  EXPECT_EQ(j["bone_samples"].get<uint64_t>(), 24u * 361u + 3u * 121u);
+  // Stages: load, curves and write are the caller's (null here); the verification's
+  // processor time, summed over its threads, is measured.
+  EXPECT_TRUE(j["stages"]["load"].is_null());
+  EXPECT_TRUE(j["stages"]["curves"].is_null());
+  EXPECT_GT(j["stages"]["verify_cpu"].get<double>(), 0.0);
+  EXPECT_GT(j["stages"]["simplify"].get<double>(), 0.0);
 }
 
 }  // namespace

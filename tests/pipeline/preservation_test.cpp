@@ -348,7 +348,8 @@ TEST_F(Preservation, SameInputSameBytesForEveryThreadCount) {
       auto files_out = animopt::gltf::saveMemory(again.value(), result.edits, FileFormat::kGlb, "out.glb");
       ASSERT_TRUE(files_out.ok());
       // The report too, but for its clocks.
-      result.report.seconds = result.report.simplify_seconds = result.report.verify_seconds = 0;
+      result.report.seconds = result.report.simplify_seconds = result.report.verify_seconds =
+          result.report.verify_cpu_seconds = 0;
       const std::string report = animopt::reportJson(result.report);
       if (threads == 1) {
         first = files_out.value()[0].bytes;

@@ -106,6 +106,7 @@ class Document {
   uint64_t jsonBytes() const;           // bytes of the JSON text
   std::string generator() const;        // asset.generator, or "" when absent
   SizeSplit sizeSplit() const;          // of the input as loaded
+  double curveSeconds() const;          // of the load's time: decoding the animation curves
 
   const std::vector<Node>& nodes() const;
   const std::vector<Skin>& skins() const;
