@@ -9,11 +9,16 @@
 //      remaining bytes (optionally with key times made increasing);
 //   3  the same with the output bufferView compressed by EXT_meshopt_compression
 //      (filter NONE, QUATERNION or EXPONENTIAL); the rest is the compressed stream.
-// Loading must never crash, hang or leak.
+// Loading must never crash, hang or leak. Each input is also written to a file and
+// loaded with loadFile (the path that leaves large buffers in their files), which
+// must agree with loadMemory: see checkFileLoad.
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -58,7 +63,13 @@ Json skeletonJson(int path, uint32_t morph_targets, int position_accessor) {
   return doc;
 }
 
-std::vector<uint8_t> templateGlb(Bytes& in, bool meshopt) {
+// A template document: its JSON (buffer 0 without a uri, the BIN) and BIN bytes.
+struct Template {
+  Json doc;
+  std::vector<uint8_t> bin;
+};
+
+Template templateDocument(Bytes& in, bool meshopt) {
   const uint8_t shape = in.u8(), flags = in.u8(), sizes = in.u8();
   const uint32_t count = 1 + in.u8() % 40;
   int path = shape % 4;
@@ -184,7 +195,93 @@ std::vector<uint8_t> templateGlb(Bytes& in, bool meshopt) {
     buffers.push_back({{"byteLength", bin.size()}});
   }
   doc["buffers"] = buffers;
-  return animopt::fuzz::makeGlb(doc.dump(), bin);
+  return Template{std::move(doc), std::move(bin)};
+}
+
+// A private folder for the files that loadFile reads (made once a process, removed
+// at exit; nothing else in it, so that no uri resolves to a file the input did not
+// bring).
+const std::string& scratchDir() {
+  static const std::string dir = [] {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/animopt-fuzz-XXXXXX";
+    if (!mkdtemp(pattern.data())) animopt::fuzz::finding("mkdtemp failed");
+    // (The exit handler runs after this string is destroyed: it reads its own copy.)
+    static char made[4096];
+    std::snprintf(made, sizeof(made), "%s", pattern.c_str());
+    std::atexit([] {
+      char path[4200];
+      for (const char* name : {"in.glb", "in.gltf", "in.bin"}) {
+        std::snprintf(path, sizeof(path), "%s/%s", made, name);
+        std::remove(path);
+      }
+      std::remove(made);
+    });
+    return pattern;
+  }();
+  return dir;
+}
+
+void writeBytes(const std::string& path, const uint8_t* data, size_t size) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f || (size > 0 && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0)
+    animopt::fuzz::finding("cannot write the scratch file");
+}
+
+// The curves of two loads of one document hold the same keys, bit for bit.
+bool sameCurves(const animopt::gltf::Document& a, const animopt::gltf::Document& b) {
+  if (a.animations().size() != b.animations().size()) return false;
+  for (size_t i = 0; i < a.animations().size(); ++i) {
+    const auto& x = a.animations()[i].samplers;
+    const auto& y = b.animations()[i].samplers;
+    if (x.size() != y.size()) return false;
+    for (size_t s = 0; s < x.size(); ++s) {
+      const animopt::Curve& c = x[s].curve;
+      const animopt::Curve& d = y[s].curve;
+      if (c.dimension != d.dimension || c.interpolation != d.interpolation || c.times.size() != d.times.size() ||
+          c.values.size() != d.values.size())
+        return false;
+      if (!c.times.empty() && std::memcmp(&c.times[0], &d.times[0], c.times.size() * sizeof(float)) != 0) return false;
+      if (!c.values.empty() && std::memcmp(c.values.data(), d.values.data(), c.values.size() * sizeof(float)) != 0)
+        return false;
+    }
+  }
+  return true;
+}
+
+// loadFile, which leaves large buffers in their files and decodes the curves from
+// there, against loadMemory of the same bytes: both load or both refuse, the same
+// curves, and the same copy (saveMemory with no edits reads those buffers again).
+// `external`: the same document as .gltf + .bin (template documents only).
+void checkFileLoad(const std::vector<uint8_t>& file, const animopt::Result<animopt::gltf::Document>& memory,
+                   const Template* external) {
+  using namespace animopt;
+  const std::string glb = scratchDir() + "/in.glb";
+  writeBytes(glb, file.data(), file.size());
+  {
+    Result<gltf::Document> loaded = gltf::loadFile(glb, fuzz::fuzzLoadOptions());
+    if (loaded.ok() != memory.ok()) fuzz::finding("loadFile and loadMemory disagree on a .glb");
+    if (loaded.ok()) {
+      if (!sameCurves(memory.value(), loaded.value())) fuzz::finding("loadFile decoded other curves than loadMemory");
+      auto a = gltf::saveMemory(memory.value(), {}, gltf::FileFormat::kGlb, "out.glb");
+      auto b = gltf::saveMemory(loaded.value(), {}, gltf::FileFormat::kGlb, "out.glb");
+      if (a.ok() != b.ok()) fuzz::finding("the copy of a loadFile document and of a loadMemory one disagree");
+      if (a.ok() && (a->size() != b->size() || a.value()[0].bytes != b.value()[0].bytes))
+        fuzz::finding("the copy of a loadFile document differs from that of loadMemory");
+    }
+  }
+  if (external == nullptr) return;
+  Json doc = external->doc;
+  if (!doc["buffers"].is_array() || doc["buffers"].empty()) return;
+  doc["buffers"][0]["uri"] = "in.bin";
+  writeBytes(scratchDir() + "/in.bin", external->bin.data(), external->bin.size());
+  const std::string json = doc.dump();
+  const std::string gltf_path = scratchDir() + "/in.gltf";
+  writeBytes(gltf_path, reinterpret_cast<const uint8_t*>(json.data()), json.size());
+  Result<gltf::Document> loaded = gltf::loadFile(gltf_path, fuzz::fuzzLoadOptions());
+  if (loaded.ok() != memory.ok()) fuzz::finding("loadFile of .gltf + .bin and loadMemory of the .glb disagree");
+  if (loaded.ok() && !sameCurves(memory.value(), loaded.value()))
+    fuzz::finding("loadFile of .gltf + .bin decoded other curves than the .glb");
 }
 
 }  // namespace
@@ -195,6 +292,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Bytes in(data, size);
   const uint8_t mode = in.u8();
   std::vector<uint8_t> file;
+  Template made;
+  bool templated = false;
   switch (mode & 3) {
     case 0:
       file.assign(in.rest(), in.rest() + in.remaining());
@@ -210,15 +309,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     }
     case 2:
-      file = templateGlb(in, false);
-      break;
     case 3:
-      file = templateGlb(in, true);
+      made = templateDocument(in, (mode & 3) == 3);
+      file = fuzz::makeGlb(made.doc.dump(), made.bin);
+      templated = true;
       break;
   }
   if (file.empty()) return 0;
   Result<gltf::Document> doc = gltf::loadMemory(file.data(), file.size(), "", "fuzz.glb", fuzz::fuzzLoadOptions());
   fuzz::verbose(doc);
+  // (meshopt templates keep their decoded buffer in memory either way: not the
+  // .gltf + .bin comparison, whose second buffer has no uri.)
+  checkFileLoad(file, doc, templated && (mode & 3) == 2 ? &made : nullptr);
   if (doc.ok()) {
     size_t keys = 0;
     for (const gltf::Animation& a : doc->animations())
