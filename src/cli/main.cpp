@@ -169,8 +169,10 @@ Status parseSize(const std::string& text, uint64_t* out) {
   return Status();
 }
 
-animopt::Result<animopt::gltf::Document> load(const std::string& path) {
+// keep_curves false: for a copy (see LoadOptions::keep_curves).
+animopt::Result<animopt::gltf::Document> load(const std::string& path, bool keep_curves = true) {
   animopt::gltf::LoadOptions options;
+  options.keep_curves = keep_curves;
   options.max_memory_bytes = g_max_memory;
   options.max_file_bytes = std::min(options.max_file_bytes, g_max_memory);
   options.max_decoded_bytes = std::min(options.max_decoded_bytes, g_max_memory);
@@ -470,8 +472,9 @@ int runCopy(const CopyCli& cli) {
     return fail(animopt::usageError(cli.output + ": the output must end in .gltf or .glb"));
   if (sameFile(cli.input, cli.output))
     return fail(animopt::usageError(cli.output + ": names the input; refusing to write over it"));
-  auto doc = load(cli.input);
+  auto doc = load(cli.input, /*keep_curves=*/false);
   if (!doc.ok()) return fail(doc.status());
+  malloc_trim(0);  // the curves went after they were checked: not held while writing
   animopt::gltf::SaveStats stats;
   Status status = animopt::gltf::saveFile(doc.value(), {}, cli.output, false, &stats);
   if (!status.ok()) return fail(status);

@@ -157,6 +157,7 @@ class Loader {
     ANIMOPT_RETURN_IF_ERROR(readAnimations());
     doc_.curve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     computeWorldAndReference(doc_);
+    if (!options_.keep_curves) releaseCurves();
     return Status();
   }
 
@@ -434,6 +435,19 @@ class Loader {
     }
     doc_.animation_bytes_per = animationAccessorBytes(doc_.json, &doc_.animation_bytes);
     return Status();
+  }
+
+  // LoadOptions::keep_curves false: the curves go, unless a sampler was repaired (a
+  // copy rewrites it, and the samplers sharing its bufferViews, from their curves).
+  void releaseCurves() {
+    for (const Animation& animation : doc_.animations)
+      for (const Sampler& sampler : animation.samplers)
+        if (sampler.repaired) return;
+    for (Animation& animation : doc_.animations)
+      for (Sampler& sampler : animation.samplers) {
+        sampler.curve.times = KeyTimes();
+        std::vector<float>().swap(sampler.curve.values);
+      }
   }
 
   static bool compatible(Path decoded, uint32_t dimension, Path path, uint32_t targets) {

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <random>
 #include <vector>
@@ -222,6 +223,63 @@ TEST(GltfSaveCopy, RepairedRotationsAreRewrittenNormalized) {
   EXPECT_FALSE(out->animations()[0].samplers[1].repaired);
   EXPECT_TRUE(out->warnings().empty());
   expectSameCurves(in.value(), out.value());
+}
+
+// LoadOptions::keep_curves false (what `copy` loads with): the curves are checked
+// and let go, and the copy is the same bytes as one from a document that holds them,
+// as .glb and as .gltf + .bin. Where the load repaired a sampler, its rewrite needs
+// the curves: they are all held.
+void expectSameCopyWithoutCurves(const std::function<Result<Document>(const LoadOptions&)>& load) {
+  LoadOptions without;
+  without.keep_curves = false;
+  Result<Document> held = load(LoadOptions()), light = load(without);
+  ASSERT_LOADS(held);
+  ASSERT_LOADS(light);
+  bool repaired = false;
+  for (const Animation& animation : held->animations())
+    for (const Sampler& sampler : animation.samplers) repaired = repaired || sampler.repaired;
+  ASSERT_EQ(light->animations().size(), held->animations().size());
+  size_t keys = 0;
+  for (size_t a = 0; a < held->animations().size(); ++a)
+    for (size_t s = 0; s < held->animations()[a].samplers.size(); ++s) {
+      const Curve& x = held->animations()[a].samplers[s].curve;
+      const Curve& y = light->animations()[a].samplers[s].curve;
+      EXPECT_EQ(y.dimension, x.dimension);
+      EXPECT_EQ(y.interpolation, x.interpolation);
+      EXPECT_EQ(y.keyCount(), repaired ? x.keyCount() : 0u) << "animation " << a << " sampler " << s;
+      EXPECT_EQ(y.values.size(), repaired ? x.values.size() : 0u);
+      keys += x.keyCount();
+    }
+  EXPECT_GT(keys, 0u);
+  EXPECT_EQ(light->referenceSize(), held->referenceSize());
+  for (const FileFormat format : {FileFormat::kGlb, FileFormat::kGltf}) {
+    SCOPED_TRACE(formatName(format));
+    Result<std::vector<OutputFile>> a = saveMemory(held.value(), {}, format, "copy." + std::string(formatName(format)));
+    Result<std::vector<OutputFile>> b = saveMemory(light.value(), {}, format, "copy." + std::string(formatName(format)));
+    ASSERT_TRUE(a.ok()) << a.status().message();
+    ASSERT_TRUE(b.ok()) << b.status().message();
+    ASSERT_EQ(a->size(), b->size());
+    for (size_t f = 0; f < a->size(); ++f) {
+      EXPECT_EQ(a.value()[f].name, b.value()[f].name);
+      EXPECT_TRUE(a.value()[f].bytes == b.value()[f].bytes) << a.value()[f].name;
+    }
+  }
+}
+
+TEST(GltfSaveCopy, WithoutCurvesTheSameBytes) {
+  const GltfBuilder rich = richDocument();
+  expectSameCopyWithoutCurves([&](const LoadOptions& o) { return loadGltf(rich, o); });
+  expectSameCopyWithoutCurves([&](const LoadOptions& o) { return loadGlb(rich, o); });
+  GltfBuilder repaired = basicDocument();
+  repaired.setFloat(3, 3, 2.0f);  // key 0 = (0, 0, 0, 2): renormalized on load
+  expectSameCopyWithoutCurves([&](const LoadOptions& o) { return loadGltf(repaired, o); });
+  for (const char* sample : {"walker.glb", "rigid.gltf"})
+    expectSameCopyWithoutCurves(
+        [&](const LoadOptions& o) { return loadFile(std::string(ANIMOPT_SAMPLES_DIR) + "/" + sample, o); });
+  for (const std::string& name : sharedModels()) {
+    SCOPED_TRACE(name);
+    expectSameCopyWithoutCurves([&](const LoadOptions& o) { return loadFile(sharedDataDir() + "/" + name, o); });
+  }
 }
 
 // ---- Edits ---------------------------------------------------------------------

@@ -110,7 +110,7 @@ class Document {
 
   const std::vector<Node>& nodes() const;
   const std::vector<Skin>& skins() const;
-  const std::vector<Animation>& animations() const;
+  const std::vector<Animation>& animations() const;  // curves empty if loaded without keep_curves
 
   // Rest-pose world matrix of a node (column-major 16 floats, double precision).
   const std::vector<double>& restWorldMatrices() const;  // 16 per node
@@ -147,6 +147,12 @@ struct LoadOptions {
   uint64_t max_file_bytes = uint64_t(4) << 30;  // 4 GiB
   // Refuse an animation accessor whose decoded floats would exceed this, bytes.
   uint64_t max_decoded_bytes = uint64_t(1) << 30;  // 1 GiB
+  // false: every animation accessor is decoded and checked as ever (a bad one is
+  // still refused), but the curves are not held afterwards: each Sampler::curve
+  // keeps its path, dimension and interpolation, with no times or values. For a
+  // caller that only writes the document again without edits (`copy`); where the
+  // load repaired a sampler (its rewrite needs the curves), every curve is held.
+  bool keep_curves = true;
 };
 
 // Loads and validates a file. Never throws. Failures: kInvalidInput (unreadable,
