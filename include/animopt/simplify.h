@@ -129,7 +129,8 @@ class CurveSimplifier {
 constexpr uint32_t kCubicSpan = 256;
 
 struct CubicFit {
-  bool ok = false;             // false: not a LINEAR curve of >= 2 keys, or exceeded (nothing else is set)
+  bool ok = false;             // false: not a LINEAR curve of >= 2 keys, exceeded, or a tangent
+                               // beyond the float range (nothing else is set)
   bool exceeded = false;       // stopped: more than max_keys keys
   std::vector<uint32_t> kept;  // ascending indices of the keys kept; first and last always
   Curve curve;                 // CUBICSPLINE, one key per kept key, tangents as stored

@@ -4,12 +4,17 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "animopt/curve.h"
 
 namespace animopt {
 namespace detail {
+
+// An error as the largest-error searches compare it: NaN (a value that is not a
+// number, which every comparison would pass over) counts as infinitely far.
+inline double notNan(double error) { return std::isnan(error) ? HUGE_VAL : error; }
 
 // Where t lies in [t0, t1] as a fraction; t1 > t0.
 inline double intervalFraction(double t0, double t1, double t) { return (t - t0) / (t1 - t0); }

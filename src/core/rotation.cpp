@@ -25,9 +25,15 @@ constexpr double kSlerpNlerpAngle = 1e-6;
 
 double dot4(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]; }
 
-// Normalizes in place; returns false (and leaves identity) for a zero vector.
+// Normalizes in place; returns false (and leaves identity) for a zero vector, and
+// false with every component NaN for one that is not a number (measured as
+// infinitely far, not as the identity).
 bool normalize4(double* q) {
   const double length = std::sqrt(dot4(q, q));
+  if (std::isnan(length)) {
+    q[0] = q[1] = q[2] = q[3] = length;
+    return false;
+  }
   if (!(length > 0.0)) {
     q[0] = q[1] = q[2] = 0.0;
     q[3] = 1.0;

@@ -114,7 +114,11 @@ double valueError(Path path, uint32_t dimension, const double* a, const double* 
       break;
   }
   double largest = 0.0;
-  for (uint32_t i = 0; i < dimension; ++i) largest = std::max(largest, std::abs(a[i] - b[i]));
+  for (uint32_t i = 0; i < dimension; ++i) {
+    const double d = std::abs(a[i] - b[i]);
+    if (std::isnan(d)) return d;  // not passed over by the max
+    largest = std::max(largest, d);
+  }
   return largest;
 }
 

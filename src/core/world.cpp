@@ -34,6 +34,7 @@ inline void composeWorld(const double* parent, const double* t, const double* q,
   const double x = q[0], y = q[1], z = q[2], w = q[3];
   const double n2 = x * x + y * y + z * z + w * w;
   double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  if (std::isnan(n2)) std::fill(r, r + 9, n2);  // not a rotation: measured as infinitely far, not as none
   if (n2 > 0) {
     const double k = 2.0 / n2;
     r[0] = 1 - k * (y * y + z * z), r[1] = k * (x * y + z * w), r[2] = k * (x * z - y * w);
@@ -461,6 +462,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
     // Errors are kept squared (max, percentile and the mean square do not need the
     // root; it is taken once at the end).
     auto record = [&](size_t node, int axis, double t, double squared) {
+      squared = detail::notNan(squared);  // a NaN pose fails every bound
       part.sum_squares += squared;
       ++part.count;
       if (index == next_sampled) {

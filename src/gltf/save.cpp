@@ -166,6 +166,10 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     }
     if (edit.replace) {
       const Curve& r = edit.replacement;
+      // glTF accessors hold finite numbers only (the loader refuses others).
+      if (!std::all_of(r.values.begin(), r.values.end(), [](float v) { return std::isfinite(v); }) ||
+          !std::all_of(r.times.begin(), r.times.end(), [](float t) { return std::isfinite(t); }))
+        return outputFailure("a replacement curve with a value that is not finite");
       if (r.keyCount() == 0 || r.dimension != sampler.curve.dimension || r.path != sampler.curve.path ||
           r.values.size() != r.keyCount() * r.stride() ||
           !std::is_sorted(r.times.begin(), r.times.end(), [](float a, float b) { return a <= b; }))

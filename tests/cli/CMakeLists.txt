@@ -104,6 +104,8 @@ set(FINDINGS ${PROJECT_SOURCE_DIR}/fuzz/findings/fuzz_pipeline)
 add_test(NAME cli.fuzz_requantized_rotation
   COMMAND sh -c "'${TOOL}' optimize '${FINDINGS}/world-bound-requantized-int8-rotation.gltf' -o '${WORK}/fz1.glb' -q 2>/dev/null && '${TOOL}' compare '${FINDINGS}/world-bound-requantized-int8-rotation.gltf' '${WORK}/fz1.glb'")
 cli_test(fuzz_fallback_bufferview 2 "^error: .*: bufferView 2: bytes 0..160 exceed buffer 1 \\(1 bytes\\)" --absent ${WORK}/fz2.glb -- ${TOOL} optimize ${FINDINGS}/save-fails-bufferview-exceeds-fallback-buffer.gltf -o ${WORK}/fz2.glb)
+add_test(NAME cli.fuzz_cubic_tangent_overflow
+  COMMAND sh -c "'${TOOL}' optimize '${FINDINGS}/cubic-tangent-overflow.glb' -o '${WORK}/fz4.glb' -q 2>/dev/null && '${TOOL}' inspect '${WORK}/fz4.glb' > /dev/null && '${TOOL}' compare '${FINDINGS}/cubic-tangent-overflow.glb' '${WORK}/fz4.glb'")
 add_test(NAME cli.fuzz_plan_share
   COMMAND sh -c "'${TOOL}' optimize '${FINDINGS}/world-plan-share-before-any-plan.glb' -o '${WORK}/fz3.glb' -q && '${TOOL}' compare '${FINDINGS}/world-plan-share-before-any-plan.glb' '${WORK}/fz3.glb'")
 

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "animopt/curve.h"
 #include "test_curves.h"
 
@@ -55,6 +58,17 @@ TEST(MeasureCurveError, StepReducedAgainstLinear) {
   const CurveError error = measureCurveError(linear, step, 1);
   EXPECT_DOUBLE_EQ(error.max_error, 0.5);
   EXPECT_DOUBLE_EQ(error.time, 0.5);
+}
+
+// A reduced value that is not a number is infinitely far: no bound passes it (every
+// comparison with NaN is false, so a plain largest-error search would pass over it).
+TEST(MeasureCurveError, NanIsInfinitelyFar) {
+  const Curve original = weights(Interpolation::kLinear, {0, 1, 2, 3}, {0, 1, 2, 3});
+  Curve reduced = original;
+  reduced.values[2] = std::numeric_limits<float>::quiet_NaN();
+  const CurveError error = measureCurveError(original, reduced, 3);
+  EXPECT_EQ(error.max_error, HUGE_VAL);
+  EXPECT_DOUBLE_EQ(error.time, 1.25);  // the first time touched by the NaN key (between keys 1 and 2)
 }
 
 TEST(SelectKeys, CopiesKeysAndDropsTangents) {

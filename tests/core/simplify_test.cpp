@@ -868,6 +868,31 @@ TEST(CubicFit, SmoothCurveNeedsFarFewerKeys) {
             2u);
 }
 
+// A key near the float range's end (fuzz/findings/fuzz_pipeline/cubic-tangent-overflow.glb:
+// x = -1.69e38 at one key of 61, 1/30 s apart): the chord's slope, -5e39 a second,
+// is no float. No fit through it may be taken, and none may hold such a tangent.
+TEST(CubicFit, TangentsBeyondTheFloatRangeAreNoFit) {
+  std::vector<float> times, values;
+  for (int k = 0; k <= 60; ++k) {
+    times.push_back(float(k) / 30.0f);
+    values.insert(values.end(), {k == 26 ? -1.6947657e38f : 0.0f, float(0.5 + 0.1 * std::sin(kPi * k / 30.0)), 0.0f});
+  }
+  const Curve curve = testing_curves::makeCurve(Path::kTranslation, Interpolation::kLinear, 3, times, values);
+  for (const double tolerance : {6.24e-5, 1e-3, 1.0}) {
+    SCOPED_TRACE(tolerance);
+    const CubicFit fit = fitCubicSpline(curve, tolerance);
+    EXPECT_FALSE(fit.ok && fit.max_error <= tolerance) << "a fit of " << fit.kept.size() << " keys taken";
+    for (float v : fit.curve.values) EXPECT_TRUE(std::isfinite(v));
+  }
+  // The linear reduction keeps the spike and its neighbours, whose values it plays exactly.
+  SimplifyOptions options;
+  options.tolerance = 1e-3;
+  const SimplifyResult linear = simplifyCurve(curve, options);
+  EXPECT_TRUE(std::binary_search(linear.kept.begin(), linear.kept.end(), 25u));
+  EXPECT_TRUE(std::binary_search(linear.kept.begin(), linear.kept.end(), 26u));
+  EXPECT_TRUE(std::binary_search(linear.kept.begin(), linear.kept.end(), 27u));
+}
+
 // The pace: a fit far behind the reduction it has to beat stops early; one that
 // keeps up is the fit without a pace, key for key.
 TEST(CubicFit, StopsWhereItFallsBehindThePace) {

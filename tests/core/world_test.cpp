@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "animopt/curve.h"
@@ -101,6 +102,21 @@ TEST(World, PercentileOfALongClipIsThatOfEveryValue) {
   EXPECT_LE(error.p99_error, error.max_error);
   // 400,000 poses of two versions took processor time, and a measure of it exists.
   EXPECT_GT(error.cpu_seconds, 0.0);
+}
+
+// A pose that is not a number (a NaN value in the second version) fails every bound:
+// its error is infinite, not passed over.
+TEST(World, NanPoseIsInfinitelyFar) {
+  const Skeleton s = smallChain();
+  const Curve a = rotationCurve({0, 1, 2}, {0, 0.1f, 0.2f});
+  Curve b = a;
+  b.values[4] = std::numeric_limits<float>::quiet_NaN();  // key 1's x
+  WorldErrorOptions options;
+  options.shell_distance = 0.1;
+  const WorldError error = measureWorldError(s, {{0, Path::kRotation, &a}}, s, {{0, Path::kRotation, &b}}, {0, 1, 2}, options);
+  EXPECT_EQ(error.max_error, HUGE_VAL);
+  EXPECT_EQ(error.node_max_error[2], HUGE_VAL);
+  EXPECT_EQ(error.worst.time, 0.25);  // the first sample the NaN key reaches
 }
 
 TEST(World, TheSameResultOnEveryThreadCount) {

@@ -603,6 +603,27 @@ TEST(GltfSaveEdit, BadEditsAreRefused) {
     ASSERT_FALSE(files.ok()) << "sampler " << edits[0].sampler << ", " << edits[0].kept.size() << " keys";
     EXPECT_EQ(files.status().code(), StatusCode::kOutputFailure);
   }
+  // A replacement with a value or time that is not finite: no glTF accessor holds one
+  // (the loader would refuse the output). A finite one of the same shape is written.
+  const Curve& own = in->animations()[0].samplers[0].curve;
+  for (const float bad_value : {HUGE_VALF, -HUGE_VALF, std::numeric_limits<float>::quiet_NaN(), 0.0f}) {
+    for (const bool in_times : {false, true}) {
+      SamplerEdit edit{0, 0, {}, Interpolation::kLinear};
+      edit.replace = true;
+      edit.replacement = own;
+      if (in_times) edit.replacement.times.data()[own.keyCount() - 1] = bad_value == 0.0f ? 9.0f : bad_value;
+      else edit.replacement.values[4] = bad_value;
+      const Result<std::vector<OutputFile>> files = saveMemory(in.value(), {edit}, FileFormat::kGlb, "x.glb");
+      SCOPED_TRACE(std::to_string(bad_value) + (in_times ? " as the last time" : " as a value"));
+      if (bad_value == 0.0f) {
+        EXPECT_TRUE(files.ok()) << files.status().message();
+      } else {
+        ASSERT_FALSE(files.ok());
+        EXPECT_EQ(files.status().code(), StatusCode::kOutputFailure);
+        EXPECT_NE(files.status().message().find("not finite"), std::string::npos) << files.status().message();
+      }
+    }
+  }
 }
 
 // ---- saveFile ------------------------------------------------------------------
