@@ -16,7 +16,8 @@ void evaluateCurve(const Curve& curve, double t, double* out);
 // A t outside the interval gives the nearer end key's value; k >= keyCount() - 1 the last key's.
 void evaluateCurveInInterval(const Curve& curve, size_t k, double t, double* out);
 
-// The error between two values of a path, in the path's error units (see Path).
+// The error between two values of a path, in the path's error units (see Path). A
+// value that is not a number is infinitely far (HUGE_VAL): no bound passes it.
 double valueError(Path path, uint32_t dimension, const double* a, const double* b);
 
 }  // namespace animopt

@@ -139,7 +139,6 @@ struct Fitter {
     const double m11 = s11 + ridge, m22 = s22 + ridge, det = m11 * m22 - s12 * s12;
     float* key0 = span.values.data();
     float* key1 = span.values.data() + 3 * dim;
-    bool finite = true;
     for (uint32_t x = 0; x < dim; ++x) {
       const double chord = double(vj[x]) - vi[x];
       const double b1 = rhs1[x] + ridge * chord, b2 = rhs2[x] + ridge * chord;
@@ -150,14 +149,6 @@ struct Fitter {
       key1[x] = stored(in_scaled / d);
       key1[dim + x] = vj[x];
       key1[2 * dim + x] = 0.0f;
-      finite = finite && std::isfinite(key0[2 * dim + x]) && std::isfinite(key1[x]);
-    }
-    if (!finite) {
-      // A tangent beyond the float range (values near it, keys close in time): no
-      // cubic can be stored here.
-      *error = HUGE_VAL;
-      *error_time = c.times[i];
-      return false;
     }
     span.times[0] = c.times[i];
     span.times[1] = c.times[j];
@@ -192,7 +183,7 @@ struct Fitter {
           if (r[slot] < near_top) continue;
           const size_t p = k * (kSubsamples + 1) + size_t(q);
           evalSpan(pointTime(p), out);
-          const double e = detail::notNan(valueError(c.path, dim, out, pointValue(p)));
+          const double e = valueError(c.path, dim, out, pointValue(p));
           if (!(e <= worst)) worst = e, worst_time = pointTime(p);
         }
       *error = worst;
@@ -225,7 +216,7 @@ struct Fitter {
     for (size_t p = first; p < end; ++p) {
       const double t = pointTime(p);
       evalSpan(t, out);
-      const double e = detail::notNan(valueError(c.path, dim, out, pointValue(p)));
+      const double e = valueError(c.path, dim, out, pointValue(p));
       if (!(e <= worst)) worst = e, worst_time = t;
     }
     *error = worst;
@@ -337,8 +328,9 @@ CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_qua
     if (s > 0) std::copy_n(&in_tangent[(s - 1) * dim], dim, key);
     if (s + 1 < m) std::copy_n(&out_tangent[s * dim], dim, key + 2 * dim);
   }
-  // A span whose tangent is beyond the float range was taken as a two-key span
-  // (its error infinite): no such curve can be stored.
+  // A tangent beyond the float range (values near its end, keys close in time) fails
+  // every span it is in (its points are infinitely far: valueError), but a two-key
+  // span is taken even so: no such curve can be stored.
   if (!std::all_of(result.curve.values.begin(), result.curve.values.end(), [](float v) { return std::isfinite(v); }))
     return CubicFit();
   result.kept.shrink_to_fit();  // held long: no slack

@@ -25,7 +25,7 @@ CurveError measureCurveError(const Curve& original, const Curve& reduced, int su
     while (reduced_index + 1 < reduced_count && double(reduced.times[reduced_index + 1]) <= t) ++reduced_index;
     evaluateCurveInInterval(original, original_index, t, expected);
     evaluateCurveInInterval(reduced, reduced_index, t, actual);
-    const double error = detail::notNan(valueError(original.path, dim, expected, actual));
+    const double error = valueError(original.path, dim, expected, actual);
     if (error > result.max_error || result.sample_count == 0) {
       result.max_error = error;
       result.time = t;

@@ -101,25 +101,27 @@ void evaluateCurve(const Curve& curve, double t, double* out) {
 }
 
 double valueError(Path path, uint32_t dimension, const double* a, const double* b) {
+  double error = 0.0;
   switch (path) {
     case Path::kRotation:
-      return rotationAngle(a, b);
+      error = rotationAngle(a, b);
+      break;
     case Path::kTranslation: {
       double sum = 0.0;
       for (uint32_t i = 0; i < dimension; ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
-      return std::sqrt(sum);
+      error = std::sqrt(sum);
+      break;
     }
     case Path::kScale:
     case Path::kWeights:
+      for (uint32_t i = 0; i < dimension; ++i) {
+        const double d = std::abs(a[i] - b[i]);
+        if (std::isnan(d)) return HUGE_VAL;  // (std::max would pass over it)
+        error = std::max(error, d);
+      }
       break;
   }
-  double largest = 0.0;
-  for (uint32_t i = 0; i < dimension; ++i) {
-    const double d = std::abs(a[i] - b[i]);
-    if (std::isnan(d)) return d;  // not passed over by the max
-    largest = std::max(largest, d);
-  }
-  return largest;
+  return detail::notNan(error);
 }
 
 }  // namespace animopt
