@@ -1,9 +1,11 @@
 // World-space error of animations: forward kinematics over a node hierarchy.
 //
 // The measure behind `optimize --max-error` and `animopt compare`: for every sample
-// time, the world position of every node an animation moves, and of points at the
-// shell distance along each such node's local X, Y and Z axes, in the first and the
-// second version of the animation. Units: model units and seconds.
+// time, the world position of every node an animation moves, and of its shell
+// points, in the first and the second version of the animation. A node's shell
+// points are fixed points of its local space (virtual vertices) at the shell
+// distance along its local X, Y and Z axes in the rest pose: they move with the
+// node's scale as its mesh does (shellOffsets). Units: model units and seconds.
 #pragma once
 
 #include <cstdint>
@@ -101,9 +103,22 @@ std::vector<double> restPose(const Skeleton& skeleton);
 // World matrices (16 doubles a node, column-major) of `pose`; nodes with a rest
 // matrix and animated == nullptr or animated[i] == 0 use that matrix.
 void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* animated, double* world);
-// Point `axis` of a node with world matrix m: its origin (-1), or the point at
-// `shell` (world units) along its local X, Y or Z axis (0, 1, 2).
-void worldPoint(const double* m, int axis, double shell, double* out);
+// Point `axis` of a node with world matrix m: its origin (-1), or its shell point
+// along local X, Y or Z (0, 1, 2): the local point `offset` (units of that local
+// axis, from shellOffsets) along the axis, through m. It moves as a vertex of the
+// node's mesh would: with the node's rotation and translation, and its scale and its
+// ancestors' scale.
+void worldPoint(const double* m, int axis, double offset, double* out);
+
+// Per node, 3 local offsets (X, Y, Z; in units of the node's local axes) that put
+// its shell points at `shell_distance` (model units) from its origin in the rest
+// pose: shell_distance / |axis of the rest world matrix|. A pose that scales the
+// node (or an ancestor) by k moves them to k times that distance, as it moves the
+// node's vertices. Where the rest axis has length 0 (a rest scale of 0 on the node:
+// a pop-in), the length with the node's own scale 1 is used instead, and where that
+// is 0 too (an ancestor scaled to 0), 1 (the offset is the distance in the node's
+// units). Nodes with no scale and no matrix on them or above: exactly shell_distance.
+std::vector<double> shellOffsets(const Skeleton& skeleton, double shell_distance);
 
 // Rest-pose lever arms: per node, the largest distance from its world origin to
 // the world origin of itself or any descendant, plus `shell_distance` (model units).

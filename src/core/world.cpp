@@ -117,18 +117,12 @@ class Poser {
     // Nodes neither animated nor below an animated one keep their rest world matrix:
     // computed once; each pose recomputes the others only (parents first).
     poseToWorld(skeleton_, trs_.data(), animated_.data(), world_.data());
-    std::vector<uint8_t> moving(n, 0), scaled(n, 0);
-    for (const ChannelRef& c : channels)
-      if (animated(c) && c.path == Path::kScale) scaled[size_t(c.node)] = 1;
-    unit_axes_.assign(n, 0);
+    std::vector<uint8_t> moving(n, 0);
     for (int node : skeleton.order) {
       const size_t i = size_t(node);
       const int parent = skeleton.parent[i];
       moving[i] = animated_[i] || (parent >= 0 && moving[size_t(parent)]);
       if (moving[i]) moving_order_.push_back(i);
-      const float* rest_scale = &skeleton.rest_scale[i * 3];
-      unit_axes_[i] = !scaled[i] && !skeleton.has_matrix[i] && rest_scale[0] == 1.0f && rest_scale[1] == 1.0f &&
-                      rest_scale[2] == 1.0f && (parent < 0 || unit_axes_[size_t(parent)]);
     }
   }
 
@@ -182,17 +176,9 @@ class Poser {
     for (size_t i : moving_order_) nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_.data());
   }
 
-  // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z) of node i, world space.
-  // Where no scale applies to the node or its ancestors, its axes are unit vectors
-  // (products of rotations, to rounding) and are not normalized again.
-  void point(size_t i, int axis, double shell, double* out) const {
-    const double* m = &world_[i * 16];
-    if (axis < 0 || !unit_axes_[i]) {
-      worldPoint(m, axis, shell, out);
-      return;
-    }
-    for (int k = 0; k < 3; ++k) out[k] = m[12 + k] + shell * m[axis * 4 + k];
-  }
+  // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z at local `offset`,
+  // from shellOffsets) of node i, world space.
+  void point(size_t i, int axis, double offset, double* out) const { worldPoint(&world_[i * 16], axis, offset, out); }
 
   const std::vector<double>& weights(size_t i) const { return weights_[i]; }
 
@@ -292,7 +278,6 @@ class Poser {
   std::vector<double> trs_;    // 10 per node: t, q, s (at rest where no channel writes)
   std::vector<double> world_;  // 16 per node
   std::vector<size_t> moving_order_;  // animated nodes and their descendants, parents first
-  std::vector<uint8_t> unit_axes_;    // per node: no scale on it or above it
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
   std::vector<double> value_;
@@ -319,15 +304,48 @@ void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* an
   for (int node : skeleton.order) nodeWorld(skeleton, size_t(node), pose, animated, world);
 }
 
-void worldPoint(const double* m, int axis, double shell, double* out) {
-  out[0] = m[12];
-  out[1] = m[13];
-  out[2] = m[14];
-  if (axis < 0) return;
-  const double* column = m + axis * 4;
-  const double length = std::sqrt(column[0] * column[0] + column[1] * column[1] + column[2] * column[2]);
-  if (length <= 0) return;
-  for (int k = 0; k < 3; ++k) out[k] += shell * column[k] / length;
+void worldPoint(const double* m, int axis, double offset, double* out) {
+  if (axis < 0) {
+    for (int k = 0; k < 3; ++k) out[k] = m[12 + k];
+    return;
+  }
+  for (int k = 0; k < 3; ++k) out[k] = m[12 + k] + offset * m[axis * 4 + k];
+}
+
+std::vector<double> shellOffsets(const Skeleton& skeleton, double shell_distance) {
+  const size_t n = skeleton.nodeCount();
+  std::vector<double> offsets(n * 3, shell_distance);
+  const std::vector<double> world = restWorld(skeleton);
+  const std::vector<double> rest = restPose(skeleton);
+  std::vector<uint8_t> unit(n, 0);  // no scale and no matrix on the node or above it
+  for (int node : skeleton.order) {
+    const size_t i = size_t(node);
+    const int parent = skeleton.parent[i];
+    const float* s = &skeleton.rest_scale[i * 3];
+    unit[i] = !skeleton.has_matrix[i] && s[0] == 1.0f && s[1] == 1.0f && s[2] == 1.0f && (parent < 0 || unit[size_t(parent)]);
+    // Unit axes are products of rotations: length 1 (to rounding), the offset is the distance.
+    if (unit[i]) continue;
+    auto length = [](const double* column) {
+      return std::sqrt(column[0] * column[0] + column[1] * column[1] + column[2] * column[2]);
+    };
+    double unscaled[16];  // the node's rest world matrix with its own scale 1
+    bool have_unscaled = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      double rest_length = length(&world[i * 16 + size_t(axis) * 4]);
+      if (!(rest_length > 0) || !std::isfinite(rest_length)) {
+        if (!have_unscaled) {
+          const double one[3] = {1, 1, 1};
+          const double* p = &rest[i * 10];
+          composeWorld(parent < 0 ? nullptr : &world[size_t(parent) * 16], p, p + 3, one, unscaled);
+          have_unscaled = true;
+        }
+        rest_length = length(&unscaled[axis * 4]);
+        if (!(rest_length > 0) || !std::isfinite(rest_length)) rest_length = 1.0;
+      }
+      offsets[i * 3 + size_t(axis)] = shell_distance / rest_length;
+    }
+  }
+  return offsets;
 }
 
 std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance) {
@@ -379,6 +397,9 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   std::vector<size_t> measured;
   for (size_t i = 0; i < n; ++i)
     if (moved[i] && i < node_map.size() && node_map[i] >= 0) measured.push_back(i);
+  // Shell points are points of each node's local space (virtual vertices), the same
+  // in both versions: at the shell distance along each axis in `sa`'s rest pose.
+  const std::vector<double> offsets = shellOffsets(sa, options.shell_distance);
   std::vector<size_t> weighted;  // nodes with a weights channel in `a`
   for (const ChannelRef& c : a)
     if (c.node >= 0 && size_t(c.node) < n && c.path == Path::kWeights && size_t(c.node) < node_map.size() &&
@@ -490,8 +511,9 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
         for (int axis = -1; axis < 3; ++axis) {
           if (axis >= 0 && options.shell_distance <= 0) break;
           double p[3], q[3];
-          pa.point(i, axis, options.shell_distance, p);
-          pb.point(j, axis, options.shell_distance, q);
+          const double offset = axis < 0 ? 0.0 : offsets[i * 3 + size_t(axis)];
+          pa.point(i, axis, offset, p);
+          pb.point(j, axis, offset, q);
           const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
           record(i, axis, t, dx * dx + dy * dy + dz * dz);
         }

@@ -25,7 +25,7 @@ class PoseTrack {
  public:
   PoseTrack(const gltf::Document& doc, uint32_t animation, double shell)
       : skeleton_(gltf::skeletonOf(doc)), channels_(gltf::channelsOf(doc, animation)),
-        frames_(animationFrames(doc, animation)), shell_(shell) {
+        frames_(animationFrames(doc, animation)), offsets_(shellOffsets(skeleton_, shell)) {
     const size_t nodes = skeleton_.nodeCount();
     animated_.assign(nodes, 0);
     for (const ChannelRef& c : channels_) {
@@ -77,7 +77,7 @@ class PoseTrack {
       const double* w = &world_[measured_[m] * 16];
       for (int axis = -1; axis < 3; ++axis) {
         double p[3];
-        worldPoint(w, axis, shell_, p);
+        worldPoint(w, axis, offset(m, axis), p);
         const double* q = original + (m * 4 + size_t(axis + 1)) * 3;
         worst = std::max(worst, std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
       }
@@ -135,13 +135,17 @@ class PoseTrack {
 
   void collect(double* out) const {
     for (size_t m = 0; m < measured_.size(); ++m)
-      for (int axis = -1; axis < 3; ++axis) worldPoint(&world_[measured_[m] * 16], axis, shell_, out + (m * 4 + size_t(axis + 1)) * 3);
+      for (int axis = -1; axis < 3; ++axis)
+        worldPoint(&world_[measured_[m] * 16], axis, offset(m, axis), out + (m * 4 + size_t(axis + 1)) * 3);
   }
+
+  // The local offset of measured node m's shell point `axis` (0 for its origin, -1).
+  double offset(size_t m, int axis) const { return axis < 0 ? 0.0 : offsets_[measured_[m] * 3 + size_t(axis)]; }
 
   Skeleton skeleton_;
   std::vector<ChannelRef> channels_;
   std::vector<double> frames_;
-  double shell_;
+  std::vector<double> offsets_;  // shellOffsets, 3 a node
   std::vector<size_t> offset_;  // per channel, into a frame's values
   size_t stride_ = 0;           // values per frame
   std::vector<uint8_t> animated_;

@@ -248,5 +248,65 @@ TEST(World, UnmatchedNodesAreNotMeasuredAndMissingChannelsFallBackToRest) {
   EXPECT_EQ(measureWorldError(s, {{0, Path::kRotation, &a}}, s, {}, {-1, -1, -1}, options).max_error, 0.0);
 }
 
+TEST(ShellOffsets, FollowTheRestScale) {
+  Skeleton s;
+  s.parent = {-1, 0, 0, 2, -1};
+  s.order = {0, 4, 1, 2, 3};
+  s.rest_translation.assign(15, 0.0f);
+  s.rest_rotation = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  // 0: unit; 1: scale (2, 4, 0.5); 2: scale 0 (a pop-in's rest); 3: child of the zero
+  // scale; 4: a matrix root (scale 3 on X).
+  s.rest_scale = {1, 1, 1, 2, 4, 0.5f, 0, 0, 0, 1, 1, 1, 1, 1, 1};
+  s.rest_matrix.assign(80, 0.0);
+  for (int i = 0; i < 5; ++i) s.rest_matrix[size_t(i) * 16 + 15] = 1;
+  s.rest_matrix[64 + 0] = 3, s.rest_matrix[64 + 5] = 1, s.rest_matrix[64 + 10] = 1;
+  s.has_matrix = {0, 0, 0, 0, 1};
+  s.morph_displacement.resize(5);
+  const std::vector<double> o = shellOffsets(s, 0.1);
+  ASSERT_EQ(o.size(), 15u);
+  EXPECT_EQ(o[0], 0.1);  // exactly the distance on unit axes
+  EXPECT_DOUBLE_EQ(o[3], 0.05);
+  EXPECT_DOUBLE_EQ(o[4], 0.025);
+  EXPECT_DOUBLE_EQ(o[5], 0.2);
+  // Rest scale 0: the length with the node's own scale 1 (its parent is unit).
+  EXPECT_DOUBLE_EQ(o[6], 0.1);
+  // Below a zero scale: no length at all: the offset is the distance in local units.
+  EXPECT_DOUBLE_EQ(o[9], 0.1);
+  EXPECT_DOUBLE_EQ(o[12], 0.1 / 3);
+  EXPECT_DOUBLE_EQ(o[13], 0.1);
+  // The point moves with the scale of the pose: world matrix scale 0.5 on X.
+  const double m[16] = {0.5, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 7, 8, 9, 1};
+  double p[3];
+  worldPoint(m, 0, o[0], p);
+  EXPECT_DOUBLE_EQ(p[0], 7.05);
+  worldPoint(m, -1, o[0], p);
+  EXPECT_DOUBLE_EQ(p[0], 7.0);
+}
+
+// A leaf's own scale moves its shell points (and nothing else): node b of the chain
+// (world scale 3 from a) scaled 1 -> 0.5 against staying at 1.
+TEST(World, ANodesOwnScaleMovesItsShellPoints) {
+  const Skeleton s = smallChain();
+  Curve a;
+  a.path = Path::kScale;
+  a.dimension = 3;
+  a.times = {0, 1};
+  a.values = {1, 1, 1, 0.5f, 0.5f, 0.5f};
+  Curve b = a;
+  b.values = {1, 1, 1, 1, 1, 1};
+  const std::vector<int> identity = {0, 1, 2};
+  WorldErrorOptions options;
+  options.shell_distance = 0.2;
+  const WorldError error = measureWorldError(s, {{2, Path::kScale, &a}}, s, {{2, Path::kScale, &b}}, identity, options);
+  // At t = 1 each shell point is at 0.1 instead of 0.2 from b's origin.
+  EXPECT_NEAR(error.max_error, 0.1, 1e-12);
+  EXPECT_GE(error.worst.axis, 0);
+  EXPECT_NEAR(error.worst.time, 1.0, 1e-12);
+  EXPECT_EQ(error.node_max_error[1], 0.0);
+  // The origins alone see nothing.
+  options.shell_distance = 0;
+  EXPECT_EQ(measureWorldError(s, {{2, Path::kScale, &a}}, s, {{2, Path::kScale, &b}}, identity, options).max_error, 0.0);
+}
+
 }  // namespace
 }  // namespace animopt

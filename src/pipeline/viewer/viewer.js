@@ -10,11 +10,13 @@
 //   ready, time, playing, duration (s), animation (index), speed, skeleton, ghost,
 //   models[0] original, models[1] optimized, models[2] the ghost (the original again):
 //     {label, file, loaded, joints, animations, meshes, time, skeletonSegments, ...},
-//   offset: largest joint distance optimized - original now {distance, percent, joint}
-//     (percent of the original's reference size, as animopt compare measures),
+//   offset: largest distance optimized - original now of a joint or one of its shell
+//     points {distance, percent, joint, point} (percent of the original's reference
+//     size; the points animopt compare measures, at the default 1% shell),
 //   follow: the camera follows the original's motion (on when it travels),
 //   frames (drawn so far), errors, warnings,
-//   play(), pause(), setTime(t), setAnimation(i), jointPositions(model) -> [x, y, z, ...].
+//   play(), pause(), setTime(t), setAnimation(i), jointPositions(model) -> [x, y, z, ...],
+//   measuredPoints(model) -> per joint its origin and X, Y, Z shell points.
 (function () {
   'use strict';
 
@@ -167,6 +169,26 @@
     });
     const segments = [];
     parents.forEach((parent, k) => { if (parent >= 0) segments.push(k, parent); });
+    // Each joint's shell points, as animopt measures them: local points at the shell
+    // distance (1% of the original's reference size) along its X, Y and Z axes in the
+    // rest pose, so they move with the joint's scale as its vertices do. Where a rest
+    // axis has length 0, the length with the joint's own scale 1; where that is 0, 1.
+    const shell = 0.01 * (window.ANIMOPT_VIEW.models[0].reference_size || 1);
+    root.updateMatrixWorld(true);
+    const shellOffsets = joints.map((object) => {
+      const rest = object.matrixWorld.elements;
+      const unscaled = new THREE.Matrix4().compose(object.position, object.quaternion, new THREE.Vector3(1, 1, 1));
+      if (object.parent) unscaled.premultiply(object.parent.matrixWorld);
+      return [0, 1, 2].map((axis) => {
+        let length = Math.hypot(rest[axis * 4], rest[axis * 4 + 1], rest[axis * 4 + 2]);
+        if (!(length > 0)) {
+          const e = unscaled.elements;
+          length = Math.hypot(e[axis * 4], e[axis * 4 + 1], e[axis * 4 + 2]);
+        }
+        return shell / (length > 0 ? length : 1);
+      });
+    });
+    const shellPositions = new Float64Array(Math.max(joints.length, 1) * 9);
 
     const color = kColors[role];
     const overlay = new THREE.Group();
@@ -246,8 +268,12 @@
         info.time = action ? action.time : 0;
         root.updateMatrixWorld(true);
         for (let k = 0; k < joints.length; ++k) {
+          const m = joints[k].matrixWorld.elements;
           position.setFromMatrixPosition(joints[k].matrixWorld);
           position.toArray(pointPositions, k * 3);
+          for (let axis = 0; axis < 3; ++axis) {
+            for (let i = 0; i < 3; ++i) shellPositions[k * 9 + axis * 3 + i] = m[12 + i] + shellOffsets[k][axis] * m[axis * 4 + i];
+          }
         }
         for (let s = 0; s < segments.length; ++s) {
           linePositions[s * 3] = pointPositions[segments[s] * 3];
@@ -258,6 +284,15 @@
         pointGeometry.attributes.position.needsUpdate = true;
       },
       jointPositions() { return Array.from(pointPositions.subarray(0, joints.length * 3)); },
+      // Per joint: its origin, then its X, Y and Z shell points (12 numbers a joint).
+      measuredPoints() {
+        const out = [];
+        for (let k = 0; k < joints.length; ++k) {
+          out.push(pointPositions[k * 3], pointPositions[k * 3 + 1], pointPositions[k * 3 + 2]);
+          for (let i = 0; i < 9; ++i) out.push(shellPositions[k * 9 + i]);
+        }
+        return out;
+      },
     };
     return model;
   }
@@ -405,19 +440,20 @@
       }
       scrubber.value = String(state.time);
       timeText.textContent = state.time.toFixed(3) + ' / ' + state.duration.toFixed(3) + ' s';
-      // How far the optimized joints are from the original's now (same joint order
-      // when the files have the same skeleton).
-      const a = original.jointPositions(), b = optimized.jointPositions();
+      // How far the optimized joints and their shell points are from the original's
+      // now (same joint order when the files have the same skeleton).
+      const a = original.measuredPoints(), b = optimized.measuredPoints();
       if (a.length === b.length && a.length > 0) {
-        let worst = 0, worstJoint = 0;
+        let worst = 0, worstAt = 0;
         for (let k = 0; k < a.length; k += 3) {
           const d = Math.hypot(a[k] - b[k], a[k + 1] - b[k + 1], a[k + 2] - b[k + 2]);
-          if (d > worst) { worst = d; worstJoint = k / 3; }
+          if (d > worst) { worst = d; worstAt = k / 3; }
         }
-        const name = original.info.jointNames[worstJoint] || ('joint ' + worstJoint);
-        state.offset = { distance: worst, percent: 100 * worst / referenceSize, joint: name };
-        offsetText.textContent = 'now: joints within ' + worst.toPrecision(3) + ' of the original (' +
-          state.offset.percent.toPrecision(2) + '% of its size), farthest: ' + name;
+        const joint = Math.floor(worstAt / 4), point = ['origin', 'X shell point', 'Y shell point', 'Z shell point'][worstAt % 4];
+        const name = original.info.jointNames[joint] || ('joint ' + joint);
+        state.offset = { distance: worst, percent: 100 * worst / referenceSize, joint: name, point: point };
+        offsetText.textContent = 'now: joints and shell points within ' + worst.toPrecision(3) + ' of the original (' +
+          state.offset.percent.toPrecision(2) + '% of its size), farthest: ' + name + ' (' + point + ')';
       } else {
         state.offset = null;
         offsetText.textContent = 'the skeletons differ (' + a.length / 3 + ' and ' + b.length / 3 + ' joints)';
@@ -484,6 +520,7 @@
     state.setTime = (time) => { state.time = Math.min(Math.max(Number(time) || 0, 0), state.duration); applyTime(); };
     state.setAnimation = (index) => setAnimation(index);
     state.jointPositions = (index) => models[index].jointPositions();
+    state.measuredPoints = (index) => models[index].measuredPoints();
 
     const stage = $('stage');
     function render() {
