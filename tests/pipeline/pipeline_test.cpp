@@ -19,6 +19,7 @@
 #include "animopt/error.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/optimize.h"
+#include "validator.h"
 
 namespace fs = std::filesystem;
 using animopt::Path;
@@ -196,22 +197,8 @@ TEST(Pipeline, OutputIsNotLargerOnSharedData) {
 
 // --- Khronos glTF-Validator ---
 
-std::string validatorScript() { return std::string(ANIMOPT_SOURCE_DIR) + "/tools/validator/validate.mjs"; }
-
-bool validatorAvailable() {
-  return fs::exists(std::string(ANIMOPT_SOURCE_DIR) + "/tools/validator/node_modules/gltf-validator") &&
-         std::system("node --version > /dev/null 2>&1") == 0;
-}
-
-nlohmann::json validate(const std::string& file) {
-  const std::string out = (fs::temp_directory_path() / ("animopt-validate-" + std::to_string(::getpid()) + ".json")).string();
-  const std::string command = "node '" + validatorScript() + "' '" + file + "' > '" + out + "' 2>/dev/null";
-  if (std::system(command.c_str()) != 0) return nullptr;
-  std::ifstream in(out);
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  fs::remove(out);
-  return j;
-}
+using animopt::testing::validate;
+using animopt::testing::validatorAvailable;
 
 void checkValidator(const std::string& file, const fs::path& dir, bool draco = false) {
   SCOPED_TRACE(file + (draco ? " --draco" : ""));
