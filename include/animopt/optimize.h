@@ -254,7 +254,8 @@ std::string compareJson(const CompareReport& report);
 // fallback): every key kept, no error, and a warning that says why.
 void reportKeptInput(OptimizeReport* report);
 
-// Copies the output sizes of a save into the report.
+// Copies the output sizes of a save into the report, with a warning where old
+// animation data was left in place (SaveStats::dead_animation_bytes).
 void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);
 
 // Views of the report: the one-line summary, the -v table, the JSON report

@@ -281,8 +281,8 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
   report.curve_seconds = doc->curveSeconds();
   report.load_seconds = std::max(0.0, load_seconds - report.curve_seconds);
   report.write_seconds = since(start);
-  if (stats.kept_input) animopt::reportKeptInput(&report);
   animopt::applySaveStats(stats, output, &report);
+  if (stats.kept_input) animopt::reportKeptInput(&report);
   if (!cli.html_path.empty()) {
     progress->show(prefix + input + ": the report page");
     const std::vector<animopt::gltf::SamplerEdit> none;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,12 @@ struct Document::Impl {
   double reference_size = 1.0;
   std::string reference_basis;
   std::vector<std::string> warnings;
-  // Some extension in use may reference accessors or bufferViews in ways we do not
-  // know: the writer then renumbers nothing and removes nothing.
+  // An unknown extension in use holds numbers, so it may name accessors or
+  // bufferViews by index: the writer then renumbers none of them, and removes only
+  // those that no number names, after the last one that stays.
   bool unknown_references = false;
+  // The non-negative integers such extensions hold (the indices they might name).
+  std::set<uint64_t> unknown_numbers;
   // Buffers hold bytes no bufferView needs (decoded EXT_meshopt_compression): the
   // writer copies bufferViews, never whole buffers.
   bool compact_buffers = false;

@@ -179,14 +179,59 @@ class Loader {
     ANIMOPT_RETURN_IF_ERROR(names("extensionsRequired", &required));
     for (const std::string& name : required)
       if (!knownExtensions().count(name)) return unsupported("required extension " + name + " is not supported");
+    std::set<std::string> unknown;
+    for (const std::string& name : used)
+      if (!knownExtensions().count(name)) unknown.insert(name);
+    if (unknown.empty()) return Status();
+    // An unknown extension can name an accessor or a bufferView only by a number
+    // in its JSON: one that holds none is as safe as a known one.
+    std::set<std::string> holding_numbers;
+    scanUnknownExtensions(root, unknown, &holding_numbers);
     for (const std::string& name : used) {
-      if (!knownExtensions().count(name)) {
+      if (!unknown.count(name)) continue;
+      if (holding_numbers.count(name)) {
         doc_.unknown_references = true;
-        doc_.warnings.push_back("extension " + name + " is unknown: kept as it is; no accessor or bufferView is "
-                                "renumbered or removed");
+        doc_.warnings.push_back("extension " + name + " is unknown and holds numbers (it might name accessors or "
+                                "bufferViews by index): kept as it is; every accessor and bufferView keeps its index");
+      } else {
+        doc_.warnings.push_back("extension " + name + " is unknown and holds no number (it can name no accessor or "
+                                "bufferView): kept as it is, and treated as a known one");
       }
     }
     return Status();
+  }
+
+  // Every `extensions.<name>` object of the document (at any depth; `extras` are
+  // not extensions) whose name is in `unknown`: the names whose JSON holds a number
+  // go to *out_holding, and the non-negative integers among those numbers to
+  // doc_.unknown_numbers.
+  void scanUnknownExtensions(const Json& value, const std::set<std::string>& unknown, std::set<std::string>* out_holding) {
+    if (value.is_array()) {
+      for (const Json& element : value) scanUnknownExtensions(element, unknown, out_holding);
+      return;
+    }
+    if (!value.is_object()) return;
+    for (const auto& [key, child] : value.items()) {
+      if (key == "extras") continue;
+      if (key == "extensions" && child.is_object())
+        for (const auto& [name, extension] : child.items())
+          if (unknown.count(name) && collectNumbers(extension)) out_holding->insert(name);
+      scanUnknownExtensions(child, unknown, out_holding);
+    }
+  }
+
+  // Whether `value` holds a number; its non-negative integers go to doc_.unknown_numbers.
+  bool collectNumbers(const Json& value) {
+    if (value.is_number()) {
+      const double number = value.get<double>();  // 2.0 may be an index too; 2.5 and -1 are none
+      if (value.is_number_unsigned()) doc_.unknown_numbers.insert(value.get<uint64_t>());
+      else if (number >= 0 && number < 9.0e15 && std::floor(number) == number) doc_.unknown_numbers.insert(uint64_t(number));
+      return true;
+    }
+    bool any = false;
+    if (value.is_array() || value.is_object())
+      for (const Json& element : value) any = collectNumbers(element) || any;
+    return any;
   }
 
   Status readMeshes() {

@@ -135,6 +135,15 @@ void remapIndex(Json& value, const std::vector<int>& map) {
   if (old >= 0 && size_t(old) < map.size() && map[size_t(old)] >= 0) value = map[size_t(old)];
 }
 
+// Where an unknown extension may name accessors or bufferViews by index, removing
+// one would renumber those after it: of the elements to drop, only those after the
+// last one that stays go, and none that such an extension's numbers name.
+void dropOnlyTheTail(std::vector<uint8_t>* drop, const std::set<uint64_t>& named) {
+  size_t end = drop->size();
+  while (end > 0 && (*drop)[end - 1] && !named.count(end - 1)) --end;
+  std::fill(drop->begin(), drop->begin() + ptrdiff_t(end), 0);
+}
+
 }  // namespace
 
 uint64_t storedKeyBytes(const Sampler& sampler, uint64_t keys, Interpolation interpolation) {
@@ -408,13 +417,16 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       used_by_old[sampler.input_accessor] = used_by_old[sampler.output_accessor] = 1;
       if (rewritten[a][s].first == -1) used_by_new[sampler.input_accessor] = used_by_new[sampler.output_accessor] = 1;
     }
+  std::vector<uint8_t> old_only(accessor_count, 0);  // data that only the old samplers read
+  for (size_t i = 0; i < accessor_count; ++i) old_only[i] = used_by_old[i] && !used_by_new[i] && !used_elsewhere[i];
+  std::vector<uint8_t> drop_accessor = old_only;
+  if (doc.unknown_references) dropOnlyTheTail(&drop_accessor, doc.unknown_numbers);
   std::vector<int> accessor_map(accessor_count, -1);
   int next_accessor = 0;
-  for (size_t i = 0; i < accessor_count; ++i) {
-    const bool drop = !doc.unknown_references && used_by_old[i] && !used_by_new[i] && !used_elsewhere[i];
-    if (!drop) accessor_map[i] = next_accessor++;
-  }
-  std::vector<uint8_t> view_kept(view_count, 0), view_used(view_count, 0);
+  for (size_t i = 0; i < accessor_count; ++i)
+    if (!drop_accessor[i]) accessor_map[i] = next_accessor++;
+  // view_live: read by data that stays in use.
+  std::vector<uint8_t> view_kept(view_count, 0), view_used(view_count, 0), view_live(view_count, 0);
   Json& accessors_json = root["accessors"];
   if (!accessors_json.is_array()) accessors_json = Json::array();
   for (size_t i = 0; i < accessor_count; ++i)
@@ -423,17 +435,29 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
       if (bv < 0 || size_t(bv) >= view_count) return;
       view_used[size_t(bv)] = 1;
       if (accessor_map[i] >= 0) view_kept[size_t(bv)] = 1;
+      if (!old_only[i]) view_live[size_t(bv)] = 1;
     });
   forEachOtherBufferViewRef(root, [&](Json& v) {
     const int bv = asIndex(v);
-    if (bv >= 0 && size_t(bv) < view_count) view_kept[size_t(bv)] = 1;
+    if (bv >= 0 && size_t(bv) < view_count) view_kept[size_t(bv)] = view_live[size_t(bv)] = 1;
   });
-  bool any_view_dropped = false;
   for (size_t v = 0; v < view_count; ++v) {
     const bool released = v < doc.released_views.size() && doc.released_views[v];
-    if ((!view_used[v] && !released) || doc.unknown_references) view_kept[v] = 1;  // unreferenced views stay as they are
-    any_view_dropped = any_view_dropped || !view_kept[v];
+    if (!view_used[v] && !released) view_kept[v] = 1;  // unreferenced views stay as they are
   }
+  uint64_t dead_bytes = 0;
+  if (doc.unknown_references) {
+    std::vector<uint8_t> drop_view(view_count, 0);
+    for (size_t v = 0; v < view_count; ++v) drop_view[v] = !view_kept[v];
+    dropOnlyTheTail(&drop_view, doc.unknown_numbers);
+    const Json& views = rootArray(doc.json, "bufferViews");
+    for (size_t v = 0; v < view_count; ++v) {
+      view_kept[v] = !drop_view[v];
+      if (view_kept[v] && view_used[v] && !view_live[v]) dead_bytes += unsignedField(views[v], "byteLength");
+    }
+  }
+  bool any_view_dropped = false;
+  for (size_t v = 0; v < view_count; ++v) any_view_dropped = any_view_dropped || !view_kept[v];
 
   // 3. One output buffer: old views (verbatim), then the new times and values.
   std::vector<uint8_t> bin;
@@ -659,6 +683,7 @@ Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::
     stats.json_bytes = text.size();
     stats.animation_bytes_per_animation = animationAccessorBytes(root, &stats.animation_bytes);
     stats.split = sizeSplitOf(root, stats.json_bytes, stats.file_bytes);
+    stats.dead_animation_bytes = dead_bytes;
     *out_stats = stats;
   }
   return files;
@@ -837,9 +862,11 @@ Status saveFile(const Document& document, const std::vector<SamplerEdit>& edits,
   if (!files.ok()) return files.status();
   if (never_larger && stats.file_bytes >= document.fileBytes() && (!edits.empty() || !generator.empty())) {
     // Nothing made it smaller: the input as it is (generator too).
+    const uint64_t dead_bytes = stats.dead_animation_bytes;  // of the output not written: the report says why
     files = saveMemory(document, {}, format.value(), baseName(path), &stats);
     if (!files.ok()) return files.status();
     stats.kept_input = true;
+    stats.dead_animation_bytes = dead_bytes;
   }
   if (out_stats) *out_stats = stats;
   const Document::Impl& doc = document.impl();

@@ -1976,6 +1976,12 @@ void applySaveStats(const gltf::SaveStats& stats, const std::string& output, Opt
   report->split_after = stats.split;
   for (AnimationReport& a : report->animations)
     if (a.index < stats.animation_bytes_per_animation.size()) a.bytes_after = stats.animation_bytes_per_animation[a.index];
+  if (stats.dead_animation_bytes > 0)
+    report->warnings.push_back(std::string(stats.kept_input ? "the reduced animation would leave " : "") +
+                               std::to_string(stats.dead_animation_bytes) + " bytes of old animation data " +
+                               (stats.kept_input ? "in place" : "left in place") +
+                               ": an unknown extension holds numbers, and removing them would renumber accessors or "
+                               "bufferViews");
 }
 
 }  // namespace animopt

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <set>
 
 #include "gltf_builder.h"
 
@@ -694,6 +696,59 @@ TEST(GltfLoadExtensions, UnknownUsedExtensionLoadsWithAWarning) {
   ASSERT_LOADS(doc);
   ASSERT_EQ(doc->warnings().size(), 1u);
   EXPECT_NE(doc->warnings()[0].find("EXT_animopt_unknown"), std::string::npos) << doc->warnings()[0];
+}
+
+// assimp's FB_ngon_encoding: an empty object on a primitive. Holding no number, an
+// unknown extension can name no accessor or bufferView (strings, booleans and nulls
+// name nothing): it is treated as a known one.
+TEST(GltfLoadExtensions, UnknownExtensionWithoutNumbersIsTreatedAsKnown) {
+  GltfBuilder b = basicDocument();
+  b.json["extensionsUsed"] = {"FB_ngon_encoding", "EXT_animopt_words"};
+  b.json["meshes"][0]["primitives"][0]["extensions"]["FB_ngon_encoding"] = OJson::object();
+  b.node(1)["extensions"]["EXT_animopt_words"] = {{"a", {{"b", "12"}, {"c", {true, nullptr}}}}};
+  // Numbers in extras are no extension's, even under a key named "extensions".
+  b.node(2)["extras"] = {{"extensions", {{"EXT_animopt_words", {{"index", 3}}}}}};
+  Result<Document> doc = loadGltf(b);
+  ASSERT_LOADS(doc);
+  EXPECT_FALSE(doc->impl().unknown_references);
+  EXPECT_TRUE(doc->impl().unknown_numbers.empty());
+  ASSERT_EQ(doc->warnings().size(), 2u);
+  EXPECT_EQ(doc->warnings()[0], "extension FB_ngon_encoding is unknown and holds no number (it can name no accessor "
+                                "or bufferView): kept as it is, and treated as a known one");
+  EXPECT_NE(doc->warnings()[1].find("EXT_animopt_words is unknown and holds no number"), std::string::npos);
+}
+
+// Numbers are looked for in every extensions.<name> object, wherever it is (here a
+// material's, the root's, and one inside a known extension's object); their
+// non-negative integers are the indices the extension might hold.
+TEST(GltfLoadExtensions, UnknownExtensionNumbersAreFoundAnywhere) {
+  struct Case {
+    const char* place;
+    std::function<void(GltfBuilder&)> put;
+    std::set<uint64_t> numbers;
+  };
+  const std::vector<Case> cases = {
+      {"material", [](GltfBuilder& b) { b.push("materials", {{"extensions", {{"EXT_animopt_x", {{"texture", {{"index", 4}}}}}}}}); }, {4}},
+      {"root", [](GltfBuilder& b) { b.json["extensions"]["EXT_animopt_x"] = {{"list", {0, 2.0, 2.5, -1}}}; }, {0, 2}},
+      {"inside a known extension", [](GltfBuilder& b) {
+         b.node(0)["extensions"]["KHR_lights_punctual"] = {{"light", 0}, {"extensions", {{"EXT_animopt_x", {{"n", 7}}}}}};
+         b.json["extensionsUsed"].push_back("KHR_lights_punctual");
+       }, {7}},
+      {"a float only", [](GltfBuilder& b) { b.node(1)["extensions"]["EXT_animopt_x"] = {{"weight", 0.5}}; }, {}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.place);
+    GltfBuilder b = basicDocument();
+    b.json["extensionsUsed"] = {"EXT_animopt_x"};
+    c.put(b);
+    Result<Document> doc = loadGltf(b);
+    ASSERT_LOADS(doc);
+    EXPECT_TRUE(doc->impl().unknown_references);
+    EXPECT_EQ(doc->impl().unknown_numbers, c.numbers);
+    ASSERT_EQ(doc->warnings().size(), 1u);
+    EXPECT_EQ(doc->warnings()[0], "extension EXT_animopt_x is unknown and holds numbers (it might name accessors or "
+                                  "bufferViews by index): kept as it is; every accessor and bufferView keeps its index");
+  }
 }
 
 TEST(GltfLoadExtensions, KnownRequiredExtensionLoads) {

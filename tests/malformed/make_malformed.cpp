@@ -921,6 +921,14 @@ void extensionCases() {
              "^warning: .*: extension EXT_animopt_test is unknown", "maker,compare");
   }
   {
+    // assimp's marker: an empty object holds no index, so it blocks nothing.
+    Doc d = base();
+    d.j["extensionsUsed"] = {"FB_ngon_encoding"};
+    d.node(0)["extensions"] = {{"FB_ngon_encoding", J::object()}};
+    succeeds("used_extension_without_numbers", gltfFile("used_extension_without_numbers", d),
+             "^warning: .*: extension FB_ngon_encoding is unknown and holds no number", "maker,compare");
+  }
+  {
     // A Draco primitive whose compressed bytes are garbage: passed through, never decoded.
     Doc d = base();
     Bytes garbage(64);
@@ -1127,6 +1135,13 @@ int check(const std::string& name, const std::string& path) {
       return failWith("extensionsUsed lost EXT_animopt_test");
     if (root["nodes"][0].value("extensions", J::object()).value("EXT_animopt_test", J::object()).value("value", 0) != 42)
       return failWith("nodes[0].extensions.EXT_animopt_test lost");
+    return 0;
+  }
+  if (name == "used_extension_without_numbers") {
+    if (root.value("extensionsUsed", J::array()) != J::array({"FB_ngon_encoding"}))
+      return failWith("extensionsUsed lost FB_ngon_encoding");
+    if (root["nodes"][0].value("extensions", J::object()).value("FB_ngon_encoding", J()) != J::object())
+      return failWith("nodes[0].extensions.FB_ngon_encoding changed");
     return 0;
   }
   if (name == "draco_garbage") {

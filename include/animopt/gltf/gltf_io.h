@@ -202,6 +202,10 @@ struct SaveStats {
   uint64_t json_bytes = 0;
   SizeSplit split;
   bool kept_input = false;  // saveFile with never_larger wrote a faithful copy instead
+  // Bytes of bufferViews that only replaced animation data read, left in place
+  // because an unknown extension holding numbers might name them (or a later view)
+  // by index. With kept_input: those of the reduced output that was not written.
+  uint64_t dead_animation_bytes = 0;
 };
 
 // One output file's contents. files[0] is the .gltf or .glb; others are written
