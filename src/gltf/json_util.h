@@ -27,6 +27,19 @@ inline const Json& rootArray(const Json& root, const char* key) {
   return (it != root.end() && it->is_array()) ? *it : kEmpty;
 }
 
+// A non-negative integer, also when written with a fraction part of zero (3.0, 1e9).
+inline bool asUnsigned(const Json& value, uint64_t* out) {
+  if (value.is_number_unsigned()) {
+    *out = value.get<uint64_t>();
+    return true;
+  }
+  if (!value.is_number_float()) return false;
+  const double x = value.get<double>();
+  if (!(std::isfinite(x) && x >= 0 && x < 9.0e15 && std::floor(x) == x)) return false;
+  *out = uint64_t(x);
+  return true;
+}
+
 // Reads an unsigned integer field. Absent: *out unchanged and ok (unless required).
 inline Status readUnsigned(const Json& object, const char* key, bool required, uint64_t* out,
                            const std::string& place) {
@@ -35,18 +48,8 @@ inline Status readUnsigned(const Json& object, const char* key, bool required, u
     if (required) return invalidInput(place + ": '" + key + "' is missing");
     return Status();
   }
-  if (it->is_number_unsigned()) {
-    *out = it->get<uint64_t>();
-    return Status();
-  }
+  if (asUnsigned(*it, out)) return Status();
   if (it->is_number_integer()) return invalidInput(place + ": '" + key + "' is negative");
-  if (it->is_number_float()) {
-    double value = it->get<double>();
-    if (std::isfinite(value) && value >= 0 && value < 9.0e15 && std::floor(value) == value) {
-      *out = uint64_t(value);
-      return Status();
-    }
-  }
   return invalidInput(place + ": '" + key + "' is not a non-negative integer");
 }
 

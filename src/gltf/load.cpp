@@ -18,6 +18,7 @@
 #include "gltf/document_impl.h"
 #include "gltf/json_util.h"
 #include "gltf/meshopt.h"
+#include "gltf/references.h"
 #include "gltf/scene.h"
 #include "gltf/tinygltf_bridge.h"
 
@@ -153,6 +154,7 @@ class Loader {
     ANIMOPT_RETURN_IF_ERROR(readMeshes());
     ANIMOPT_RETURN_IF_ERROR(readNodes());
     ANIMOPT_RETURN_IF_ERROR(readSkins());
+    ANIMOPT_RETURN_IF_ERROR(checkScenesAndSkins(doc_.json, doc_.nodes));
     const auto start = std::chrono::steady_clock::now();
     ANIMOPT_RETURN_IF_ERROR(readAnimations());
     doc_.curve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -650,6 +652,22 @@ bool percentDecode(const std::string& uri, std::string* out, size_t* bad) {
   return true;
 }
 
+// A NUL byte in a buffer's or an image's URI names no file, and where the name is
+// used it cuts it short (so that "a.bin%00b" would read a.bin).
+Status checkUrisJson(const Json& root) {
+  for (const auto& [kind, key] : {std::pair<const char*, const char*>{"buffer", "buffers"}, {"image", "images"}}) {
+    const Json& list = rootArray(root, key);
+    for (size_t i = 0; i < list.size(); ++i) {
+      auto uri = list[i].find("uri");
+      if (uri == list[i].end() || !uri->is_string()) continue;
+      if (const size_t at = nulByteAt(uri->get<std::string>()); at != std::string::npos)
+        return invalidInput(std::string(kind) + " " + std::to_string(i) + ": URI holds a NUL byte at character " +
+                            std::to_string(at));
+    }
+  }
+  return Status();
+}
+
 // Buffers checked before tinygltf, which reports these without naming the buffer
 // (or with the whole data URI in the message). Fills the expected size of every
 // external file: a longer file is valid, and only byteLength bytes of it are read.
@@ -830,12 +848,15 @@ Result<Document> load(const uint8_t* data, size_t size, const std::string& base_
     return invalidInput("invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
   }
   if (!doc.json.is_object()) return invalidInput("the JSON document is not an object");
+  ANIMOPT_RETURN_IF_ERROR(checkAsset(doc.json));
   ANIMOPT_RETURN_IF_ERROR(checkBufferViewsJson(doc.json));
   ANIMOPT_RETURN_IF_ERROR(checkAccessorsJson(doc.json));
+  ANIMOPT_RETURN_IF_ERROR(checkUrisJson(doc.json));
   std::vector<std::pair<std::string, uint64_t>> external;
   std::vector<size_t> external_buffers;  // the buffer of each
   ANIMOPT_RETURN_IF_ERROR(
       checkBuffersJson(doc.json, doc.format, bin_size, base_dir, options.max_file_bytes, &external, &external_buffers));
+  ANIMOPT_RETURN_IF_ERROR(checkReferences(doc.json));
   const bool meshopt = usesMeshopt(doc.json);
   // What tinygltf reads: the file, or a copy with stand-ins for meshopt fallback
   // buffers and plain integers where the file wrote 1e9.

@@ -343,6 +343,173 @@ void indexCases() {
   });
 }
 
+// The mesh primitive that addMorph made.
+J& primitive(Doc& d) { return d.j["meshes"][0]["primitives"][0]; }
+
+// Indices that animopt passes through without reading them: each must point into
+// its array (the glTF-Validator's UNRESOLVED_REFERENCE), and scene roots are
+// listed once.
+void referenceCases() {
+  failEach(base, {
+      {"scene_out_of_range", [](Doc& d) { d.j["scene"] = 3; }, "scene: scene index 3 out of range (1 scenes)"},
+      {"scene_negative", [](Doc& d) { d.j["scene"] = -1; }, "scene: scene index -1 is negative"},
+      {"scene_nodes_out_of_range", [](Doc& d) { d.j["scenes"][0]["nodes"] = {0, 5}; },
+       "scene 0, nodes[1]: node index 5 out of range (2 nodes)"},
+      {"scene_node_twice", [](Doc& d) { d.j["scenes"][0]["nodes"] = {0, 0}; }, "scene 0, nodes[1]: node 0 is listed twice"},
+      {"node_camera_out_of_range", [](Doc& d) { d.node(0)["camera"] = 0; },
+       "node 0 'root', camera: camera index 0 out of range (0 cameras)"},
+      {"node_camera_not_integer", [](Doc& d) { d.node(0)["camera"] = "0"; },
+       "node 0 'root', camera: not a camera index (a non-negative integer)"},
+      {"texture_source_out_of_range", [](Doc& d) { d.j["textures"] = J::array({{{"source", 0}}}); },
+       "texture 0, source: image index 0 out of range (0 images)"},
+      {"texture_sampler_out_of_range",
+       [](Doc& d) { d.j["samplers"] = J::array({J::object()}); d.j["textures"] = J::array({{{"sampler", 1}}}); },
+       "texture 0, sampler: sampler index 1 out of range (1 samplers)"},
+      {"material_texture_out_of_range", [](Doc& d) { d.j["materials"] = J::array({{{"normalTexture", {{"index", 0}}}}}); },
+       "material 0, normalTexture.index: texture index 0 out of range (0 textures)"},
+      {"material_base_color_texture_out_of_range",
+       [](Doc& d) { d.j["materials"] = J::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 2}}}}}}}); },
+       "material 0, pbrMetallicRoughness.baseColorTexture.index: texture index 2 out of range (0 textures)"},
+      {"material_extension_texture_out_of_range",
+       [](Doc& d) {
+         d.j["extensionsUsed"] = {"KHR_materials_clearcoat"};
+         d.j["materials"] =
+             J::array({{{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatTexture", {{"index", 1}}}}}}}}});
+       },
+       "material 0, extensions.KHR_materials_clearcoat.clearcoatTexture.index: texture index 1 out of range (0 textures)"},
+      {"image_bufferview_out_of_range",
+       [](Doc& d) { d.j["images"] = J::array({{{"bufferView", 7}, {"mimeType", "image/png"}}}); },
+       "image 0, bufferView: bufferView index 7 out of range (3 bufferViews)"},
+      {"light_out_of_range",
+       [](Doc& d) {
+         d.j["extensionsUsed"] = {"KHR_lights_punctual"};
+         d.j["extensions"] = {{"KHR_lights_punctual", {{"lights", J::array({{{"type", "point"}}})}}}};
+         d.node(0)["extensions"] = {{"KHR_lights_punctual", {{"light", 1}}}};
+       },
+       "node 0 'root', extensions.KHR_lights_punctual.light: light index 1 out of range (1 lights)"},
+  });
+  {
+    Doc d = base();
+    d.j["scenes"] = J::array({{{"nodes", {0}}}, {{"name", "again"}, {"nodes", {0}}}});
+    d.j["extensionsUsed"] = {"KHR_lights_punctual"};
+    d.j["extensions"] = {{"KHR_lights_punctual", {{"lights", J::array({{{"type", "point"}}})}}}};
+    d.node(0)["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
+    succeeds("two_scenes_one_root", gltfFile("two_scenes_one_root", d), "-", "compare");
+  }
+  failEach(base, {{"scene_node_not_root", [](Doc& d) { d.j["scenes"][0]["nodes"] = {0, 1}; },
+                   "scene 0, nodes[1]: node 1 'child' is not a root node (its parent is node 0)"}});
+  // Mesh 0 (addMorph): accessors 3 (POSITION), 4 and 5 (targets); 7 accessors.
+  auto morph = [] {
+    Doc d = base();
+    addMorph(d, {0, 1, 0.5f, 0.5f, 1, 0, 0, 1});
+    return d;
+  };
+  failEach(morph, {
+      {"primitive_material_out_of_range", [](Doc& d) { primitive(d)["material"] = 0; },
+       "mesh 0, primitives[0].material: material index 0 out of range (0 materials)"},
+      {"primitive_indices_out_of_range", [](Doc& d) { primitive(d)["indices"] = 9; },
+       "mesh 0, primitives[0].indices: accessor index 9 out of range (7 accessors)"},
+      {"primitive_attribute_out_of_range", [](Doc& d) { primitive(d)["attributes"]["NORMAL"] = 7; },
+       "mesh 0, primitives[0].attributes.NORMAL: accessor index 7 out of range (7 accessors)"},
+      {"primitive_target_out_of_range", [](Doc& d) { primitive(d)["targets"][1]["POSITION"] = 8; },
+       "mesh 0, primitives[0].targets[1].POSITION: accessor index 8 out of range (7 accessors)"},
+      {"mesh_accessor_bufferview_out_of_range", [](Doc& d) { d.accessor(3)["bufferView"] = 9; },
+       "accessor 3, bufferView: bufferView index 9 out of range (4 bufferViews)"},
+      {"variant_out_of_range",
+       [](Doc& d) {
+         d.j["extensionsUsed"] = {"KHR_materials_variants"};
+         d.j["extensions"] = {{"KHR_materials_variants", {{"variants", J::array({{{"name", "red"}}})}}}};
+         d.j["materials"] = J::array({J::object()});
+         primitive(d)["extensions"] = {
+             {"KHR_materials_variants", {{"mappings", J::array({{{"material", 0}, {"variants", {1}}}})}}}};
+       },
+       "mesh 0, primitives[0].extensions.KHR_materials_variants.mappings[0].variants[0]: variant index 1 out of "
+       "range (1 variants)"},
+  });
+}
+
+// Skin 0 of nodes `joints` (skeleton `skeleton` unless -1), with accessor 3 of
+// `count` identity matrices (`type`) as its inverseBindMatrices.
+void addSkin(Doc& d, std::vector<int> joints, int count, int skeleton = -1, const char* type = "MAT4") {
+  std::vector<float> matrices;
+  for (int m = 0; m < count; ++m)
+    for (int i = 0; i < 16; ++i) matrices.push_back(i % 5 == 0 ? 1.0f : 0.0f);
+  d.j["accessors"].push_back(
+      {{"bufferView", d.view(bytesOf(matrices))}, {"componentType", kFloat}, {"count", count}, {"type", type}});
+  d.j["skins"] = J::array({{{"inverseBindMatrices", 3}, {"joints", joints}}});
+  if (skeleton >= 0) d.j["skins"][0]["skeleton"] = skeleton;
+}
+
+// glTF 2.0 section 3.7: the inverse bind matrices (MAT4 FLOAT, one a joint at
+// least), the joints (distinct, with a common root) and the skeleton (that root).
+void skinCases() {
+  {
+    Doc d = base();
+    addSkin(d, {0, 1}, 2, 0);
+    succeeds("skin_valid", gltfFile("skin_valid", d), "-", "compare");
+  }
+  auto skin = [](std::vector<int> joints, int count, int skeleton = -1, const char* type = "MAT4") {
+    return [=] {
+      Doc d = base();
+      addSkin(d, joints, count, skeleton, type);
+      return d;
+    };
+  };
+  failEach(skin({0, 1}, 1), {{"skin_ibm_too_few", [](Doc&) {},
+                              "skin 0, inverseBindMatrices: accessor 3 has 1 elements, fewer than the skin's 2 joints"}});
+  failEach(skin({0, 1}, 2, -1, "MAT3"),
+           {{"skin_ibm_not_mat4", [](Doc&) {},
+             "skin 0, inverseBindMatrices: accessor 3 is MAT3 of componentType 5126, not MAT4 of FLOAT (5126)"}});
+  failEach(skin({0, 1}, 2), {
+      {"skin_ibm_out_of_range", [](Doc& d) { d.j["skins"][0]["inverseBindMatrices"] = 9; },
+       "skin 0, inverseBindMatrices: accessor index 9 out of range (4 accessors)"},
+      {"skin_skeleton_out_of_range", [](Doc& d) { d.j["skins"][0]["skeleton"] = 5; },
+       "skin 0, skeleton: node index 5 out of range (2 nodes)"},
+      {"skin_joint_twice", [](Doc& d) { d.j["skins"][0]["joints"] = {1, 1}; }, "skin 0, joints[1]: node 1 is listed twice"},
+      {"skin_skeleton_not_common_root", [](Doc& d) { d.j["skins"][0]["skeleton"] = 1; },
+       "skin 0: skeleton node 1 is not a common root of the joints (joint 0, node 0, is not below it)"},
+      {"skin_joints_without_common_root",
+       [](Doc& d) {
+         d.j["nodes"].push_back({{"name", "other"}});
+         d.j["scenes"][0]["nodes"] = {0, 2};
+         d.j["skins"][0]["joints"] = {1, 2};
+       },
+       "skin 0: joints 0 and 1 (nodes 1 and 2) have no common root"},
+  });
+}
+
+// glTF 2.0 section 3.2: asset.version "<major>.<minor>" is required; a major other
+// than 2 or a minVersion above 2.0 is a glTF that animopt does not read (exit 3).
+void assetCases() {
+  auto asset = [](const std::string& name, const std::function<void(J&)>& change, int code,
+                  const std::string& message) {
+    Doc d = base();
+    change(d.j);
+    const std::string file = gltfFile(name, d);
+    if (code == 0) succeeds(name, file, "-", "compare");
+    else fails(name, file, code, message);
+  };
+  asset("asset_missing", [](J& j) { j.erase("asset"); }, 2, "'asset' is missing");
+  asset("asset_not_object", [](J& j) { j["asset"] = "2.0"; }, 2, "'asset' is not an object");
+  asset("asset_version_missing", [](J& j) { j["asset"].erase("version"); }, 2, "asset: 'version' is missing");
+  asset("asset_version_number", [](J& j) { j["asset"]["version"] = 2.0; }, 2, "asset: 'version' is not a string");
+  asset("asset_version_no_minor", [](J& j) { j["asset"]["version"] = "2"; }, 2,
+        "asset: version '2' is not of the form <major>.<minor>");
+  asset("asset_version_1_0", [](J& j) { j["asset"]["version"] = "1.0"; }, 3,
+        "asset: glTF version 1.0 is not supported (2.x only)");
+  asset("asset_version_3_0", [](J& j) { j["asset"]["version"] = "3.0"; }, 3,
+        "asset: glTF version 3.0 is not supported (2.x only)");
+  // A later minor version is meant to load (the glTF-Validator: a warning).
+  asset("asset_version_2_1", [](J& j) { j["asset"]["version"] = "2.1"; }, 0, "");
+  asset("asset_min_version_2_0", [](J& j) { j["asset"]["minVersion"] = "2.0"; }, 0, "");
+  asset("asset_min_version_2_1", [](J& j) { j["asset"]["minVersion"] = "2.1"; }, 3,
+        "asset: minVersion 2.1 is above 2.0, the version animopt reads");
+  asset("asset_min_version_2_1_of_2_1", [](J& j) { j["asset"]["version"] = "2.1"; j["asset"]["minVersion"] = "2.1"; },
+        3, "asset: minVersion 2.1 is above 2.0, the version animopt reads");
+  asset("asset_min_version_bad", [](J& j) { j["asset"]["minVersion"] = "2.0.1"; }, 2,
+        "asset: minVersion '2.0.1' is not of the form <major>.<minor>");
+}
+
 // Accessor 2 (translations) with a sparse part: `count` replacements, indices
 // (UNSIGNED_BYTE) in bufferView 3, values in bufferView 4.
 Doc sparseBase(const std::vector<uint8_t>& indices = {2}, const std::vector<float>& values = {5, 5, 5}) {
@@ -894,6 +1061,17 @@ void uriCases() {
   writeBytes("cases/ext%2.bin", good.bin);
   failsLike("uri_truncated_percent_escape", external("uri_truncated_percent_escape", "ext%2.bin", n), 2,
             "buffer 0: .*ext%2\\.bin.*");
+  // A NUL byte, escaped in the JSON or as %00: stat() and open() would read ext_ok.bin.
+  fails("buffer_uri_nul", external("buffer_uri_nul", std::string("ext_ok.bin\0.txt", 15), n), 2,
+        "buffer 0: URI holds a NUL byte at character 10");
+  fails("buffer_uri_percent_nul", external("buffer_uri_percent_nul", "ext_ok.bin%00.txt", n), 2,
+        "buffer 0: URI holds a NUL byte at character 10");
+  for (const std::string& uri : {std::string("tex.png\0.jpg", 12), std::string("tex.png%00.jpg")}) {
+    Doc d = good;
+    d.j["images"] = J::array({{{"uri", uri}}});
+    const std::string name = uri.find('%') == std::string::npos ? "image_uri_nul" : "image_uri_percent_nul";
+    fails(name, gltfFile(name, d), 2, "image 0: URI holds a NUL byte at character 7");
+  }
   failsLike("data_uri_bad_base64",
             external("data_uri_bad_base64", "data:application/octet-stream;base64,!!!!" + base64(good.bin).substr(4), n),
             2, "buffer 0: .*base64");
@@ -1157,6 +1335,9 @@ int main(int argc, char** argv) {
   mkdir(g_out.c_str(), 0755);
   mkdir((g_out + "/cases").c_str(), 0755);
   indexCases();
+  referenceCases();
+  skinCases();
+  assetCases();
   sparseCases();
   rangeCases();
   timeAndValueCases();
