@@ -14,10 +14,12 @@
 namespace animopt::gltf {
 namespace {
 
-// An index property: `path` from the root, '/'-separated; a segment "*" is every
-// element of an array or value of an object, and "pre*post" every key of an object
-// that starts with pre and ends with post. `target` is the array it indexes (from
-// the root), `what` one of its elements. Not listed, because the loader reads them
+// An index property: `path` from the root, '/'-separated; a segment "[]" is every
+// element of an array, "*" every value of an object, and "pre*post" every object
+// whose key starts with pre and ends with post (other values there are properties
+// the schema does not know: a warning for the glTF-Validator). Where the path goes
+// on, the value must be an array ("[]") or an object (TYPE_MISMATCH). `target` is
+// the array it indexes (from the root), `what` one of its elements. Not listed, because the loader reads them
 // and names their place better: animations, nodes' mesh, skin and children, skins'
 // joints, and EXT_meshopt_compression's buffers (meshopt.cpp).
 struct IndexProperty {
@@ -28,30 +30,33 @@ struct IndexProperty {
 
 const IndexProperty kIndexProperties[] = {
     {"scene", "scenes", "scene"},
-    {"scenes/*/nodes/*", "nodes", "node"},
-    {"nodes/*/camera", "cameras", "camera"},
-    {"nodes/*/extensions/KHR_lights_punctual/light", "extensions/KHR_lights_punctual/lights", "light"},
-    {"nodes/*/extensions/EXT_mesh_gpu_instancing/attributes/*", "accessors", "accessor"},
-    {"meshes/*/primitives/*/attributes/*", "accessors", "accessor"},
-    {"meshes/*/primitives/*/indices", "accessors", "accessor"},
-    {"meshes/*/primitives/*/material", "materials", "material"},
-    {"meshes/*/primitives/*/targets/*/*", "accessors", "accessor"},
-    {"meshes/*/primitives/*/extensions/KHR_draco_mesh_compression/bufferView", "bufferViews", "bufferView"},
-    {"meshes/*/primitives/*/extensions/KHR_materials_variants/mappings/*/material", "materials", "material"},
-    {"meshes/*/primitives/*/extensions/KHR_materials_variants/mappings/*/variants/*",
+    {"scenes/[]/nodes/[]", "nodes", "node"},
+    {"nodes/[]/camera", "cameras", "camera"},
+    {"nodes/[]/extensions/KHR_lights_punctual/light", "extensions/KHR_lights_punctual/lights", "light"},
+    {"nodes/[]/extensions/EXT_mesh_gpu_instancing/attributes/*", "accessors", "accessor"},
+    {"meshes/[]/primitives/[]/attributes/*", "accessors", "accessor"},
+    {"meshes/[]/primitives/[]/indices", "accessors", "accessor"},
+    {"meshes/[]/primitives/[]/material", "materials", "material"},
+    {"meshes/[]/primitives/[]/targets/[]/*", "accessors", "accessor"},
+    {"meshes/[]/primitives/[]/extensions/KHR_draco_mesh_compression/bufferView", "bufferViews", "bufferView"},
+    {"meshes/[]/primitives/[]/extensions/KHR_materials_variants/mappings/[]/material", "materials", "material"},
+    {"meshes/[]/primitives/[]/extensions/KHR_materials_variants/mappings/[]/variants/[]",
      "extensions/KHR_materials_variants/variants", "variant"},
-    {"skins/*/inverseBindMatrices", "accessors", "accessor"},
-    {"skins/*/skeleton", "nodes", "node"},
-    {"materials/*/*Texture/index", "textures", "texture"},
-    {"materials/*/pbrMetallicRoughness/*Texture/index", "textures", "texture"},
-    {"materials/*/extensions/KHR_materials_*/*Texture/index", "textures", "texture"},
-    {"textures/*/source", "images", "image"},
-    {"textures/*/sampler", "samplers", "sampler"},
-    {"images/*/bufferView", "bufferViews", "bufferView"},
-    {"accessors/*/bufferView", "bufferViews", "bufferView"},
-    {"accessors/*/sparse/indices/bufferView", "bufferViews", "bufferView"},
-    {"accessors/*/sparse/values/bufferView", "bufferViews", "bufferView"},
-    {"bufferViews/*/buffer", "buffers", "buffer"},
+    {"skins/[]/inverseBindMatrices", "accessors", "accessor"},
+    {"skins/[]/skeleton", "nodes", "node"},
+    {"materials/[]/normalTexture/index", "textures", "texture"},
+    {"materials/[]/occlusionTexture/index", "textures", "texture"},
+    {"materials/[]/emissiveTexture/index", "textures", "texture"},
+    {"materials/[]/pbrMetallicRoughness/baseColorTexture/index", "textures", "texture"},
+    {"materials/[]/pbrMetallicRoughness/metallicRoughnessTexture/index", "textures", "texture"},
+    {"materials/[]/extensions/KHR_materials_*/*Texture/index", "textures", "texture"},
+    {"textures/[]/source", "images", "image"},
+    {"textures/[]/sampler", "samplers", "sampler"},
+    {"images/[]/bufferView", "bufferViews", "bufferView"},
+    {"accessors/[]/bufferView", "bufferViews", "bufferView"},
+    {"accessors/[]/sparse/indices/bufferView", "bufferViews", "bufferView"},
+    {"accessors/[]/sparse/values/bufferView", "bufferViews", "bufferView"},
+    {"bufferViews/[]/buffer", "buffers", "buffer"},
 };
 
 std::vector<std::string> split(const char* path) {
@@ -103,10 +108,11 @@ class IndexWalk {
   // `value` is at parts_[0..depth); it is named by `element` (the root array's
   // element it is in: "mesh 0 'Box'") and `below` (the path from there).
   Status walk(const Json& value, size_t depth, const std::string& element, const std::string& below) {
-    if (depth == parts_.size())
-      return checkIndex(value, element.empty() ? below : below.empty() ? element : element + ", " + below);
+    const std::string place = element.empty() ? below : below.empty() ? element : element + ", " + below;
+    if (depth == parts_.size()) return checkIndex(value, place);
     const std::string& part = parts_[depth];
-    if (part == "*" && value.is_array()) {
+    if (part == "[]") {
+      if (!value.is_array()) return invalidInput(place + ": not an array");
       for (size_t i = 0; i < value.size(); ++i) {
         const bool root_element = depth == 1;
         if (root_element && skipped_ && skipped_->count(i)) continue;
@@ -116,12 +122,11 @@ class IndexWalk {
       }
       return Status();
     }
-    if (!value.is_object()) return Status();
+    if (!value.is_object()) return invalidInput(place + ": not an object");
+    const bool pattern = part != "*" && part.find('*') != std::string::npos;
     for (const auto& [key, child] : value.items()) {
-      if (!keyMatches(part, key)) continue;
-      // The root array's name is in the element's name ("mesh 0"), not in the path.
-      const std::string path = depth == 0 ? (parts_.size() == 1 ? key : std::string())
-                                          : below.empty() ? key : below + "." + key;
+      if (!keyMatches(part, key) || (pattern && !child.is_object())) continue;
+      const std::string path = below.empty() ? key : below + "." + key;
       ANIMOPT_RETURN_IF_ERROR(walk(child, depth + 1, element, path));
     }
     return Status();

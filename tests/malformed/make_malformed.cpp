@@ -380,6 +380,9 @@ void referenceCases() {
       {"image_bufferview_out_of_range",
        [](Doc& d) { d.j["images"] = J::array({{{"bufferView", 7}, {"mimeType", "image/png"}}}); },
        "image 0, bufferView: bufferView index 7 out of range (3 bufferViews)"},
+      {"scene_nodes_not_array", [](Doc& d) { d.j["scenes"][0]["nodes"] = "0"; }, "scene 0, nodes: not an array"},
+      {"material_texture_not_object", [](Doc& d) { d.j["materials"] = J::array({{{"normalTexture", 0}}}); },
+       "material 0, normalTexture: not an object"},
       {"light_out_of_range",
        [](Doc& d) {
          d.j["extensionsUsed"] = {"KHR_lights_punctual"};
@@ -395,6 +398,13 @@ void referenceCases() {
     d.j["extensions"] = {{"KHR_lights_punctual", {{"lights", J::array({{{"type", "point"}}})}}}};
     d.node(0)["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
     succeeds("two_scenes_one_root", gltfFile("two_scenes_one_root", d), "-", "compare");
+  }
+  {
+    // Properties the schema does not know (the glTF-Validator: a warning) are not
+    // texture references, whatever their names.
+    Doc d = base();
+    d.j["materials"] = J::array({{{"myTexture", 5}, {"otherTexture", {{"index", 9}}}}});
+    succeeds("material_unknown_texture_properties", gltfFile("material_unknown_texture_properties", d), "-", "compare");
   }
   failEach(base, {{"scene_node_not_root", [](Doc& d) { d.j["scenes"][0]["nodes"] = {0, 1}; },
                    "scene 0, nodes[1]: node 1 'child' is not a root node (its parent is node 0)"}});
@@ -413,6 +423,8 @@ void referenceCases() {
        "mesh 0, primitives[0].attributes.NORMAL: accessor index 7 out of range (7 accessors)"},
       {"primitive_target_out_of_range", [](Doc& d) { primitive(d)["targets"][1]["POSITION"] = 8; },
        "mesh 0, primitives[0].targets[1].POSITION: accessor index 8 out of range (7 accessors)"},
+      {"primitive_target_not_object", [](Doc& d) { primitive(d)["targets"][1] = 4; },
+       "mesh 0, primitives[0].targets[1]: not an object"},
       {"mesh_accessor_bufferview_out_of_range", [](Doc& d) { d.accessor(3)["bufferView"] = 9; },
        "accessor 3, bufferView: bufferView index 9 out of range (4 bufferViews)"},
       {"variant_out_of_range",
