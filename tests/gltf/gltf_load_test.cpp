@@ -731,6 +731,7 @@ TEST(GltfLoadExtensions, UnknownExtensionNumbersAreFoundAnywhere) {
       {"material", [](GltfBuilder& b) { b.push("materials", {{"extensions", {{"EXT_animopt_x", {{"texture", {{"index", 4}}}}}}}}); }, {4}},
       {"root", [](GltfBuilder& b) { b.json["extensions"]["EXT_animopt_x"] = {{"list", {0, 2.0, 2.5, -1}}}; }, {0, 2}},
       {"inside a known extension", [](GltfBuilder& b) {
+         b.json["extensions"]["KHR_lights_punctual"] = {{"lights", {{{"type", "point"}}}}};
          b.node(0)["extensions"]["KHR_lights_punctual"] = {{"light", 0}, {"extensions", {{"EXT_animopt_x", {{"n", 7}}}}}};
          b.json["extensionsUsed"].push_back("KHR_lights_punctual");
        }, {7}},
