@@ -1,6 +1,9 @@
 // Key postures: the whole pose at each frame as one point, simplified by the same
 // recursive split (Lim & Thalmann, EMBS 2001, section III). The kept frames are an
-// adaptive summary of a motion; nested levels come from one split order.
+// adaptive summary of a motion; nested levels come from one split order. A single
+// level of a fixed count is instead the count's postures of least error (the min-e
+// problem: bisection on the error, each step an exact feasibility test over the
+// frames), which no other choice of as many frames beats, uniform ones included.
 #pragma once
 
 #include <cstdint>
@@ -24,13 +27,23 @@ enum class PoseDistance : uint8_t {
   kAxisAngle,
 };
 
+// How the postures of a result were chosen.
+enum class KeyposeSelection : uint8_t {
+  // Prefixes of one recursive-split order: the levels nest (the paper's).
+  kSplit,
+  // by_count with one level: the `count` frames (first and last included) whose
+  // rebuilt motion has the least world error (kWorld only).
+  kMinError,
+};
+
 struct KeyposeOptions {
   uint32_t animation = 0;
   bool by_count = false;        // true: `count` postures; false: `max_error`
   uint32_t count = 0;           // >= 2 (first and last frame included)
   Tolerance max_error{0.1, true};
-  int levels = 4;               // >= 1; level i (coarsest first) uses max_error * 2^(levels-1-i),
-                                // or count / 2^(levels-1-i) (at least 2)
+  int levels = 4;               // 1..16; level i (coarsest first) uses max_error * 2^(levels-1-i),
+                                // or count / 2^(levels-1-i) (at least 2). by_count with 1 level
+                                // and kWorld: the postures of least error (KeyposeSelection)
   Tolerance shell_distance{1.0, true};
   PoseDistance distance = PoseDistance::kWorld;
 };
@@ -41,6 +54,9 @@ struct KeyposeLevel {
   double error = 0.0;              // world error of the motion rebuilt from these postures, model units
   std::vector<uint32_t> uniform_frames;  // the same count, evenly spaced in time
   double uniform_error = 0.0;
+  // kMinError: the error of the recursive split's postures of the same count (what
+  // the selection improves on); equal to `error` for kSplit.
+  double split_error = 0.0;
 };
 
 struct KeyposeResult {
@@ -50,13 +66,20 @@ struct KeyposeResult {
   double reference_size = 1.0;
   double shell_distance = 0.0;     // model units
   PoseDistance distance = PoseDistance::kWorld;
+  KeyposeSelection selection = KeyposeSelection::kSplit;
   std::vector<double> frame_times; // every frame of the animation (union of its key times)
   std::vector<uint32_t> split_order;
   std::vector<KeyposeLevel> levels;  // coarsest first; each contains the previous
 };
 
 // Extracts the key postures of one animation. kUsage for a bad animation index or
-// options; kInvalidInput for an animation without frames.
+// options; kInvalidInput for an animation without frames. kMinError: never a larger
+// error than the split's or the uniform postures of the same count; exact (the least
+// error of any `count` frames including the first and last). Time: a bisection of
+// about 40 steps, each a search over paths of `count` frames through the pairs of
+// frames (O(count n^2) steps for n frames; segment errors are cached, 8 bytes a pair
+// up to 4096 frames), each segment's error checked frame by frame until it exceeds
+// the step's bound: well under a second for a few hundred frames.
 Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOptions& options);
 
 // The world error (model units) of animation `animation` rebuilt from the postures
@@ -72,6 +95,9 @@ std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
 
 // The frame times of an animation: the sorted union of its channels' key times.
 std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation);
+
+// "split" or "min-error".
+const char* selectionName(KeyposeSelection selection);
 
 std::string keyposesText(const KeyposeResult& result);
 // The visual summary: per level a row of stick figures (joint world positions on the

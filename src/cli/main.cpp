@@ -608,13 +608,14 @@ int runSweep(const SweepCli& cli) {
   return 0;
 }
 
-int runKeyposes(const KeyposesCli& cli, bool count_given) {
+int runKeyposes(const KeyposesCli& cli, bool count_given, bool levels_given) {
   animopt::KeyposeOptions options;
   if (count_given == !cli.max_error.empty() && count_given)
     return fail(animopt::usageError("keyposes: give --max-error E or --count N, not both"));
   options.by_count = count_given;
   options.count = cli.count;
-  options.levels = cli.levels;
+  // --count alone: one level, the N postures of least error; --levels: the split's nested levels.
+  options.levels = count_given && !levels_given ? 1 : cli.levels;
   options.distance = cli.distance == "axis-angle" ? animopt::PoseDistance::kAxisAngle : animopt::PoseDistance::kWorld;
   Status status = parseTolerance(cli.max_error.empty() ? std::string("0.1%") : cli.max_error, "--max-error", &options.max_error);
   if (status.ok()) status = parseTolerance(cli.shell_distance, "--shell-distance", &options.shell_distance);
@@ -863,8 +864,11 @@ int main(int argc, char** argv) {
   keyposes_cmd->add_option("--animation", keyposes.animation, "Animation index or name")->capture_default_str();
   keyposes_cmd->add_option("--max-error", keyposes.max_error,
                            "World-space bound of the motion rebuilt from the postures (default 0.1%)");
-  CLI::Option* count_opt = keyposes_cmd->add_option("--count", keyposes.count, "Exactly N postures (N >= 2)");
-  keyposes_cmd->add_option("--levels", keyposes.levels, "Nested levels, coarsest first (1..16)")->capture_default_str();
+  CLI::Option* count_opt = keyposes_cmd->add_option(
+      "--count", keyposes.count, "Exactly N postures (N >= 2): alone, the N of least error (min-error selection)");
+  CLI::Option* levels_opt = keyposes_cmd->add_option(
+      "--levels", keyposes.levels,
+      "Nested levels of the recursive split, coarsest first (1..16; default 4, or 1 with --count)");
   keyposes_cmd->add_flag("--uniform", keyposes.uniform, "Also list the uniform samples of the same counts");
   keyposes_cmd->add_flag("--json", keyposes.json, "Print JSON (schema animopt-keyposes v1)");
   keyposes_cmd->add_option("-o,--output", keyposes.output, "Write the JSON to a file");
@@ -926,7 +930,7 @@ int main(int argc, char** argv) {
       return runOptimize(optimize, per_channel);
     }
     if (*compare_cmd) return runCompare(compare);
-    if (*keyposes_cmd) return runKeyposes(keyposes, count_opt->count() > 0);
+    if (*keyposes_cmd) return runKeyposes(keyposes, count_opt->count() > 0, levels_opt->count() > 0);
     if (*sweep_cmd) return runSweep(sweep);
     if (*copy_cmd) return runCopy(copy);
     if (*inspect_cmd) return runInspect(inspect);

@@ -159,6 +159,154 @@ double maxRebuildError(PoseTrack& track, const std::vector<uint32_t>& frames) {
   return worst;
 }
 
+// Segment errors e(a, b): the largest rebuilt error at the frames strictly between
+// postures a and b, what maxRebuildError takes the largest of. Compared with a bound
+// frame by frame, coarse to fine (the middle first: a segment that fails mostly fails
+// far from its ends) and
+// remembered between bounds, up to kCachedFrames frames: per pair an interval of
+// floats rounded outwards around what is known (a lower bound from a check that
+// stopped early; the value itself from a full one), so a pair is evaluated again only
+// where a bound falls inside its interval. The answers are those of the doubles.
+class SegmentErrors {
+ public:
+  static constexpr size_t kCachedFrames = 4096;  // 8 bytes a pair: 67 MB at most
+
+  explicit SegmentErrors(PoseTrack& track) : track_(track) {
+    const size_t n = track.frameCount();
+    if (n <= kCachedFrames) known_.assign(n * (n - 1) / 2, Known{0.0f, HUGE_VALF});
+  }
+
+  // e(a, b) <= bound, or e(a, b) < bound where strict (a < b).
+  bool within(uint32_t a, uint32_t b, double bound, bool strict) {
+    auto holds = [&](double e) { return strict ? e < bound : e <= bound; };
+    if (b <= a + 1) return holds(0.0);
+    Known* known = known_.empty() ? nullptr : &known_[size_t(b) * (b - 1) / 2 + a];
+    if (known && holds(known->high)) return true;
+    if (known && !holds(known->low)) return false;
+    // Coarse to fine: frame a + m for m = odd * 2^p, larger p first (each once).
+    uint32_t stride = 1;
+    while (stride * 2 < b - a) stride *= 2;
+    double worst = 0.0;
+    bool ok = true;
+    for (; stride > 0 && ok; stride /= 2)
+      for (uint32_t k = a + stride; k < b && ok; k += 2 * stride)
+        ok = holds(worst = std::max(worst, track_.rebuiltError(a, b, k)));
+    if (known) {
+      known->low = std::max(known->low, roundedDown(worst));
+      if (ok) known->high = roundedUp(worst);
+    }
+    return ok;
+  }
+
+ private:
+  struct Known {
+    float low, high;  // low <= e(a, b) <= high
+  };
+  static float roundedDown(double x) {
+    const float f = float(x);
+    return double(f) > x ? std::nextafter(f, -HUGE_VALF) : f;
+  }
+  static float roundedUp(double x) {
+    const float f = float(x);
+    return double(f) < x ? std::nextafter(f, HUGE_VALF) : f;
+  }
+  PoseTrack& track_;
+  std::vector<Known> known_;  // pair (a, b): b (b - 1) / 2 + a
+};
+
+// Paths of `count` frames (2 <= count < n) from the first frame to the last whose
+// every segment's error is within a bound (strict: below it). Posture l of such a path
+// has l frames before it and count - 1 - l after it, the last is the last frame; the
+// count is exact (adding a posture to a segment can raise its error).
+class PathSearch {
+ public:
+  PathSearch(SegmentErrors& errors, size_t n, size_t count)
+      : errors_(errors), n_(n), count_(count), alive_(count, std::vector<uint8_t>(n)),
+        before_(count, std::vector<uint32_t>(n)) {}
+
+  // Some such path, or empty. Layer by layer, the frames that can be posture l of a
+  // path from the first frame, each through the nearest frame of layer l - 1 whose
+  // segment to it holds (so few segments are checked in full). O(count n^2) checks
+  // at most, each pair's check made once per bound (SegmentErrors remembers it).
+  std::vector<uint32_t> any(double bound, bool strict) {
+    for (std::vector<uint8_t>& layer : alive_) std::fill(layer.begin(), layer.end(), 0);
+    alive_[0][0] = 1;
+    for (size_t l = 1; l < count_; ++l) {
+      bool reached = false;
+      for (size_t j = first(l); j < end(l); ++j)
+        for (uint32_t i = uint32_t(j); i-- > 0;) {
+          if (alive_[l - 1][i] && errors_.within(i, uint32_t(j), bound, strict)) {
+            alive_[l][j] = 1;
+            before_[l][j] = i;
+            reached = true;
+            break;
+          }
+        }
+      if (!reached) return {};
+    }
+    return path();
+  }
+
+ private:
+  // The frames that can be posture l: [first(l), end(l)).
+  size_t first(size_t l) const { return l + 1 == count_ ? n_ - 1 : l; }
+  size_t end(size_t l) const { return n_ - count_ + l + 1; }
+
+  std::vector<uint32_t> path() const {
+    std::vector<uint32_t> frames(count_);
+    frames[count_ - 1] = uint32_t(n_ - 1);
+    for (size_t l = count_ - 1; l > 0; --l) frames[l - 1] = before_[l][frames[l]];
+    return frames;
+  }
+
+  SegmentErrors& errors_;
+  size_t n_, count_;
+  std::vector<std::vector<uint8_t>> alive_;   // per posture and frame
+  std::vector<std::vector<uint32_t>> before_;  // the frame of the posture before
+};
+
+// The `count` frames (first and last included) whose rebuilt motion has the least
+// error (the min-e problem), no worse than the best of `seeds` (sets of `count`
+// frames). The least error is some segment's error. A search for a path within a
+// bound between 0 and the best error found (each path found lowering it to that
+// path's own error), down to a relative kCoarse; then paths whose every segment is
+// below the best error are sought until there is none: the result is exact.
+std::vector<uint32_t> leastErrorFrames(PoseTrack& track, size_t count, const std::vector<std::vector<uint32_t>>& seeds) {
+  constexpr double kCoarse = 1e-9;
+  const size_t n = track.frameCount();
+  std::vector<uint32_t> best;
+  double high = HUGE_VAL;
+  auto improve = [&](std::vector<uint32_t> path) {
+    if (path.size() != count) return false;
+    const double e = maxRebuildError(track, path);
+    if (!(e < high)) return false;
+    high = e;
+    best = std::move(path);
+    return true;
+  };
+  for (const std::vector<uint32_t>& seed : seeds) improve(seed);
+  if (count >= n || best.empty()) return best;
+  SegmentErrors errors(track);
+  PathSearch search(errors, n, count);
+  // Downwards from the best seed in steps of kStep of it while paths are found (a
+  // bound far below the least error costs the most checks: few frames are reachable),
+  // then bisection.
+  constexpr double kStep = 0.05;
+  double low = 0.0;  // 0, or a bound no path holds
+  bool bisect = false;
+  const double step = kStep * high;
+  while (high - low > kCoarse * high) {
+    const double bound = bisect ? 0.5 * (low + high) : std::max(0.5 * (low + high), high - step);
+    if (!improve(search.any(bound, false))) {
+      low = bound;
+      bisect = true;
+    }
+  }
+  while (high > 0 && improve(search.any(high, true))) {
+  }
+  return best;
+}
+
 std::vector<uint32_t> uniformFrames(const std::vector<double>& times, size_t count) {
   std::vector<uint32_t> frames;
   if (times.empty()) return frames;
@@ -184,6 +332,10 @@ std::vector<uint32_t> prefix(const SplitOrder& order, size_t m) {
 const char* distanceName(PoseDistance d) { return d == PoseDistance::kWorld ? "world" : "axis-angle"; }
 
 }  // namespace
+
+const char* selectionName(KeyposeSelection selection) {
+  return selection == KeyposeSelection::kMinError ? "min-error" : "split";
+}
 
 std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation) {
   std::vector<double> times;
@@ -212,6 +364,8 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
   result.reference_size = doc.referenceSize();
   result.shell_distance = toModelUnits(options.shell_distance, doc.referenceSize());
   result.distance = options.distance;
+  if (options.by_count && options.levels == 1 && options.distance == PoseDistance::kWorld)
+    result.selection = KeyposeSelection::kMinError;
   PoseTrack track(doc, options.animation, result.shell_distance);
   result.frame_times = track.frames();
   const size_t n = track.frameCount();
@@ -285,8 +439,13 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
     row.tolerance = options.by_count ? 0.0 : bound * scale;
     row.frames = prefix(order, m);
     row.error = maxRebuildError(track, row.frames);
+    row.split_error = row.error;
     row.uniform_frames = uniformFrames(result.frame_times, row.frames.size());
     row.uniform_error = maxRebuildError(track, row.uniform_frames);
+    if (result.selection == KeyposeSelection::kMinError) {
+      row.frames = leastErrorFrames(track, m, {row.frames, row.uniform_frames});
+      row.error = maxRebuildError(track, row.frames);
+    }
     result.levels.push_back(std::move(row));
   }
   return result;
@@ -328,16 +487,22 @@ std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
 std::string keyposesText(const KeyposeResult& r) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%s: animation %u%s%s%s: %zu frames, %s pose distance, reference size %.6g\n",
+  std::snprintf(line, sizeof line, "%s: animation %u%s%s%s: %zu frames, %s pose distance, %s selection, reference size %.6g\n",
                 r.file.c_str(), r.animation, r.animation_name.empty() ? "" : " '", r.animation_name.c_str(),
-                r.animation_name.empty() ? "" : "'", r.frame_times.size(), distanceName(r.distance), r.reference_size);
+                r.animation_name.empty() ? "" : "'", r.frame_times.size(), distanceName(r.distance),
+                selectionName(r.selection), r.reference_size);
   out += line;
   for (size_t l = 0; l < r.levels.size(); ++l) {
     const KeyposeLevel& level = r.levels[l];
-    std::snprintf(line, sizeof line, "  level %zu: %zu postures, error %.4g (%.3g%%), uniform %.4g (%.3g%%)\n    frames:", l,
+    std::snprintf(line, sizeof line, "  level %zu: %zu postures, error %.4g (%.3g%%), uniform %.4g (%.3g%%)", l,
                   level.frames.size(), level.error, 100 * level.error / r.reference_size, level.uniform_error,
                   100 * level.uniform_error / r.reference_size);
     out += line;
+    if (r.selection == KeyposeSelection::kMinError) {
+      std::snprintf(line, sizeof line, ", split %.4g (%.3g%%)", level.split_error, 100 * level.split_error / r.reference_size);
+      out += line;
+    }
+    out += "\n    frames:";
     for (uint32_t f : level.frames) {
       std::snprintf(line, sizeof line, " %u (%.3fs)", f, r.frame_times[f]);
       out += line;
@@ -355,6 +520,7 @@ std::string keyposesJson(const KeyposeResult& r) {
   j["animation"] = {{"index", r.animation}, {"name", r.animation_name}};
   j["frames"] = r.frame_times.size();
   j["pose_distance"] = distanceName(r.distance);
+  j["selection"] = selectionName(r.selection);
   j["reference_size"] = r.reference_size;
   j["shell_distance"] = r.shell_distance;
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -363,7 +529,8 @@ std::string keyposesJson(const KeyposeResult& r) {
     for (uint32_t f : level.frames) keys.push_back({{"frame", f}, {"time", r.frame_times[f]}});
     for (uint32_t f : level.uniform_frames) uniform.push_back({{"frame", f}, {"time", r.frame_times[f]}});
     levels.push_back({{"tolerance", level.tolerance}, {"count", level.frames.size()}, {"keys", keys},
-                      {"error", level.error}, {"uniform_keys", uniform}, {"uniform_error", level.uniform_error}});
+                      {"error", level.error}, {"uniform_keys", uniform}, {"uniform_error", level.uniform_error},
+                      {"split_error", level.split_error}});
   }
   j["levels"] = std::move(levels);
   return j.dump(2) + "\n";

@@ -136,21 +136,24 @@ std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) 
   const double t0 = times.front(), t1 = times.back(), duration = std::max(t1 - t0, 1e-9);
 
   struct Row {
-    std::string label;
+    std::string label;  // "name: details"
     std::vector<uint32_t> frames;
     bool uniform;
+    std::string note;   // a third line, or empty
   };
+  const bool min_error = result.selection == KeyposeSelection::kMinError;
   std::vector<Row> rows;
   for (size_t l = 0; l < result.levels.size(); ++l) {
     const KeyposeLevel& level = result.levels[l];
     rows.push_back({format("level %.0f: %.0f postures, error %.3g%%", double(l), double(level.frames.size()),
                            100 * level.error / result.reference_size),
-                    level.frames, false});
+                    level.frames, false,
+                    min_error ? format("split's: %.3g%%", 100 * level.split_error / result.reference_size) : std::string()});
   }
   const KeyposeLevel& finest = result.levels.back();
   rows.push_back({format("uniform: %.0f samples, error %.3g%%", double(finest.uniform_frames.size()),
                          100 * finest.uniform_error / result.reference_size),
-                  finest.uniform_frames, true});
+                  finest.uniform_frames, true, std::string()});
 
   // Every figure drawn, for the projection and a common scale.
   std::vector<std::vector<Figure>> figures(rows.size());
@@ -209,8 +212,10 @@ std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) 
   svg += format("<text x=\"%.0f\" y=\"30\" font-size=\"18\" font-weight=\"bold\" fill=\"#222\">", margin) + escape(title) + "</text>\n";
   svg += format("<text x=\"%.0f\" y=\"50\" font-size=\"12\" fill=\"#555\">", margin) +
          escape(format("%.0f frames, %.2f s; error = largest world displacement of the motion rebuilt from the postures, "
-                       "in %% of the model size (%.4g)",
-                       double(times.size()), duration, result.reference_size)) +
+                       "in %% of the model size (%.4g); selection: ",
+                       double(times.size()), duration, result.reference_size) +
+                selectionName(result.selection) +
+                (min_error ? std::string(" (the postures of least error)") : std::string(" (nested levels of one recursive split)"))) +
          "</text>\n";
 
   for (size_t r = 0; r < rows.size(); ++r) {
@@ -227,6 +232,9 @@ std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) 
            ink + "\">" + escape(row.label.substr(0, row.label.find(':'))) + "</text>\n";
     svg += format("<text x=\"%.0f\" y=\"%.1f\" font-size=\"11\" fill=\"#444\">", margin, y0 + figure_height * 0.5 + 16) +
            escape(row.label.substr(row.label.find(':') + 2)) + "</text>\n";
+    if (!row.note.empty())
+      svg += format("<text x=\"%.0f\" y=\"%.1f\" font-size=\"11\" fill=\"#444\">", margin, y0 + figure_height * 0.5 + 30) +
+             escape(row.note) + "</text>\n";
     for (size_t i = 0; i < row.frames.size(); ++i) {
       const double ta = times[row.frames[i]];
       const double tb = i + 1 < row.frames.size() ? times[row.frames[i + 1]] : t1;
@@ -283,11 +291,16 @@ std::string keyposesHtml(const gltf::Document& doc, const KeyposeResult& result)
                      "table{border-collapse:collapse;margin-top:16px}td,th{border:1px solid #ccc;padding:4px 10px;"
                      "text-align:right}th{background:#f0f0f0}</style></head><body>\n";
   html += keyposesSvg(doc, result);
-  html += "<table><tr><th>level</th><th>postures</th><th>error (% of size)</th><th>uniform error (% of size)</th></tr>\n";
+  const bool min_error = result.selection == KeyposeSelection::kMinError;
+  html += std::string("<p>Selection: <b>") + selectionName(result.selection) + "</b> (" +
+          (min_error ? "the postures of least error for the count" : "nested levels of one recursive split") + ")</p>\n";
+  html += std::string("<table><tr><th>level</th><th>postures</th><th>error (% of size)</th><th>uniform error (% of size)</th>") +
+          (min_error ? "<th>split error (% of size)</th>" : "") + "</tr>\n";
   for (size_t l = 0; l < result.levels.size(); ++l) {
     const KeyposeLevel& level = result.levels[l];
-    html += format("<tr><td>%.0f</td><td>%.0f</td><td>%.3g</td><td>%.3g</td></tr>\n", double(l), double(level.frames.size()),
-                   100 * level.error / result.reference_size, 100 * level.uniform_error / result.reference_size);
+    html += format("<tr><td>%.0f</td><td>%.0f</td><td>%.3g</td><td>%.3g</td>", double(l), double(level.frames.size()),
+                   100 * level.error / result.reference_size, 100 * level.uniform_error / result.reference_size) +
+            (min_error ? format("<td>%.3g</td>", 100 * level.split_error / result.reference_size) : std::string()) + "</tr>\n";
   }
   html += "</table></body></html>\n";
   return html;

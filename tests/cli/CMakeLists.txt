@@ -83,7 +83,9 @@ cli_test(compare_json 0 "\"schema\": \"animopt-compare\"" -- ${TOOL} compare --j
 cli_test(compare_missing 2 "^error: .*nothing.glb: cannot open" -- ${TOOL} compare ${SAMPLES}/rigid.gltf ${WORK}/nothing.glb)
 
 # Key postures.
-cli_test(keyposes_count 0 "level 3: 16 postures, error .*uniform" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 16)
+cli_test(keyposes_count 0 "level 3: 16 postures, error .*uniform" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 16 --levels 4)
+cli_test(keyposes_least 0 "level 0: 12 postures, error 0.2503 .*uniform 0.3052 .*split 0.4318" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 12)
+cli_test(keyposes_least_json 0 "\"selection\": \"min-error\"" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 12 --json)
 cli_test(keyposes_name 0 "animation 1 'Wave'" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --animation Wave --count 8 --uniform)
 cli_test(keyposes_json 0 "\"schema\": \"animopt-keyposes\"" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --max-error 1% --json)
 cli_test(keyposes_both 1 "^error: keyposes: give --max-error E or --count N, not both" -- ${TOOL} keyposes ${SAMPLES}/walker.glb --count 8 --max-error 1%)
