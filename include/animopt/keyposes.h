@@ -57,6 +57,13 @@ struct KeyposeLevel {
   // kMinError: the error of the recursive split's postures of the same count (what
   // the selection improves on); equal to `error` for kSplit.
   double split_error = 0.0;
+  // kMinError: whether `error` is the least any frames of this count reach (the
+  // search ran to its end), and an error below which no such frames exist (`error`
+  // itself where exact). Long clips (some 700 frames and more) can reach the
+  // search's budget first: then `error` is still no worse than the split's and the
+  // uniform postures', and least_error_bound says how far from the least it may be.
+  bool exact = true;
+  double least_error_bound = 0.0;
 };
 
 struct KeyposeResult {

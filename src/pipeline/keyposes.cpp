@@ -54,6 +54,7 @@ class PoseTrack {
   }
 
   size_t frameCount() const { return frames_.size(); }
+  size_t measuredCount() const { return measured_.size(); }
   const std::vector<double>& frames() const { return frames_; }
 
   // The world error at frame k of the motion interpolated between postures a and b.
@@ -175,15 +176,20 @@ class SegmentErrors {
  public:
   static constexpr size_t kCachedFrames = 4096;  // 8 bytes a pair: 67 MB at most
 
-  explicit SegmentErrors(PoseTrack& track) : track_(track) {
+  // `budget`: how many rebuilt frames may be evaluated in all (then every check fails
+  // and exhausted() says so).
+  SegmentErrors(PoseTrack& track, size_t budget) : track_(track), budget_(budget) {
     const size_t n = track.frameCount();
     if (n <= kCachedFrames) known_.assign(n * (n - 1) / 2, Known{0.0f, HUGE_VALF});
   }
+
+  bool exhausted() const { return evaluated_ >= budget_; }
 
   // e(a, b) <= bound, or e(a, b) < bound where strict (a < b).
   bool within(uint32_t a, uint32_t b, double bound, bool strict) {
     auto holds = [&](double e) { return strict ? e < bound : e <= bound; };
     if (b <= a + 1) return holds(0.0);
+    if (exhausted()) return false;
     Known* known = known_.empty() ? nullptr : &known_[size_t(b) * (b - 1) / 2 + a];
     if (known && holds(known->high)) return true;
     if (known && !holds(known->low)) return false;
@@ -194,7 +200,7 @@ class SegmentErrors {
     bool ok = true;
     for (; stride > 0 && ok; stride /= 2)
       for (uint32_t k = a + stride; k < b && ok; k += 2 * stride)
-        ok = holds(worst = std::max(worst, track_.rebuiltError(a, b, k)));
+        ok = holds(worst = std::max(worst, track_.rebuiltError(a, b, k))), ++evaluated_;
     if (known) {
       known->low = std::max(known->low, roundedDown(worst));
       if (ok) known->high = roundedUp(worst);
@@ -215,6 +221,7 @@ class SegmentErrors {
     return double(f) < x ? std::nextafter(f, HUGE_VALF) : f;
   }
   PoseTrack& track_;
+  size_t budget_, evaluated_ = 0;
   std::vector<Known> known_;  // pair (a, b): b (b - 1) / 2 + a
 };
 
@@ -237,7 +244,8 @@ class PathSearch {
     alive_[0][0] = 1;
     for (size_t l = 1; l < count_; ++l) {
       bool reached = false;
-      for (size_t j = first(l); j < end(l); ++j)
+      for (size_t j = first(l); j < end(l); ++j) {
+        if (errors_.exhausted()) return {};
         for (uint32_t i = uint32_t(j); i-- > 0;) {
           if (alive_[l - 1][i] && errors_.within(i, uint32_t(j), bound, strict)) {
             alive_[l][j] = 1;
@@ -246,6 +254,7 @@ class PathSearch {
             break;
           }
         }
+      }
       if (!reached) return {};
     }
     return path();
@@ -275,7 +284,13 @@ class PathSearch {
 // bound between 0 and the best error found (each path found lowering it to that
 // path's own error), down to a relative kCoarse; then paths whose every segment is
 // below the best error are sought until there is none: the result is exact.
-std::vector<uint32_t> leastErrorFrames(PoseTrack& track, size_t count, const std::vector<std::vector<uint32_t>>& seeds) {
+// The search costs up to O(count n^2) segment checks of O(n) frames each; it stops
+// after kBudget rebuilt joint-frames (some 2 s; reached on clips of about 700 frames
+// and more), and *lower_bound is then an error no `count` frames reach below (0 if
+// none was proven), else the result's own error (exact).
+std::vector<uint32_t> leastErrorFrames(PoseTrack& track, size_t count, const std::vector<std::vector<uint32_t>>& seeds,
+                                       double* lower_bound) {
+  constexpr double kBudget = 2e7;  // rebuilt frames x measured nodes
   constexpr double kCoarse = 1e-9;
   const size_t n = track.frameCount();
   std::vector<uint32_t> best;
@@ -289,8 +304,9 @@ std::vector<uint32_t> leastErrorFrames(PoseTrack& track, size_t count, const std
     return true;
   };
   for (const std::vector<uint32_t>& seed : seeds) improve(seed);
+  *lower_bound = high;
   if (count >= n || best.empty()) return best;
-  SegmentErrors errors(track);
+  SegmentErrors errors(track, size_t(kBudget / double(std::max<size_t>(1, track.measuredCount()))));
   PathSearch search(errors, n, count);
   // Downwards from the best seed in steps of kStep of it while paths are found (a
   // bound far below the least error costs the most checks: few frames are reachable),
@@ -302,12 +318,14 @@ std::vector<uint32_t> leastErrorFrames(PoseTrack& track, size_t count, const std
   while (high - low > kCoarse * high) {
     const double bound = bisect ? 0.5 * (low + high) : std::max(0.5 * (low + high), high - step);
     if (!improve(search.any(bound, false))) {
+      if (errors.exhausted()) break;
       low = bound;
       bisect = true;
     }
   }
-  while (high > 0 && improve(search.any(high, true))) {
+  while (!errors.exhausted() && high > 0 && improve(search.any(high, true))) {
   }
+  *lower_bound = errors.exhausted() ? low : high;
   return best;
 }
 
@@ -447,8 +465,9 @@ Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOp
     row.uniform_frames = uniformFrames(result.frame_times, row.frames.size());
     row.uniform_error = maxRebuildError(track, row.uniform_frames);
     if (result.selection == KeyposeSelection::kMinError) {
-      row.frames = leastErrorFrames(track, m, {row.frames, row.uniform_frames});
+      row.frames = leastErrorFrames(track, m, {row.frames, row.uniform_frames}, &row.least_error_bound);
       row.error = maxRebuildError(track, row.frames);
+      row.exact = row.least_error_bound >= row.error;
     }
     result.levels.push_back(std::move(row));
   }
@@ -505,6 +524,13 @@ std::string keyposesText(const KeyposeResult& r) {
     if (r.selection == KeyposeSelection::kMinError) {
       std::snprintf(line, sizeof line, ", split %.4g (%.3g%%)", level.split_error, 100 * level.split_error / r.reference_size);
       out += line;
+      if (!level.exact && level.least_error_bound > 0) {
+        std::snprintf(line, sizeof line, "; search stopped at its budget: the least error is at least %.4g (%.3g%%)",
+                      level.least_error_bound, 100 * level.least_error_bound / r.reference_size);
+        out += line;
+      } else if (!level.exact) {
+        out += "; search stopped at its budget (the least error not bounded)";
+      }
     }
     out += "\n    frames:";
     for (uint32_t f : level.frames) {
@@ -534,7 +560,8 @@ std::string keyposesJson(const KeyposeResult& r) {
     for (uint32_t f : level.uniform_frames) uniform.push_back({{"frame", f}, {"time", r.frame_times[f]}});
     levels.push_back({{"tolerance", level.tolerance}, {"count", level.frames.size()}, {"keys", keys},
                       {"error", level.error}, {"uniform_keys", uniform}, {"uniform_error", level.uniform_error},
-                      {"split_error", level.split_error}});
+                      {"split_error", level.split_error}, {"exact", level.exact},
+                      {"least_error_bound", level.least_error_bound}});
   }
   j["levels"] = std::move(levels);
   return j.dump(2) + "\n";

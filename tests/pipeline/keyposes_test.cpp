@@ -275,7 +275,31 @@ void expectNeverWorseThanUniform(const gltf::Document& doc, const std::string& n
     EXPECT_LE(level.error, level.split_error) << name << " N=" << count;
     EXPECT_EQ(level.error, rebuildError(doc, 0, level.frames, r.shell_distance)) << name << " N=" << count;
     EXPECT_EQ(level.uniform_error, rebuildError(doc, 0, level.uniform_frames, r.shell_distance));
+    // Short clips finish the search: the error is the least, and said to be.
+    if (n <= 400) {
+      EXPECT_TRUE(level.exact) << name << " N=" << count;
+      EXPECT_EQ(level.least_error_bound, level.error) << name << " N=" << count;
+    }
   }
+}
+
+// A long take (1,800 frames: 60 s at 30 Hz) reaches the search's budget: the tool
+// stays quick and says so, and the postures are still no worse than the uniform ones
+// or the split's.
+TEST(KeyPoseSelection, ALongTakeStopsAtTheBudgetAndSaysSo) {
+  auto doc = generatedMocap(1800, 5, false);
+  ASSERT_TRUE(doc.ok()) << doc.status().message();
+  const KeyposeResult r = keyposes(doc.value(), 12);
+  ASSERT_EQ(r.levels.size(), 1u);
+  const KeyposeLevel& level = r.levels[0];
+  ASSERT_EQ(level.frames.size(), 12u);
+  EXPECT_FALSE(level.exact);
+  EXPECT_LE(level.least_error_bound, level.error);
+  EXPECT_LE(level.error, level.uniform_error);
+  EXPECT_LE(level.error, level.split_error);
+  EXPECT_EQ(level.error, rebuildError(doc.value(), 0, level.frames, r.shell_distance));
+  EXPECT_NE(keyposesText(r).find("search stopped at its budget"), std::string::npos);
+  EXPECT_NE(keyposesJson(r).find("\"exact\": false"), std::string::npos);
 }
 
 TEST(KeyPoseSelection, NeverWorseThanUniformOnSharedMotionCapture) {
