@@ -12,6 +12,9 @@
 namespace animopt {
 namespace detail {
 
+// The one definition of pi for the library's sources.
+constexpr double kPi = 3.14159265358979323846;
+
 // An error as the largest-error searches compare it: NaN (a value that is not a
 // number, which every comparison would pass over) counts as infinitely far.
 inline double notNan(double error) { return std::isnan(error) ? HUGE_VAL : error; }

@@ -8,12 +8,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/curve_math.h"
 #include "core/fast_math.h"
 
 namespace animopt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::kPi;
 constexpr double kFourPi = 4.0 * kPi;
 // |vector part| of a unit quaternion below which its axis is treated as undefined:
 // rotation angles under 2e-7 rad. Carrying a neighbour's axis there loses at most

@@ -36,7 +36,7 @@
 namespace animopt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::kPi;
 // CUBICSPLINE originals are checked at this many points between consecutive keys.
 constexpr int kCubicSubsamples = 3;
 

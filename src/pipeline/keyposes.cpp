@@ -12,11 +12,12 @@
 #include "animopt/sample.h"
 #include "animopt/split.h"
 #include "animopt/world.h"
+#include "core/curve_math.h"
 
 namespace animopt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::kPi;
 
 
 // Every channel of one animation evaluated at every frame, the original world

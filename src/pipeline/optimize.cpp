@@ -7,6 +7,7 @@
 #include "animopt/sample.h"
 #include "animopt/version.h"
 #include "animopt/world.h"
+#include "core/curve_math.h"
 #include "core/parallel.h"
 
 #include <algorithm>
@@ -25,7 +26,7 @@
 namespace animopt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::kPi;
 
 // The tolerance of one path in its error units (see Path).
 double pathTolerance(Path path, const OptimizeOptions& options, double reference_size) {
@@ -1021,7 +1022,6 @@ WorldPlan planWorld(const gltf::Document& doc, const Skeleton& skeleton, uint32_
                     const std::vector<SamplerStorage>& storage, const std::vector<double>& node_bound, double shell,
                     const std::vector<double>& levers, const std::vector<double>& parent_scales,
                     Method search_method, bool refine, SimplifyCache* cache, WorldPlan* start = nullptr) {
-  constexpr double kPi = 3.14159265358979323846;
   const gltf::Animation& animation = doc.animations()[a];
   const size_t nodes = doc.nodes().size();
   const size_t samplers = animation.samplers.size();
