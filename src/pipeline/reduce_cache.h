@@ -1,0 +1,76 @@
+// The memo of one animation's sampler reductions, by (sampler, tolerance, method,
+// cubic fits), and the split trees of the samplers' stored curves. A pure function's
+// memo: the output is the same with or without it (tolerances in the path's error
+// units, compared bit for bit). Also the plan's timing and work counters (seconds;
+// sample times x points).
+#pragma once
+
+#include "animopt/optimize.h"
+#include "animopt/simplify.h"
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
+#include <utility>
+
+namespace animopt::pipeline {
+
+// The results of one animation's simplifications by (sampler, tolerance, method):
+// the world plans ask for the same ones many times (about half of them, measured).
+// A pure function's memo: the output is the same with or without it. Bounded by the
+// keys it holds.
+class SimplifyCache {
+ public:
+  // Thread-safe; a found result is copied out.
+  bool find(size_t sampler, double tolerance, Method method, bool cubic, SimplifyResult* out) const;
+  // Thread-safe; seconds (the reduction's time) is added to simplify_seconds.
+  void insert(size_t sampler, double tolerance, Method method, bool cubic, const SimplifyResult& result,
+              double seconds);
+
+  // The split tree of sampler s's stored curve `source` (storage choice `choice`),
+  // built on first use. Thread-safe; the tree lives as long as the cache, and is
+  // given the stored curve again at each use (it may be made anew each time).
+  const CurveSimplifier& tree(size_t s, size_t choice, const Curve& source, const OptimizeOptions& options);
+
+  // Lets go of sampler s's split tree for storage choice `choice` (made again where
+  // asked for).
+  void dropTree(size_t s, size_t choice);
+
+  // Lets go of every result and tree held (they are made again where asked for).
+  void release();
+
+  // Memory, where a search knows better: results are not held (insert does nothing),
+  // trees are dropped once a reduction has used them (see reduceSampler).
+  bool hold_results = true;
+  bool drop_trees = false;
+  // Time spent simplifying (misses only; thread time summed) and verifying, seconds.
+  double simplify_seconds = 0.0;
+  double verify_seconds = 0.0;
+  double verify_cpu_seconds = 0.0;
+  // Sample times x points measured by every verification so far (see kRefineWork).
+  double verified_work = 0.0;
+
+ private:
+  static constexpr size_t kMaxKeys = size_t(1) << 24;
+  using Key = std::tuple<size_t, uint64_t, int, bool>;
+  static Key key(size_t sampler, double tolerance, Method method, bool cubic);
+  mutable std::mutex mutex_;
+  std::map<Key, SimplifyResult> results_;
+  size_t held_ = 0;
+  std::map<std::pair<size_t, size_t>, std::unique_ptr<CurveSimplifier>> trees_;
+};
+
+// Hands the heap's free pages back to the system (glibc's malloc_trim, which walks
+// every thread's arena too). The tool keeps what it frees on its heap (see main's
+// mallopt), so a search's phases would each add their own scratch to the peak: before
+// each verification, what the reductions before it let go is given back. Costs a
+// walk of the free lists.
+void releaseFreeMemory();
+
+// Seconds from `start` to now (steady clock).
+double secondsSince(std::chrono::steady_clock::time_point start);
+
+}  // namespace animopt::pipeline
