@@ -130,7 +130,7 @@ TEST_F(WorldPlannerChain, TheSearchHoldsTheBound) {
   for (size_t s = 0; s < 3; ++s) EXPECT_GE(plan.tolerance[s], fresh.baseTolerance(s)) << s;
 }
 
-TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBoundWithNoMoreBytes) {
+TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBound) {
   SimplifyCache cache;
   WorldPlan searched = WorldPlanner(doc, 0, options, storage, bounds, &cache).searchSplit();
   ASSERT_TRUE(searched.found);
