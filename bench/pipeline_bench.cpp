@@ -53,8 +53,8 @@ void runPipeline(benchmark::State& state, bool optimize) {
     animopt::OptimizeResult result;
     if (optimize) result = animopt::optimizeDocument(doc.value(), options);
     auto files = animopt::gltf::saveMemory(doc.value(), optimize ? result.edits : no_edits,
-                                           animopt::gltf::FileFormat::kGlb, "out.glb", nullptr,
-                                           optimize ? generator : std::string());
+                                           animopt::gltf::FileFormat::kGlb, "out.glb",
+                                           animopt::gltf::SaveOptions{optimize ? generator : std::string()});
     if (!files.ok()) {
       state.SkipWithError(files.status().message().c_str());
       return;

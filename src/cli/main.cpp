@@ -274,8 +274,11 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& optio
   // mallopt): handed back to the system before the output's buffers are made, so
   // that they do not add to the peak.
   malloc_trim(0);
-  Status status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
-                                          result.generator, /*never_larger=*/true);
+  animopt::gltf::SaveOptions save;
+  save.generator = result.generator;
+  save.never_larger = true;
+  save.allow_overwrite_input = cli.in_place;
+  Status status = animopt::gltf::saveFile(doc.value(), result.edits, output, save, &stats);
   if (!status.ok()) return status;
   animopt::OptimizeReport& report = result.report;
   report.curve_seconds = doc->curveSeconds();
@@ -476,7 +479,7 @@ int runCopy(const CopyCli& cli) {
   if (!doc.ok()) return fail(doc.status());
   malloc_trim(0);  // the curves went after they were checked: not held while writing
   animopt::gltf::SaveStats stats;
-  Status status = animopt::gltf::saveFile(doc.value(), {}, cli.output, false, &stats);
+  Status status = animopt::gltf::saveFile(doc.value(), {}, cli.output, {}, &stats);
   if (!status.ok()) return fail(status);
   std::printf("%s -> %s: %llu -> %llu bytes\n", cli.input.c_str(), cli.output.c_str(),
               static_cast<unsigned long long>(doc->fileBytes()), static_cast<unsigned long long>(stats.file_bytes));

@@ -177,25 +177,22 @@ std::vector<uint64_t> animationAccessorBytes(const Json& root, uint64_t* out_tot
   return per_animation;
 }
 
-Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uint64_t max_bytes,
-                    const std::string& place, AccessorData* out) {
-  const Json& accessors = rootArray(doc.json, "accessors");
-  const std::string where = place + " (accessor " + std::to_string(index) + ")";
-  if (index < 0 || size_t(index) >= accessors.size())
-    return invalidInput(place + ": accessor index " + std::to_string(index) + " out of range (" +
-                        std::to_string(accessors.size()) + " accessors)");
-  const Json& accessor = accessors[size_t(index)];
-  if (!accessor.is_object()) return invalidInput(where + ": not an object");
+namespace {
 
-  // Type and component type allowed for this use.
+// The type and component type the accessor may have for this use (its type name and
+// componentType code go to *out_type and *out_component_type).
+Status checkComponents(const Json& accessor, AccessorRule rule, const std::string& where, std::string* out_type,
+                       int* out_component_type) {
   auto type_it = accessor.find("type");
   if (type_it == accessor.end() || !type_it->is_string()) return invalidInput(where + ": 'type' is missing");
   const std::string type = type_it->get<std::string>();
+  *out_type = type;
   if (type != ruleTypeName(rule))
     return invalidInput(where + ": type " + type + " where " + ruleTypeName(rule) + " is required");
   uint64_t component_code = 0;
   ANIMOPT_RETURN_IF_ERROR(readUnsigned(accessor, "componentType", true, &component_code, where));
   const int component_type = int(component_code);
+  *out_component_type = component_type;
   bool normalized = false;
   if (auto it = accessor.find("normalized"); it != accessor.end()) {
     if (!it->is_boolean()) return invalidInput(where + ": 'normalized' is not a boolean");
@@ -214,6 +211,113 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
     return invalidInput(where + ": integer componentType " + std::to_string(component_type) +
                         " must be normalized");
   }
+  return Status();
+}
+
+// The elements in a bufferView into out->values (sized count * components), after
+// the stride and range checks.
+Status readDense(ViewRange& view, uint64_t byte_offset, uint64_t count, uint32_t components, int component_type,
+                 const std::string& where, AccessorData* out) {
+  const uint32_t component_bytes = componentSize(component_type);
+  const uint64_t element_bytes = uint64_t(components) * component_bytes;
+  const uint64_t stride = view.stride ? view.stride : element_bytes;
+  if (stride < element_bytes)
+    return invalidInput(where + ": byteStride " + std::to_string(stride) + " is smaller than the element (" +
+                        std::to_string(element_bytes) + " bytes)");
+  // byte_offset + (count - 1) * stride + element_bytes <= view.length, without overflow.
+  if (byte_offset > view.length || element_bytes > view.length - byte_offset ||
+      count - 1 > (view.length - byte_offset - element_bytes) / stride)
+    return invalidInput(where + ": " + std::to_string(count) + " elements of " + std::to_string(element_bytes) +
+                        " bytes at offset " + std::to_string(byte_offset) + " exceed its bufferView (" +
+                        std::to_string(view.length) + " bytes)");
+  // In blocks of about 1 MB where the bytes are read from the file.
+  float* dst = out->values.data();
+  const uint64_t block = std::max<uint64_t>(1, (uint64_t(1) << 20) / stride);
+  for (uint64_t first = 0; first < count; first += block) {
+    const uint64_t n = std::min(block, count - first);
+    const uint8_t* base = nullptr;
+    ANIMOPT_RETURN_IF_ERROR(view.bytes(byte_offset + first * stride, (n - 1) * stride + element_bytes, &base));
+    for (uint64_t i = 0; i < n; ++i) {
+      const uint8_t* element = base + i * stride;
+      for (uint32_t c = 0; c < components; ++c) *dst++ = decodeComponent(element + c * component_bytes, component_type);
+    }
+  }
+  return Status();
+}
+
+// Sparse storage (glTF 2.0 section 3.6.2.3) over out->values: strictly increasing
+// indices in range, both views' byte ranges checked first.
+Status readSparse(const Document::Impl& doc, const Json& sparse, uint64_t count, uint32_t components,
+                  int component_type, const std::string& where, AccessorData* out) {
+  const uint32_t component_bytes = componentSize(component_type);
+  const uint64_t element_bytes = uint64_t(components) * component_bytes;
+  const std::string sparse_place = where + " sparse";
+  if (!sparse.is_object()) return invalidInput(sparse_place + ": not an object");
+  uint64_t sparse_count = 0;
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(sparse, "count", true, &sparse_count, sparse_place));
+  if (sparse_count == 0 || sparse_count > count)
+    return invalidInput(sparse_place + ": count " + std::to_string(sparse_count) + " not in 1.." +
+                        std::to_string(count));
+  auto indices_it = sparse.find("indices");
+  auto values_it = sparse.find("values");
+  if (indices_it == sparse.end() || !indices_it->is_object())
+    return invalidInput(sparse_place + ": 'indices' is missing");
+  if (values_it == sparse.end() || !values_it->is_object())
+    return invalidInput(sparse_place + ": 'values' is missing");
+  uint64_t index_type = 0, index_offset = 0, value_offset = 0;
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(*indices_it, "componentType", true, &index_type, sparse_place + " indices"));
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(*indices_it, "byteOffset", false, &index_offset, sparse_place + " indices"));
+  ANIMOPT_RETURN_IF_ERROR(readUnsigned(*values_it, "byteOffset", false, &value_offset, sparse_place + " values"));
+  if (index_type != kUnsignedByte && index_type != kUnsignedShort && index_type != kUnsignedInt)
+    return invalidInput(sparse_place + " indices: componentType " + std::to_string(index_type) +
+                        " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+  ViewRange index_view, value_view;
+  ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, *indices_it, "bufferView", sparse_place + " indices", &index_view));
+  ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, *values_it, "bufferView", sparse_place + " values", &value_view));
+  const uint64_t index_bytes = componentSize(int(index_type));
+  if (index_offset > index_view.length || sparse_count > (index_view.length - index_offset) / index_bytes)
+    return invalidInput(sparse_place + " indices: " + std::to_string(sparse_count) + " indices exceed their bufferView");
+  if (value_offset > value_view.length || sparse_count > (value_view.length - value_offset) / element_bytes)
+    return invalidInput(sparse_place + " values: " + std::to_string(sparse_count) + " values exceed their bufferView");
+  const uint8_t* index_data = nullptr;
+  const uint8_t* value_data = nullptr;
+  ANIMOPT_RETURN_IF_ERROR(index_view.bytes(index_offset, sparse_count * index_bytes, &index_data));
+  ANIMOPT_RETURN_IF_ERROR(value_view.bytes(value_offset, sparse_count * element_bytes, &value_data));
+  uint64_t previous = 0;
+  for (uint64_t i = 0; i < sparse_count; ++i) {
+    const uint8_t* p = index_data + i * index_bytes;
+    uint64_t target = 0;
+    if (index_bytes == 1) target = *p;
+    else if (index_bytes == 2) { uint16_t v; std::memcpy(&v, p, 2); target = v; }
+    else { uint32_t v; std::memcpy(&v, p, 4); target = v; }
+    if (target >= count)
+      return invalidInput(sparse_place + ": index " + std::to_string(target) + " at " + std::to_string(i) +
+                          " out of range (count " + std::to_string(count) + ")");
+    if (i > 0 && target <= previous)
+      return invalidInput(sparse_place + ": indices not strictly increasing at " + std::to_string(i));
+    previous = target;
+    const uint8_t* element = value_data + i * element_bytes;
+    for (uint32_t c = 0; c < components; ++c)
+      out->values[size_t(target * components + c)] = decodeComponent(element + c * component_bytes, component_type);
+  }
+  return Status();
+}
+
+}  // namespace
+
+Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uint64_t max_bytes,
+                    const std::string& place, AccessorData* out) {
+  const Json& accessors = rootArray(doc.json, "accessors");
+  const std::string where = place + " (accessor " + std::to_string(index) + ")";
+  if (index < 0 || size_t(index) >= accessors.size())
+    return invalidInput(place + ": accessor index " + std::to_string(index) + " out of range (" +
+                        std::to_string(accessors.size()) + " accessors)");
+  const Json& accessor = accessors[size_t(index)];
+  if (!accessor.is_object()) return invalidInput(where + ": not an object");
+
+  std::string type;
+  int component_type = 0;
+  ANIMOPT_RETURN_IF_ERROR(checkComponents(accessor, rule, where, &type, &component_type));
 
   const uint32_t components = componentCount(type);
   const uint32_t component_bytes = componentSize(component_type);
@@ -250,83 +354,9 @@ Status readAccessor(const Document::Impl& doc, int index, AccessorRule rule, uin
     return invalidInput(where + ": count " + std::to_string(count) + " needs more memory than is available");
   }
 
-  if (has_view) {
-    const uint64_t stride = view.stride ? view.stride : element_bytes;
-    if (stride < element_bytes)
-      return invalidInput(where + ": byteStride " + std::to_string(stride) + " is smaller than the element (" +
-                          std::to_string(element_bytes) + " bytes)");
-    // byte_offset + (count - 1) * stride + element_bytes <= view.length, without overflow.
-    if (byte_offset > view.length || element_bytes > view.length - byte_offset ||
-        count - 1 > (view.length - byte_offset - element_bytes) / stride)
-      return invalidInput(where + ": " + std::to_string(count) + " elements of " + std::to_string(element_bytes) +
-                          " bytes at offset " + std::to_string(byte_offset) + " exceed its bufferView (" +
-                          std::to_string(view.length) + " bytes)");
-    // In blocks of about 1 MB where the bytes are read from the file.
-    float* dst = out->values.data();
-    const uint64_t block = std::max<uint64_t>(1, (uint64_t(1) << 20) / stride);
-    for (uint64_t first = 0; first < count; first += block) {
-      const uint64_t n = std::min(block, count - first);
-      const uint8_t* base = nullptr;
-      ANIMOPT_RETURN_IF_ERROR(view.bytes(byte_offset + first * stride, (n - 1) * stride + element_bytes, &base));
-      for (uint64_t i = 0; i < n; ++i) {
-        const uint8_t* element = base + i * stride;
-        for (uint32_t c = 0; c < components; ++c) *dst++ = decodeComponent(element + c * component_bytes, component_type);
-      }
-    }
-  }
-
-  if (auto sparse_it = accessor.find("sparse"); sparse_it != accessor.end()) {
-    const Json& sparse = *sparse_it;
-    const std::string sparse_place = where + " sparse";
-    if (!sparse.is_object()) return invalidInput(sparse_place + ": not an object");
-    uint64_t sparse_count = 0;
-    ANIMOPT_RETURN_IF_ERROR(readUnsigned(sparse, "count", true, &sparse_count, sparse_place));
-    if (sparse_count == 0 || sparse_count > count)
-      return invalidInput(sparse_place + ": count " + std::to_string(sparse_count) + " not in 1.." +
-                          std::to_string(count));
-    auto indices_it = sparse.find("indices");
-    auto values_it = sparse.find("values");
-    if (indices_it == sparse.end() || !indices_it->is_object())
-      return invalidInput(sparse_place + ": 'indices' is missing");
-    if (values_it == sparse.end() || !values_it->is_object())
-      return invalidInput(sparse_place + ": 'values' is missing");
-    uint64_t index_type = 0, index_offset = 0, value_offset = 0;
-    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*indices_it, "componentType", true, &index_type, sparse_place + " indices"));
-    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*indices_it, "byteOffset", false, &index_offset, sparse_place + " indices"));
-    ANIMOPT_RETURN_IF_ERROR(readUnsigned(*values_it, "byteOffset", false, &value_offset, sparse_place + " values"));
-    if (index_type != kUnsignedByte && index_type != kUnsignedShort && index_type != kUnsignedInt)
-      return invalidInput(sparse_place + " indices: componentType " + std::to_string(index_type) +
-                          " is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
-    ViewRange index_view, value_view;
-    ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, *indices_it, "bufferView", sparse_place + " indices", &index_view));
-    ANIMOPT_RETURN_IF_ERROR(readBufferView(doc, *values_it, "bufferView", sparse_place + " values", &value_view));
-    const uint64_t index_bytes = componentSize(int(index_type));
-    if (index_offset > index_view.length || sparse_count > (index_view.length - index_offset) / index_bytes)
-      return invalidInput(sparse_place + " indices: " + std::to_string(sparse_count) + " indices exceed their bufferView");
-    if (value_offset > value_view.length || sparse_count > (value_view.length - value_offset) / element_bytes)
-      return invalidInput(sparse_place + " values: " + std::to_string(sparse_count) + " values exceed their bufferView");
-    const uint8_t* index_data = nullptr;
-    const uint8_t* value_data = nullptr;
-    ANIMOPT_RETURN_IF_ERROR(index_view.bytes(index_offset, sparse_count * index_bytes, &index_data));
-    ANIMOPT_RETURN_IF_ERROR(value_view.bytes(value_offset, sparse_count * element_bytes, &value_data));
-    uint64_t previous = 0;
-    for (uint64_t i = 0; i < sparse_count; ++i) {
-      const uint8_t* p = index_data + i * index_bytes;
-      uint64_t target = 0;
-      if (index_bytes == 1) target = *p;
-      else if (index_bytes == 2) { uint16_t v; std::memcpy(&v, p, 2); target = v; }
-      else { uint32_t v; std::memcpy(&v, p, 4); target = v; }
-      if (target >= count)
-        return invalidInput(sparse_place + ": index " + std::to_string(target) + " at " + std::to_string(i) +
-                            " out of range (count " + std::to_string(count) + ")");
-      if (i > 0 && target <= previous)
-        return invalidInput(sparse_place + ": indices not strictly increasing at " + std::to_string(i));
-      previous = target;
-      const uint8_t* element = value_data + i * element_bytes;
-      for (uint32_t c = 0; c < components; ++c)
-        out->values[size_t(target * components + c)] = decodeComponent(element + c * component_bytes, component_type);
-    }
-  }
+  if (has_view) ANIMOPT_RETURN_IF_ERROR(readDense(view, byte_offset, count, components, component_type, where, out));
+  if (auto sparse = accessor.find("sparse"); sparse != accessor.end())
+    ANIMOPT_RETURN_IF_ERROR(readSparse(doc, *sparse, count, components, component_type, where, out));
 
   for (size_t i = 0; i < out->values.size(); ++i) {
     if (!std::isfinite(out->values[i]))

@@ -34,9 +34,7 @@ bool editedCurve(const gltf::Sampler& sampler, const gltf::SamplerEdit* edit, Cu
     return true;
   }
   if (edit->drop) return false;
-  *out = edit->replace ? edit->replacement : selectKeys(sampler.curve, edit->kept, edit->interpolation);
-  if (edit->set_output_component)
-    for (float& v : out->values) v = gltf::storedValue(v, edit->output_component);
+  *out = gltf::editedCurve(sampler, *edit);
   return true;
 }
 

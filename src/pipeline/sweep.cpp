@@ -54,7 +54,7 @@ Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions&
     const OptimizeResult result = optimizeDocument(doc, optimize);
     gltf::SaveStats stats;
     Result<std::vector<gltf::OutputFile>> files =
-        gltf::saveMemory(doc, result.edits, doc.format(), name, &stats, result.generator);
+        gltf::saveMemory(doc, result.edits, doc.format(), name, gltf::SaveOptions{result.generator}, &stats);
     if (!files.ok()) return files.status();
     SweepRow row;
     row.tolerance_percent = bound;

@@ -2,13 +2,11 @@
 //
 // The page template lives in src/pipeline/viewer/ (index.html, viewer.js); CMake
 // embeds those files into the generated viewer_files.cpp. This file adds models.js
-// (both documents as base64 GLB plus their external images as data URIs) and copies
-// the three.js scripts the page loads.
+// (both documents as base64 GLB plus their external images as data URIs, made by
+// gltf::embeddedModel) and copies the three.js scripts the page loads.
 #include "animopt/view.h"
 
 #include <sys/stat.h>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -20,9 +18,8 @@
 #include <iterator>
 #include <string>
 
+#include "animopt/gltf/embed.h"
 #include "animopt/version.h"
-#include "gltf/uri.h"
-#include "pipeline/markup.h"
 
 #ifndef ANIMOPT_THREE_DIR_DEFAULT
 #define ANIMOPT_THREE_DIR_DEFAULT "tools/viewer/node_modules/three"
@@ -40,29 +37,9 @@ extern const size_t kViewerJsSize;
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
-using gltf::uriDecode;
 
 constexpr const char* kDracoDecoder = "examples/js/libs/draco/gltf/draco_decoder.js";
 constexpr const char* kDracoReadme = "examples/js/libs/draco/README.md";
-// A 1x1 grey PNG: stands in for an image that is not there.
-constexpr const char* kGreyPixel =
-    "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAAAAAA6fptVAAAACklEQVR4nGNoAAAAggCBd81ytgAAAABJRU5ErkJggg==";
-
-std::string base64(const uint8_t* data, size_t size) {
-  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  for (size_t i = 0; i < size; i += 3) {
-    const uint32_t a = data[i], b = i + 1 < size ? data[i + 1] : 0, c = i + 2 < size ? data[i + 2] : 0;
-    const uint32_t triple = (a << 16) | (b << 8) | c;
-    out += kDigits[(triple >> 18) & 63];
-    out += kDigits[(triple >> 12) & 63];
-    out += i + 1 < size ? kDigits[(triple >> 6) & 63] : '=';
-    out += i + 2 < size ? kDigits[triple & 63] : '=';
-  }
-  return out;
-}
 
 Result<std::vector<uint8_t>> readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -70,107 +47,6 @@ Result<std::vector<uint8_t>> readFile(const std::string& path) {
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return usageError(path + ": cannot read");
   return bytes;
-}
-
-// The JSON chunk of a GLB that saveMemory wrote (well formed by construction).
-Json glbJson(const std::vector<uint8_t>& glb) {
-  if (glb.size() < 20) return Json::object();
-  uint32_t length = 0;
-  std::memcpy(&length, glb.data() + 12, 4);
-  if (20 + uint64_t(length) > glb.size()) return Json::object();
-  return Json::parse(glb.begin() + 20, glb.begin() + 20 + length, nullptr, false);
-}
-
-std::string imageMime(const Json& image, const std::string& name) {
-  if (image.contains("mimeType") && image["mimeType"].is_string()) return image["mimeType"].get<std::string>();
-  std::string extension = fs::path(name).extension().string();
-  for (char& c : extension) c = char(std::tolower(uint8_t(c)));
-  if (extension == ".png") return "image/png";
-  if (extension == ".webp") return "image/webp";
-  if (extension == ".ktx2") return "image/ktx2";
-  return "image/jpeg";
-}
-
-// The images that the GLB still names by a relative URI (those of a .gltf, or of a
-// .glb that points outside itself), as data URIs keyed by that URI. Only files inside
-// the document's folder are read (as saveFile copies them); others and missing ones
-// become a grey pixel with a warning.
-Json externalImages(const gltf::Document& doc, const std::string& label, const Json& json,
-                    std::vector<std::string>* warnings) {
-  Json images = Json::object();
-  if (!json.contains("images") || !json["images"].is_array()) return images;
-  std::error_code error;
-  const fs::path base = fs::path(doc.path()).parent_path();
-  const fs::path in_dir = fs::weakly_canonical(base.empty() ? fs::path(".") : base, error);
-  for (size_t index = 0; index < json["images"].size(); ++index) {
-    const Json& image = json["images"][index];
-    if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) continue;
-    const std::string uri = image["uri"].get<std::string>();
-    if (uri.rfind("data:", 0) == 0 || images.contains(uri)) continue;
-    const std::string name = uriDecode(uri);
-    const fs::path relative(name);
-    std::string why;
-    fs::path source;
-    if (uri.find("://") != std::string::npos) {
-      why = "not a local file (the page works offline)";
-    } else if (name.empty() || relative.is_absolute() ||
-               std::any_of(relative.begin(), relative.end(), [](const fs::path& part) { return part == ".."; })) {
-      why = "outside the file's folder";
-    } else {
-      source = fs::weakly_canonical(in_dir / relative, error);
-      const std::string source_text = source.string(), base_text = in_dir.string() + "/";
-      if (error || !fs::is_regular_file(source, error)) why = "not found";
-      else if (source_text.compare(0, base_text.size(), base_text) != 0) why = "outside the file's folder";
-    }
-    std::vector<uint8_t> bytes;
-    if (why.empty()) {
-      Result<std::vector<uint8_t>> read = readFile(source.string());
-      if (read.ok()) bytes = std::move(read.value());
-      else why = "unreadable";
-    }
-    if (!why.empty()) {
-      warnings->push_back(label + " " + fs::path(doc.path()).filename().string() + ": image " + std::to_string(index) + " '" + uri +
-                          "': " + why + "; shown grey");
-      images[uri] = kGreyPixel;
-    } else {
-      images[uri] = "data:" + imageMime(image, name) + ";base64," + base64(bytes.data(), bytes.size());
-    }
-  }
-  return images;
-}
-
-bool usesDraco(const Json& json) {
-  if (!json.contains("extensionsUsed") || !json["extensionsUsed"].is_array()) return false;
-  for (const Json& name : json["extensionsUsed"])
-    if (name == "KHR_draco_mesh_compression") return true;
-  return false;
-}
-
-struct ModelData {
-  Json entry;
-  bool draco = false;
-};
-
-Result<ModelData> modelData(const gltf::Document& doc, const std::string& label, std::vector<std::string>* warnings) {
-  const std::string file = fs::path(doc.path()).filename().string();
-  Result<std::vector<gltf::OutputFile>> glb = gltf::saveMemory(doc, {}, gltf::FileFormat::kGlb, "view.glb");
-  if (!glb.ok()) return Status(glb.status().code(), file + ": " + glb.status().message());
-  const std::vector<uint8_t>& bytes = glb.value()[0].bytes;
-  const Json json = glbJson(bytes);
-  const size_t warnings_before = warnings->size();
-  ModelData data;
-  data.draco = usesDraco(json);
-  data.entry = Json::object();
-  data.entry["label"] = label;
-  data.entry["file"] = file;
-  data.entry["file_bytes"] = doc.fileBytes();
-  data.entry["animation_bytes"] = doc.animationBytes();
-  data.entry["reference_size"] = doc.referenceSize();
-  data.entry["images"] = externalImages(doc, label, json, warnings);
-  data.entry["warnings"] = std::vector<std::string>(warnings->begin() + long(warnings_before), warnings->end());
-  data.entry["glb_bytes"] = bytes.size();
-  data.entry["glb"] = base64(bytes.data(), bytes.size());
-  return data;
 }
 
 std::vector<uint8_t> toBytes(const std::string& text) { return std::vector<uint8_t>(text.begin(), text.end()); }
@@ -208,11 +84,12 @@ Status checkThreeDir(const std::string& three_dir) {
 Result<std::vector<gltf::OutputFile>> viewPage(const gltf::Document& original, const gltf::Document& optimized,
                                                const ViewOptions& options, std::vector<std::string>* out_warnings) {
   ANIMOPT_RETURN_IF_ERROR(checkThreeDir(options.three_dir));
-  std::vector<std::string> warnings;
-  Result<ModelData> first = modelData(original, "original", &warnings);
+  Result<gltf::EmbeddedModel> first = gltf::embeddedModel(original, "original");
   if (!first.ok()) return first.status();
-  Result<ModelData> second = modelData(optimized, "optimized", &warnings);
+  Result<gltf::EmbeddedModel> second = gltf::embeddedModel(optimized, "optimized");
   if (!second.ok()) return second.status();
+  std::vector<std::string> warnings = first->warnings;
+  warnings.insert(warnings.end(), second->warnings.begin(), second->warnings.end());
   const bool draco = first->draco || second->draco;
 
   std::vector<gltf::OutputFile> files;
@@ -233,14 +110,16 @@ Result<std::vector<gltf::OutputFile>> viewPage(const gltf::Document& original, c
   }
   files.push_back(gltf::OutputFile{"viewer.js", std::vector<uint8_t>(detail::kViewerJs, detail::kViewerJs + detail::kViewerJsSize)});
 
-  Json page = Json::object();
-  page["generator"] = std::string("animopt ") + kVersion;
-  page["draco"] = draco;
-  page["models"] = Json::array({std::move(first->entry), std::move(second->entry)});
-  // ASCII only: file names of any encoding become \u escapes (invalid bytes U+FFFD).
-  const std::string models = "// Written by animopt view: both files as GLB (base64) and what animopt read of them.\n"
-                             "window.ANIMOPT_VIEW = " +
-                             page.dump(-1, ' ', true, Json::error_handler_t::replace) + ";\n";
+  // The page's JSON object, keys sorted; ASCII only: file names of any encoding
+  // become \u escapes (invalid bytes U+FFFD).
+  std::string models = "// Written by animopt view: both files as GLB (base64) and what animopt read of them.\n"
+                       "window.ANIMOPT_VIEW = {\"draco\":";
+  models += draco ? "true" : "false";
+  models += ",\"generator\":" + gltf::jsonString(std::string("animopt ") + kVersion) + ",\"models\":[";
+  models += first->json;
+  models += ",";
+  models += second->json;
+  models += "]};\n";
   files.push_back(gltf::OutputFile{"models.js", toBytes(models)});
   files.push_back(gltf::OutputFile{"index.html", std::vector<uint8_t>(detail::kViewerIndexHtml,
                                                                       detail::kViewerIndexHtml + detail::kViewerIndexHtmlSize)});

@@ -158,7 +158,7 @@ TEST(GltfSaveCopy, GlbLayout) {
   Result<Document> in = loadGlb(basicDocument());
   ASSERT_LOADS(in);
   SaveStats stats;
-  Result<std::vector<OutputFile>> files = saveMemory(in.value(), {}, FileFormat::kGlb, "x.glb", &stats);
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), {}, FileFormat::kGlb, "x.glb", {}, &stats);
   ASSERT_TRUE(files.ok()) << files.status().message();
   ASSERT_EQ(files->size(), 1u);
   const std::vector<uint8_t>& glb = files.value()[0].bytes;
@@ -193,7 +193,7 @@ TEST(GltfSaveCopy, HeadBeyondTheReserveIsPutTogetherAnew) {
   Result<Document> in = loadMemory(input.data(), input.size(), "", "in.glb");
   ASSERT_LOADS(in);
   SaveStats stats;
-  Result<std::vector<OutputFile>> files = saveMemory(in.value(), {}, FileFormat::kGlb, "x.glb", &stats);
+  Result<std::vector<OutputFile>> files = saveMemory(in.value(), {}, FileFormat::kGlb, "x.glb", {}, &stats);
   ASSERT_TRUE(files.ok()) << files.status().message();
   const std::vector<uint8_t>& glb = files.value()[0].bytes;
   // Beyond the reserve: the input's JSON and 64 KiB more.
@@ -667,7 +667,9 @@ TEST_F(SaveFileTest, RefusesToWriteOverTheInputThroughALink) {
 }
 
 TEST_F(SaveFileTest, OverwritesTheInputWhenAllowed) {
-  ASSERT_TRUE(saveFile(doc_, edits_, input_, true).ok());
+  SaveOptions overwrite;
+  overwrite.allow_overwrite_input = true;
+  ASSERT_TRUE(saveFile(doc_, edits_, input_, overwrite).ok());
   Result<Document> again = loadFile(input_);
   ASSERT_LOADS(again);
   EXPECT_EQ(again->animations()[0].samplers[0].curve.keyCount(), 2u);
@@ -676,7 +678,7 @@ TEST_F(SaveFileTest, OverwritesTheInputWhenAllowed) {
 
 TEST_F(SaveFileTest, WritesAtomicallyWithoutLeftovers) {
   SaveStats stats;
-  ASSERT_TRUE(saveFile(doc_, edits_, dir_.file("out.glb"), false, &stats).ok());
+  ASSERT_TRUE(saveFile(doc_, edits_, dir_.file("out.glb"), {}, &stats).ok());
   EXPECT_EQ(listDir(dir_.path()), (std::set<std::string>{"in.glb", "out.glb"}));
   EXPECT_EQ(stats.file_bytes, readFile(dir_.file("out.glb")).size());
   struct stat info;
@@ -867,19 +869,19 @@ TEST_F(SaveFileTest, NeverLargerWritesTheInputWhenNothingIsSmaller) {
   // Every key kept and a long generator: larger than the input.
   const std::vector<SamplerEdit> same = {{0, 0, {0, 1, 2, 3, 4}, Interpolation::kLinear}};
   SaveStats stats;
-  ASSERT_TRUE(saveFile(doc_, same, dir_.file("same.glb"), false, &stats, std::string(200, 'g'), true).ok());
+  ASSERT_TRUE(saveFile(doc_, same, dir_.file("same.glb"), {std::string(200, 'g'), true}, &stats).ok());
   EXPECT_TRUE(stats.kept_input);
   EXPECT_EQ(readFile(dir_.file("same.glb")), before);
   EXPECT_EQ(stats.file_bytes, before.size());
   // Without never_larger, the same edit is written and is larger.
-  ASSERT_TRUE(saveFile(doc_, same, dir_.file("larger.glb"), false, &stats, std::string(200, 'g'), false).ok());
+  ASSERT_TRUE(saveFile(doc_, same, dir_.file("larger.glb"), {std::string(200, 'g'), false}, &stats).ok());
   EXPECT_FALSE(stats.kept_input);
   EXPECT_GT(readFile(dir_.file("larger.glb")).size(), before.size());
   // Three keys fewer in every sampler: smaller, written.
   const std::vector<SamplerEdit> fewer = {{0, 0, {0, 4}, Interpolation::kLinear},
                                           {0, 1, {0, 4}, Interpolation::kLinear},
                                           {0, 2, {0, 4}, Interpolation::kLinear}};
-  ASSERT_TRUE(saveFile(doc_, fewer, dir_.file("smaller.glb"), false, &stats, "", true).ok());
+  ASSERT_TRUE(saveFile(doc_, fewer, dir_.file("smaller.glb"), {"", true}, &stats).ok());
   EXPECT_FALSE(stats.kept_input);
   EXPECT_LT(readFile(dir_.file("smaller.glb")).size(), before.size());
 }
@@ -1055,7 +1057,7 @@ TEST(SizeSplit, CountsEachPartOnceInAndOut) {
   // Keys 0, 2, 4 of sampler 0: 3 times and 3 translations instead of 5 of each.
   SaveStats stats;
   Result<std::vector<OutputFile>> files =
-      saveMemory(in.value(), {{0, 0, {0, 2, 4}, Interpolation::kLinear}}, FileFormat::kGlb, "x.glb", &stats);
+      saveMemory(in.value(), {{0, 0, {0, 2, 4}, Interpolation::kLinear}}, FileFormat::kGlb, "x.glb", {}, &stats);
   ASSERT_TRUE(files.ok());
   EXPECT_EQ(stats.split.animation_times, 20u + 12u);
   EXPECT_EQ(stats.split.animation_values, 180u - 24u);

@@ -73,7 +73,7 @@ Optimized optimizeGlb(const std::vector<uint8_t>& glb, const TempDir& dir, const
   if (!run.in.ok()) return run;
   run.result = optimizeDocument(run.in.value(), {});
   const std::string path = dir.file(name + ".out.glb");
-  const Status status = saveFile(run.in.value(), run.result.edits, path, false, &run.stats, run.result.generator, true);
+  const Status status = saveFile(run.in.value(), run.result.edits, path, {run.result.generator, true}, &run.stats);
   if (!status.ok()) {
     run.out = status;
     return run;

@@ -255,7 +255,7 @@ TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
   auto doc = animopt::gltf::loadFile(file);
   ASSERT_TRUE(doc.ok());
   animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), {});
-  auto files = animopt::gltf::saveMemory(doc.value(), result.edits, animopt::gltf::FileFormat::kGlb, "w.glb", &stats);
+  auto files = animopt::gltf::saveMemory(doc.value(), result.edits, animopt::gltf::FileFormat::kGlb, "w.glb", {}, &stats);
   ASSERT_TRUE(files.ok());
   ok = true;
   animopt::applySaveStats(stats, "w.glb", &result.report);

@@ -318,8 +318,8 @@ TEST_F(Preservation, OptimizeKeepsWhatItDoesNotOwn) {
       OptimizeOptions options;
       options.drop_rest_channels = drop;
       const animopt::OptimizeResult result = animopt::optimizeDocument(in.value(), options);
-      auto files_out = animopt::gltf::saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb", nullptr,
-                                                 animopt::optimizeGenerator(options));
+      auto files_out = animopt::gltf::saveMemory(in.value(), result.edits, FileFormat::kGlb, "out.glb",
+                                                 {animopt::optimizeGenerator(options)});
       ASSERT_TRUE(files_out.ok()) << files_out.status().message();
       auto out = reload(files_out.value(), dir_ / std::to_string(n++));
       ASSERT_TRUE(out.ok()) << out.status().message();
@@ -384,7 +384,7 @@ TEST_F(Preservation, OptimizingAnOutputAgainChangesNothing) {
       EXPECT_EQ(first.generator, first.report.channels_dropped > 0 || !options->drop_rest_channels
                                      ? generator
                                      : animopt::optimizeGenerator(world));
-      auto once = animopt::gltf::saveMemory(in.value(), first.edits, FileFormat::kGlb, "out.glb", nullptr, first.generator);
+      auto once = animopt::gltf::saveMemory(in.value(), first.edits, FileFormat::kGlb, "out.glb", {first.generator});
       ASSERT_TRUE(once.ok());
       const std::vector<uint8_t>& bytes = once.value()[0].bytes;
       auto output = animopt::gltf::loadMemory(bytes.data(), bytes.size(), "", "out.glb");
@@ -395,7 +395,7 @@ TEST_F(Preservation, OptimizingAnOutputAgainChangesNothing) {
       EXPECT_EQ(second.report.keys_after, second.report.keys_before);
       EXPECT_EQ(second.report.keys_before, first.report.keys_after);
       EXPECT_EQ(second.generator, first.generator);
-      auto twice = animopt::gltf::saveMemory(output.value(), second.edits, FileFormat::kGlb, "out.glb", nullptr, second.generator);
+      auto twice = animopt::gltf::saveMemory(output.value(), second.edits, FileFormat::kGlb, "out.glb", {second.generator});
       ASSERT_TRUE(twice.ok());
       EXPECT_TRUE(twice.value()[0].bytes == bytes) << "the second pass changed the file";
 

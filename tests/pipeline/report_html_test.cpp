@@ -50,7 +50,7 @@ Optimized optimizeSample(const std::string& name, const OptimizeOptions& options
   Optimized run{std::move(doc.value()), {}};
   run.result = optimizeDocument(run.doc, options);
   gltf::SaveStats stats;
-  EXPECT_TRUE(gltf::saveMemory(run.doc, run.result.edits, run.doc.format(), name, &stats, optimizeGenerator(options)).ok());
+  EXPECT_TRUE(gltf::saveMemory(run.doc, run.result.edits, run.doc.format(), name, {optimizeGenerator(options)}, &stats).ok());
   run.result.report.input = name;
   run.result.report.output = "out-" + name;
   applySaveStats(stats, run.result.report.output, &run.result.report);

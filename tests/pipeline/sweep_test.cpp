@@ -58,7 +58,7 @@ TEST(Sweep, EachRowIsWhatOptimizeWritesAndHoldsItsBound) {
     optimize.max_error = Tolerance{row.tolerance_percent, true};
     const OptimizeResult result = optimizeDocument(doc.value(), optimize);
     gltf::SaveStats stats;
-    ASSERT_TRUE(gltf::saveMemory(doc.value(), result.edits, doc->format(), "rigid.gltf", &stats, optimizeGenerator(optimize)).ok());
+    ASSERT_TRUE(gltf::saveMemory(doc.value(), result.edits, doc->format(), "rigid.gltf", {optimizeGenerator(optimize)}, &stats).ok());
     EXPECT_EQ(row.animation_bytes, stats.animation_bytes);
     EXPECT_EQ(row.file_bytes, stats.file_bytes);
     EXPECT_EQ(row.keys, result.report.keys_after);

@@ -201,7 +201,7 @@ struct SaveStats {
   std::vector<uint64_t> animation_bytes_per_animation;  // the same per animation
   uint64_t json_bytes = 0;
   SizeSplit split;
-  bool kept_input = false;  // saveFile with never_larger wrote a faithful copy instead
+  bool kept_input = false;  // SaveOptions::never_larger wrote a faithful copy instead
   // Bytes of bufferViews that only replaced animation data read, left in place
   // because an unknown extension holding numbers might name them (or a later view)
   // by index. With kept_input: those of the reduced output that was not written.
@@ -215,12 +215,35 @@ struct OutputFile {
   std::vector<uint8_t> bytes;
 };
 
+// How saveMemory and saveFile write.
+struct SaveOptions {
+  // Non-empty: replaces asset.generator; empty keeps the input's.
+  std::string generator;
+  // Where the result would not be smaller than the input's files
+  // (Document::fileBytes) and there are edits or a generator, a faithful copy is
+  // written instead (no edit, the input's generator) and SaveStats::kept_input says so.
+  bool never_larger = false;
+  // saveFile only (saveMemory writes no file): write over the input's own files
+  // (also through a link) instead of refusing with kOutputFailure.
+  bool allow_overwrite_input = false;
+};
+
 // Writes doc with edits applied (no edits: a faithful copy) to memory. `name` is
-// the output's file name; its stem names the .bin of a .gltf.
-// A non-empty `generator` replaces asset.generator; empty keeps the input's.
+// the output's file name; its stem names the .bin of a .gltf. Stats of the files
+// returned go to *out_stats when given (an out-parameter rather than part of the
+// result: most callers want only the files).
 Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vector<SamplerEdit>& edits,
                                            FileFormat format, const std::string& name,
-                                           SaveStats* out_stats = nullptr, const std::string& generator = {});
+                                           const SaveOptions& options = {}, SaveStats* out_stats = nullptr);
+
+// The curve that sampler `sampler` plays once saveMemory has written `edit` for it
+// and it is read back: the edit's kept keys of the sampler's curve (or its
+// replacement) in the edit's interpolation, each value as stored
+// (storedValue in the edit's output component; else floats for a sampler the load
+// repaired, else the input's component). A drop gives a curve of no keys (the
+// sampler's path and dimension). For an edit saveMemory accepts (the edit must be
+// for this sampler).
+Curve editedCurve(const Sampler& sampler, const SamplerEdit& edit);
 
 // Writes bytes to path through a temporary file beside it and a rename: path holds
 // its old contents or all the new ones, never a part; no temporary file stays.
@@ -257,13 +280,11 @@ Result<std::vector<float>> decodeDracoPositions(const uint8_t* data, size_t size
 void removeTemporaryFiles() noexcept;
 
 // Writes to path atomically: every file to a temporary beside its target, then all
-// renamed over their targets, the main file last. Refuses to
-// write over the input (also through a link) unless allow_overwrite_input.
-// never_larger: where the result would not be smaller than the input's files
-// (Document::fileBytes), a faithful copy is written instead (no edit, the input's
-// generator) and out_stats->kept_input says so.
+// renamed over their targets, the main file last. Refuses to write over the input
+// (also through a link) unless options.allow_overwrite_input; see SaveOptions for
+// never_larger and the generator. Image files a .gltf names by relative URI go
+// along when the output goes to another folder.
 Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
-                bool allow_overwrite_input = false, SaveStats* out_stats = nullptr,
-                const std::string& generator = {}, bool never_larger = false);
+                const SaveOptions& options = {}, SaveStats* out_stats = nullptr);
 
 }  // namespace animopt::gltf
