@@ -40,3 +40,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
 add_subdirectory(malformed)
+# The layer rules (core -> gltf -> pipeline) fail a compile where broken.
+add_subdirectory(layers)

@@ -8,6 +8,9 @@
 
 namespace animopt {
 
+// pi, the one definition for the library and its callers (degrees = radians * 180 / kPi).
+constexpr double kPi = 3.14159265358979323846;
+
 // Negates q[k] where dot(q[k], q[k-1]) < 0 so that neighbours lie on the same
 // hemisphere (the double cover q ~ -q). In place; count quaternions of 4 floats.
 void alignQuaternionSigns(float* quaternions, size_t count);

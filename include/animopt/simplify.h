@@ -39,6 +39,13 @@ enum class Method : uint8_t {
 // Longest span (in keys) kOptimal tests besides the recursive split's own spans.
 constexpr uint32_t kOptimalSpan = 256;
 
+// CUBICSPLINE originals are checked at this many evenly spaced points strictly between
+// each two consecutive keys, besides the keys themselves (a cubic can leave its chord
+// between keys where a LINEAR original cannot): simplifyCurve's acceptance test and
+// its max_error (measureCurveError's subsamples_between_keys). Whoever measures a
+// reduced CUBICSPLINE original as simplifyCurve bounds it passes this count.
+constexpr int kCubicSubsamples = 3;
+
 struct SimplifyOptions {
   // Largest error allowed at every original key time, in the path's error units:
   // radians (rotation), model units (translation), factor (scale), weight (weights).

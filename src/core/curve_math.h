@@ -8,12 +8,13 @@
 #include <cstdint>
 
 #include "animopt/curve.h"
+#include "animopt/rotation.h"
 
 namespace animopt {
 namespace detail {
 
-// The one definition of pi for the library's sources.
-constexpr double kPi = 3.14159265358979323846;
+// pi, as the core's sources have always named it (the definition: animopt/rotation.h).
+using animopt::kPi;
 
 // An error as the largest-error searches compare it: NaN (a value that is not a
 // number, which every comparison would pass over) counts as infinitely far.

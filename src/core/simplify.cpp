@@ -37,8 +37,6 @@ namespace animopt {
 namespace {
 
 using detail::kPi;
-// CUBICSPLINE originals are checked at this many points between consecutive keys.
-constexpr int kCubicSubsamples = 3;
 
 struct Segment {
   uint32_t first = 0;

@@ -12,7 +12,7 @@
 #include "animopt/rotation.h"
 #include "animopt/sample.h"
 #include "core/curve_math.h"
-#include "core/parallel.h"
+#include "animopt/parallel.h"
 
 namespace animopt {
 namespace {

@@ -12,13 +12,9 @@
 #include "animopt/sample.h"
 #include "animopt/split.h"
 #include "animopt/world.h"
-#include "core/curve_math.h"
 
 namespace animopt {
 namespace {
-
-using detail::kPi;
-
 
 // Every channel of one animation evaluated at every frame, the original world
 // points at every frame, and what it takes to rebuild a frame from two postures.
