@@ -80,19 +80,13 @@ function(animopt_layer_tree tree root)
   endforeach()
 endfunction()
 # animopt_forbid_tree(TREE LAYER ROOT FILE...): build/layers/TREE/<FILE relative to
-# ROOT>, each an #error naming the layer and the header.
+# ROOT>, each an #error naming the layer and the header (the trees are made again on
+# each configure, below).
 function(animopt_forbid_tree tree layer root)
   foreach(file ${ARGN})
     file(RELATIVE_PATH relative ${root} ${file})
-    set(content "#error \"animopt layers: the ${layer} layer may not include <${relative}> (the layer rules: CMakeLists.txt)\"\n")
-    set(path ${ANIMOPT_LAYERS_DIR}/${tree}/${relative})
-    if(EXISTS ${path})
-      file(READ ${path} old)
-      if(old STREQUAL content)
-        continue()
-      endif()
-    endif()
-    file(WRITE ${path} "${content}")
+    file(WRITE ${ANIMOPT_LAYERS_DIR}/${tree}/${relative}
+         "#error \"animopt layers: the ${layer} layer may not include <${relative}> (the layer rules: CMakeLists.txt)\"\n")
   endforeach()
 endfunction()
 

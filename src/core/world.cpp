@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <iterator>
 
+#include "animopt/parallel.h"
 #include "animopt/rotation.h"
 #include "animopt/sample.h"
 #include "core/curve_math.h"
-#include "animopt/parallel.h"
 
 namespace animopt {
 namespace {
@@ -381,14 +381,12 @@ std::vector<double> parentWorldScales(const Skeleton& skeleton) {
   return scales;
 }
 
-WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
-                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
-                             const WorldErrorOptions& options) {
-  WorldError result;
-  const size_t n = sa.nodeCount();
-  result.node_max_error.assign(n, 0.0);
+namespace {
 
-  // The nodes `a` moves, and their descendants (parents come first in `order`).
+// The nodes `a` moves, and their descendants (parents come first in `order`), that
+// node_map maps into the second version.
+std::vector<size_t> measuredNodes(const Skeleton& sa, const std::vector<ChannelRef>& a, const std::vector<int>& node_map) {
+  const size_t n = sa.nodeCount();
   std::vector<uint8_t> moved(n, 0);
   for (const ChannelRef& c : a)
     if (c.node >= 0 && size_t(c.node) < n && c.path != Path::kWeights) moved[size_t(c.node)] = 1;
@@ -397,18 +395,24 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   std::vector<size_t> measured;
   for (size_t i = 0; i < n; ++i)
     if (moved[i] && i < node_map.size() && node_map[i] >= 0) measured.push_back(i);
-  // Shell points are points of each node's local space (virtual vertices), the same
-  // in both versions: at the shell distance along each axis in `sa`'s rest pose.
-  const std::vector<double> offsets = shellOffsets(sa, options.shell_distance);
-  std::vector<size_t> weighted;  // nodes with a weights channel in `a`
+  return measured;
+}
+
+// The nodes with a weights channel in `a` that node_map maps.
+std::vector<size_t> weightedNodes(size_t n, const std::vector<ChannelRef>& a, const std::vector<int>& node_map) {
+  std::vector<size_t> weighted;
   for (const ChannelRef& c : a)
     if (c.node >= 0 && size_t(c.node) < n && c.path == Path::kWeights && size_t(c.node) < node_map.size() &&
         node_map[size_t(c.node)] >= 0)
       weighted.push_back(size_t(c.node));
+  return weighted;
+}
 
-  // The union of the key times, kept sorted: a reduction's times are among the
-  // original's, so most arrays are already in it (std::includes, linear) and the
-  // rest merge in; no sort of every time of every channel.
+// The sample times: the union of the key times of both versions, and `subsamples`
+// evenly spaced times between each two. The union is kept sorted: a reduction's times
+// are among the original's, so most arrays are already in it (std::includes, linear)
+// and the rest merge in; no sort of every time of every channel.
+std::vector<double> sampleTimes(const std::vector<ChannelRef>& a, const std::vector<ChannelRef>& b, int subsamples) {
   std::vector<double> keys, incoming, merged;
   std::vector<const std::vector<float>*> added;  // distinct time arrays (channels often share one)
   for (const auto* channels : {&a, &b})
@@ -433,50 +437,75 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.empty()) keys.push_back(0.0);
   std::vector<double> times;
-  times.reserve(keys.size() * size_t(1 + std::max(0, options.subsamples)));
+  times.reserve(keys.size() * size_t(1 + std::max(0, subsamples)));
   for (size_t k = 0; k < keys.size(); ++k) {
     times.push_back(keys[k]);
     if (k + 1 == keys.size()) break;
-    for (int s = 1; s <= options.subsamples; ++s)
-      times.push_back(keys[k] + (keys[k + 1] - keys[k]) * double(s) / double(options.subsamples + 1));
+    for (int s = 1; s <= subsamples; ++s)
+      times.push_back(keys[k] + (keys[k + 1] - keys[k]) * double(s) / double(subsamples + 1));
   }
+  return times;
+}
 
-  // Fixed chunks of sample times, each posed from scratch and summed in chunk order:
-  // the result does not depend on the thread count.
-  constexpr size_t kChunk = 512;
-  const size_t chunks = (times.size() + kChunk - 1) / kChunk;
+// What one chunk of sample times measured (squared errors).
+struct WorldPart {
+  std::vector<double> node_max;
+  ErrorSite worst;
+  double sum_squares = 0;
+  size_t count = 0;
+  double cpu_seconds = 0;
+};
+
+// measureWorldError's measurement: fixed chunks of sample times, each posed from
+// scratch into its own part (the parts are summed in chunk order afterwards, so the
+// result does not depend on the thread count).
+class WorldMeasure {
+ public:
+  static constexpr size_t kChunk = 512;
   // The percentile from every value, or from every stride-th (by time, then point)
   // where there are more than kPercentileValues: bounded memory (1 MB; a verification
   // of a 10-minute take measures some 4e8 values, and the planner runs several) and a
   // cheap nth_element; 262,144 evenly spread values place the 99th percentile within
   // a fraction of a percent of its rank.
-  constexpr size_t kPercentileValues = size_t(1) << 18;
-  const size_t per_time = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();
-  const size_t total = times.size() * per_time;
-  const size_t stride = std::max<size_t>(1, (total + kPercentileValues - 1) / kPercentileValues);
-  // Value `index` (time index * per_time + point) goes to all[index / stride] when
-  // stride divides it: each slot written once, by whichever chunk holds it.
-  std::vector<float> all((total + stride - 1) / stride);
-  struct Part {
-    std::vector<double> node_max;
-    ErrorSite worst;
-    double sum_squares = 0;
-    size_t count = 0;
-    double cpu_seconds = 0;
-  };
-  std::vector<Part> parts(chunks);
-  if (options.by_time) {
-    result.times = times;
-    result.time_max_error.assign(times.size(), 0.0f);
-    result.time_worst_node.assign(times.size(), -1);
+  static constexpr size_t kPercentileValues = size_t(1) << 18;
+
+  WorldMeasure(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+               const std::vector<ChannelRef>& b, const std::vector<int>& node_map, const WorldErrorOptions& options,
+               WorldError& result)
+      : sa_(sa), a_(a), sb_(sb), b_(b), node_map_(node_map), options_(options), result_(result),
+        n_(sa.nodeCount()), measured_(measuredNodes(sa, a, node_map)),
+        // Shell points are points of each node's local space (virtual vertices), the
+        // same in both versions: at the shell distance along each axis in `sa`'s rest pose.
+        offsets_(shellOffsets(sa, options.shell_distance)), weighted_(weightedNodes(n_, a, node_map)),
+        times_(sampleTimes(a, b, options.subsamples)) {
+    chunks_ = (times_.size() + kChunk - 1) / kChunk;
+    per_time_ = measured_.size() * (options_.shell_distance > 0 ? 4 : 1) + weighted_.size();
+    const size_t total = times_.size() * per_time_;
+    stride_ = std::max<size_t>(1, (total + kPercentileValues - 1) / kPercentileValues);
+    // Value `index` (time index * per_time + point) goes to all[index / stride] when
+    // stride divides it: each slot written once, by whichever chunk holds it.
+    all_.resize((total + stride_ - 1) / stride_);
+    parts_.resize(chunks_);
   }
-  detail::parallelFor(chunks, options.threads, [&](size_t c) {
+
+  void run() {
+    if (options_.by_time) {
+      result_.times = times_;
+      result_.time_max_error.assign(times_.size(), 0.0f);
+      result_.time_worst_node.assign(times_.size(), -1);
+    }
+    detail::parallelFor(chunks_, options_.threads, [&](size_t c) { measureChunk(c); });
+    combine();
+  }
+
+ private:
+  void measureChunk(size_t c) {
     const double cpu_start = threadCpuSeconds();
-    Part& part = parts[c];
-    part.node_max.assign(n, 0.0);
-    Poser pa(sa, a), pb(sb, b);
-    pa.seek(times[c * kChunk]);
-    pb.seek(times[c * kChunk]);
+    WorldPart& part = parts_[c];
+    part.node_max.assign(n_, 0.0);
+    Poser pa(sa_, a_), pb(sb_, b_);
+    pa.seek(times_[c * kChunk]);
+    pb.seek(times_[c * kChunk]);
     size_t index = 0;         // of the value: time index * per_time + point
     size_t next_sampled = 0;  // the next index that stride divides (no division per value)
     size_t current = 0;       // the time index being measured
@@ -487,41 +516,41 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       part.sum_squares += squared;
       ++part.count;
       if (index == next_sampled) {
-        all[index / stride] = float(squared);
-        next_sampled += stride;
+        all_[index / stride_] = float(squared);
+        next_sampled += stride_;
       }
       ++index;
       part.node_max[node] = std::max(part.node_max[node], squared);
-      if (options.by_time && (result.time_worst_node[current] < 0 || squared > double(result.time_max_error[current]))) {
-        result.time_max_error[current] = float(squared);
-        result.time_worst_node[current] = int(node);
+      if (options_.by_time && (result_.time_worst_node[current] < 0 || squared > double(result_.time_max_error[current]))) {
+        result_.time_max_error[current] = float(squared);
+        result_.time_worst_node[current] = int(node);
       }
       if (squared > part.worst.error || part.worst.node < 0) part.worst = ErrorSite{int(node), axis, t, squared};
     };
-    const size_t end = std::min(times.size(), (c + 1) * kChunk);
+    const size_t end = std::min(times_.size(), (c + 1) * kChunk);
     for (size_t ti = c * kChunk; ti < end; ++ti) {
-      const double t = times[ti];
+      const double t = times_[ti];
       current = ti;
-      index = ti * per_time;
-      next_sampled = (index + stride - 1) / stride * stride;
+      index = ti * per_time_;
+      next_sampled = (index + stride_ - 1) / stride_ * stride_;
       pa.pose(t);
       pb.pose(t);
-      for (size_t i : measured) {
-        const size_t j = size_t(node_map[i]);
+      for (size_t i : measured_) {
+        const size_t j = size_t(node_map_[i]);
         for (int axis = -1; axis < 3; ++axis) {
-          if (axis >= 0 && options.shell_distance <= 0) break;
+          if (axis >= 0 && options_.shell_distance <= 0) break;
           double p[3], q[3];
-          const double offset = axis < 0 ? 0.0 : offsets[i * 3 + size_t(axis)];
+          const double offset = axis < 0 ? 0.0 : offsets_[i * 3 + size_t(axis)];
           pa.point(i, axis, offset, p);
           pb.point(j, axis, offset, q);
           const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
           record(i, axis, t, dx * dx + dy * dy + dz * dz);
         }
       }
-      for (size_t i : weighted) {
+      for (size_t i : weighted_) {
         const std::vector<double>& wa = pa.weights(i);
-        const std::vector<double>& wb = pb.weights(size_t(node_map[i]));
-        const std::vector<double>& d = sa.morph_displacement.size() > i ? sa.morph_displacement[i] : std::vector<double>();
+        const std::vector<double>& wb = pb.weights(size_t(node_map_[i]));
+        const std::vector<double>& d = sa_.morph_displacement.size() > i ? sa_.morph_displacement[i] : std::vector<double>();
         double error = 0;
         for (size_t k = 0; k < wa.size(); ++k)
           error += std::fabs(wa[k] - (k < wb.size() ? wb[k] : 0.0)) * (k < d.size() ? d[k] : 0.0);
@@ -529,28 +558,59 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
       }
     }
     part.cpu_seconds = threadCpuSeconds() - cpu_start;
-  });
-  double sum_squares = 0;
-  size_t count = 0;
-  for (Part& part : parts) {
-    sum_squares += part.sum_squares;
-    count += part.count;
-    result.cpu_seconds += part.cpu_seconds;
-    for (size_t node = 0; node < n; ++node) result.node_max_error[node] = std::max(result.node_max_error[node], part.node_max[node]);
-    if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
   }
-  for (double& e : result.node_max_error) e = std::sqrt(e);
-  for (float& e : result.time_max_error) e = std::sqrt(e);
-  result.worst.error = std::sqrt(result.worst.error);
-  result.sample_count = times.size();
-  result.point_count = measured.size() * (options.shell_distance > 0 ? 4 : 1) + weighted.size();
-  result.max_error = result.worst.node >= 0 ? result.worst.error : 0.0;
-  result.rms_error = count ? std::sqrt(sum_squares / double(count)) : 0.0;
-  if (!all.empty()) {
-    const size_t rank = std::min(all.size() - 1, size_t(std::ceil(0.99 * double(all.size()))) - 1);
-    std::nth_element(all.begin(), all.begin() + ptrdiff_t(rank), all.end());
-    result.p99_error = std::min(std::sqrt(double(all[rank])), result.max_error);  // stored as float
+
+  // The parts summed in chunk order, the roots taken, the 99th percentile.
+  void combine() {
+    WorldError& result = result_;
+    double sum_squares = 0;
+    size_t count = 0;
+    for (WorldPart& part : parts_) {
+      sum_squares += part.sum_squares;
+      count += part.count;
+      result.cpu_seconds += part.cpu_seconds;
+      for (size_t node = 0; node < n_; ++node) result.node_max_error[node] = std::max(result.node_max_error[node], part.node_max[node]);
+      if (part.worst.node >= 0 && (part.worst.error > result.worst.error || result.worst.node < 0)) result.worst = part.worst;
+    }
+    for (double& e : result.node_max_error) e = std::sqrt(e);
+    for (float& e : result.time_max_error) e = std::sqrt(e);
+    result.worst.error = std::sqrt(result.worst.error);
+    result.sample_count = times_.size();
+    result.point_count = measured_.size() * (options_.shell_distance > 0 ? 4 : 1) + weighted_.size();
+    result.max_error = result.worst.node >= 0 ? result.worst.error : 0.0;
+    result.rms_error = count ? std::sqrt(sum_squares / double(count)) : 0.0;
+    if (!all_.empty()) {
+      const size_t rank = std::min(all_.size() - 1, size_t(std::ceil(0.99 * double(all_.size()))) - 1);
+      std::nth_element(all_.begin(), all_.begin() + ptrdiff_t(rank), all_.end());
+      result.p99_error = std::min(std::sqrt(double(all_[rank])), result.max_error);  // stored as float
+    }
   }
+
+  const Skeleton& sa_;
+  const std::vector<ChannelRef>& a_;
+  const Skeleton& sb_;
+  const std::vector<ChannelRef>& b_;
+  const std::vector<int>& node_map_;
+  const WorldErrorOptions& options_;
+  WorldError& result_;
+  const size_t n_;
+  const std::vector<size_t> measured_;
+  const std::vector<double> offsets_;  // shellOffsets, 3 a node
+  const std::vector<size_t> weighted_;
+  const std::vector<double> times_;
+  size_t chunks_ = 0, per_time_ = 0, stride_ = 1;
+  std::vector<float> all_;  // the squared errors the percentile is taken from
+  std::vector<WorldPart> parts_;
+};
+
+}  // namespace
+
+WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                             const WorldErrorOptions& options) {
+  WorldError result;
+  result.node_max_error.assign(sa.nodeCount(), 0.0);
+  WorldMeasure(sa, a, sb, b, node_map, options, result).run();
   return result;
 }
 
