@@ -13,7 +13,11 @@
 // axis-angle distance) and rank each segment's M largest candidates (minimax), and
 // their orders must stay as they are: simplifyCurve's middle rule for deep segments
 // would change the order of any pose curve whose split tree is deeper than
-// 2 log2(n) + 8 (see the report of issue 21 for the inputs measured).
+// 2 log2(n) + 8. Measured (issue 21) on the samples, every shared file, the fuzz
+// findings and two generated long takes: no key-pose tree got that deep (the
+// deepest: 29 levels at 1,201 frames, bound 30; 29 at 2,401, bound 32), so the rule
+// would change none of them today, but it would change a clip that peels off one
+// frame at a time, which keyposes still splits in O(n^2).
 #pragma once
 
 #include <cstddef>
