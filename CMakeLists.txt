@@ -147,13 +147,6 @@ set_source_files_properties(src/gltf/tinygltf_impl.cpp PROPERTIES COMPILE_OPTION
 animopt_layer(pipeline ${ANIMOPT_PIPELINE_SOURCES})
 target_link_libraries(animopt_pipeline PUBLIC animopt_gltf animopt_core
                       PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
-# Until the other parts of issue 21 land, two pipeline sources still include private
-# headers of other layers, each seeing that one tree and no more: optimize.cpp includes
-# core/curve_math.h and core/parallel.h (kPi and parallelFor are now public:
-# animopt/rotation.h and animopt/parallel.h), view.cpp includes gltf/uri.h (its GLB
-# parsing moves into the gltf layer). Drop a line when its source no longer needs it.
-set_property(SOURCE src/pipeline/optimize.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${ANIMOPT_LAYERS_DIR}/core-private)
-set_property(SOURCE src/pipeline/view.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${ANIMOPT_LAYERS_DIR}/gltf-private)
 
 add_library(animopt INTERFACE)
 add_library(animopt::animopt ALIAS animopt)

@@ -6,7 +6,7 @@
 #include "animopt/optimize.h"
 
 #include "animopt/world.h"
-#include "core/parallel.h"
+#include "animopt/parallel.h"
 #include "pipeline/layout_bytes.h"
 #include "pipeline/optimize_options.h"
 #include "pipeline/reduce_cache.h"

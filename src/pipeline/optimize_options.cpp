@@ -3,7 +3,7 @@
 #include "pipeline/optimize_options.h"
 
 #include "animopt/version.h"
-#include "core/curve_math.h"
+#include "animopt/rotation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -12,7 +12,7 @@ namespace animopt {
 
 namespace pipeline {
 
-using detail::kPi;
+using animopt::kPi;
 
 double pathTolerance(Path path, const OptimizeOptions& options, double reference_size) {
   switch (path) {

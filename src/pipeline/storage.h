@@ -8,6 +8,7 @@
 
 #include "animopt/curve.h"
 #include "animopt/gltf/gltf_io.h"
+#include "animopt/simplify.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -32,10 +33,9 @@ constexpr double kByteStorageShare = 0.1;
 double storageShare(gltf::ComponentType type, bool cubic);
 
 // Points between consecutive keys at which a CUBICSPLINE curve as stored is measured
-// against the input (storageOf, measureResult): the world check's subsamples, the
-// same count as core's kCubicSubsamples (src/core/simplify.cpp) and the default of
-// WorldErrorOptions::subsamples.
-constexpr int kCubicCheckSubsamples = 3;
+// against the input (storageOf, measureResult): the count simplifyCurve bounds a
+// CUBICSPLINE original at (animopt/simplify.h).
+constexpr int kCubicCheckSubsamples = kCubicSubsamples;
 
 // One way a sampler's values may be stored. The curve as stored is held in full
 // (`curve`), or, where it is the input's values each rounded to `type`

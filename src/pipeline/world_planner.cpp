@@ -2,8 +2,8 @@
 // the order of the header's list.
 #include "pipeline/world_planner.h"
 
-#include "core/curve_math.h"
-#include "core/parallel.h"
+#include "animopt/rotation.h"
+#include "animopt/parallel.h"
 #include "pipeline/layout_bytes.h"
 #include "pipeline/sampler_reduce.h"
 
@@ -15,7 +15,7 @@
 
 namespace animopt::pipeline {
 
-using detail::kPi;
+using animopt::kPi;
 
 bool budgetStepsTooCostly(const WorldError& error) {
   return double(error.sample_count) * double(error.point_count) > kBudgetStepWork;
