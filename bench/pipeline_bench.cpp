@@ -1,11 +1,11 @@
 // The whole pipeline in memory on the generated motion capture of bench/mocap.h (65
-// joints at 120 Hz for 10 and 60 s): gltf::loadMemory, animopt::optimizeDocument
-// under the world-space bound (`optimize --max-error 0.1%`, the defaults otherwise,
-// 1 thread), gltf::saveMemory with the edits (GLB, the optimizer's asset.generator,
-// as the CLI writes). PipelineCopy is the I/O baseline: loadMemory and saveMemory with
-// no edits (`animopt copy`). Reported: bone_samples (frames x joints), items_per_second
-// = bone-samples through the pipeline a second, output_bytes and (optimize) kept_keys
-// of all channels. The input is generated once, outside the timed loop; the pipeline
+// joints at 120 Hz for 10 and 60 s): gltf::loadMemory, then animopt::optimizeMemory
+// (the library's run: optimizeDocument under the world-space bound, `optimize
+// --max-error 0.1%`, the defaults otherwise, 1 thread; the GLB with the edits and the
+// optimizer's asset.generator, never larger, as the CLI writes). PipelineCopy is the
+// I/O baseline: loadMemory and copyMemory, no edits (`animopt copy`). Reported:
+// bone_samples (frames x joints), items_per_second = bone-samples through the
+// pipeline a second, output_bytes and (optimize) kept_keys of all channels. The input is generated once, outside the timed loop; the pipeline
 // itself allocates.
 //
 //   build/bench/animopt_bench --benchmark_filter=Pipeline
@@ -14,10 +14,11 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "animopt/gltf/gltf_io.h"
-#include "animopt/optimize.h"
+#include "animopt/run.h"
 #include "mocap.h"
 
 namespace {
@@ -37,12 +38,10 @@ void runPipeline(benchmark::State& state, bool optimize) {
   const int seconds = int(state.range(0));
   const std::string& glb = mocapGlb(seconds);
   const auto* data = reinterpret_cast<const uint8_t*>(glb.data());
-  animopt::OptimizeOptions options;
-  options.world_bound = true;
-  options.max_error = animopt::Tolerance{0.1, true};  // --max-error 0.1%
-  options.threads = 1;
-  const std::string generator = animopt::optimizeGenerator(options);
-  const std::vector<animopt::gltf::SamplerEdit> no_edits;
+  animopt::RunOptions options;
+  options.optimize.world_bound = true;
+  options.optimize.max_error = animopt::Tolerance{0.1, true};  // --max-error 0.1%
+  options.optimize.threads = 1;
   uint64_t output_bytes = 0, kept_keys = 0;
   for (auto _ : state) {
     auto doc = animopt::gltf::loadMemory(data, glb.size(), "", "mocap.glb");
@@ -50,18 +49,25 @@ void runPipeline(benchmark::State& state, bool optimize) {
       state.SkipWithError(doc.status().message().c_str());
       return;
     }
-    animopt::OptimizeResult result;
-    if (optimize) result = animopt::optimizeDocument(doc.value(), options);
-    auto files = animopt::gltf::saveMemory(doc.value(), optimize ? result.edits : no_edits,
-                                           animopt::gltf::FileFormat::kGlb, "out.glb", nullptr,
-                                           optimize ? generator : std::string());
-    if (!files.ok()) {
-      state.SkipWithError(files.status().message().c_str());
-      return;
+    std::vector<animopt::gltf::OutputFile> files;
+    if (optimize) {
+      auto run = animopt::optimizeMemory(doc.value(), animopt::gltf::FileFormat::kGlb, "out.glb", options);
+      if (!run.ok()) {
+        state.SkipWithError(run.status().message().c_str());
+        return;
+      }
+      kept_keys = run->report.keys_after;
+      files = std::move(run->files);
+    } else {
+      auto copied = animopt::copyMemory(doc.value(), animopt::gltf::FileFormat::kGlb, "out.glb");
+      if (!copied.ok()) {
+        state.SkipWithError(copied.status().message().c_str());
+        return;
+      }
+      files = std::move(copied.value());
     }
     output_bytes = 0;
-    for (const animopt::gltf::OutputFile& file : files.value()) output_bytes += file.bytes.size();
-    kept_keys = result.report.keys_after;
+    for (const animopt::gltf::OutputFile& file : files) output_bytes += file.bytes.size();
     benchmark::DoNotOptimize(output_bytes);
   }
   const int64_t bone_samples = int64_t(mocapFrames(kRate, double(seconds))) * kJoints;

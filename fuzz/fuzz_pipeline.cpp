@@ -1,7 +1,8 @@
 // fuzz_pipeline: the whole optimize round trip on any loadable input (.gltf JSON or
 // .glb, told apart by the loader from the bytes):
-//   load -> optimizeDocument (defaults: world bound 0.1% of the reference size)
-//        -> saveMemory (.glb) -> loadMemory of the output
+//   load -> optimizeMemory (the library's run: optimizeDocument with the defaults,
+//           world bound 0.1% of the reference size; the .glb with the optimizer's
+//           generator, also where larger) -> loadMemory of the output
 // The output must load (abort() otherwise) and compareDocuments(input, output) with
 // the same bound must find every animation within it (relative slack 1e-9), with no
 // channel missing and no moved node unmatched (abort() otherwise). Inputs with more
@@ -13,8 +14,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "animopt/compare.h"
 #include "animopt/gltf/gltf_io.h"
-#include "animopt/optimize.h"
+#include "animopt/options.h"
+#include "animopt/run.h"
 #include "fuzz_common.h"
 
 namespace {
@@ -41,19 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (const gltf::Sampler& s : a.samplers)
         if (s.repaired && s.output_component != gltf::ComponentType::kFloat) return 0;
 
-  const OptimizeOptions options;  // defaults: world bound
+  RunOptions run_options;            // defaults: world bound
+  run_options.never_larger = false;  // the optimized output itself, even where larger
+  const OptimizeOptions& options = run_options.optimize;
   if (!validateOptions(options).ok()) fuzz::finding("default OptimizeOptions do not validate");
-  OptimizeResult optimized = optimizeDocument(input.value(), options);
-
-  Result<std::vector<gltf::OutputFile>> saved =
-      gltf::saveMemory(input.value(), optimized.edits, gltf::FileFormat::kGlb, "out.glb");
+  Result<RunResult> saved = optimizeMemory(input.value(), gltf::FileFormat::kGlb, "out.glb", run_options);
   if (!saved.ok()) {
     std::fprintf(stderr, "saveMemory failed: %s\n", saved.status().message().c_str());
     fuzz::finding("saveMemory of an optimized loadable document failed");
   }
-  if (saved->empty()) fuzz::finding("saveMemory returned no file");
-  if (saved->size() != 1) fuzz::finding("saveMemory of a .glb returned more than one file");
-  const std::vector<uint8_t>& bytes = saved.value()[0].bytes;
+  if (saved->files.empty()) fuzz::finding("saveMemory returned no file");
+  if (saved->files.size() != 1) fuzz::finding("saveMemory of a .glb returned more than one file");
+  const std::vector<uint8_t>& bytes = saved->files[0].bytes;
   Result<gltf::Document> output = gltf::loadMemory(bytes.data(), bytes.size(), "", "out.glb", load_options);
   if (!output.ok()) {
     std::fprintf(stderr, "reload failed: %s\n", output.status().message().c_str());

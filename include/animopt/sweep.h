@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "animopt/gltf/gltf_io.h"
-#include "animopt/optimize.h"
+#include "animopt/options.h"
 #include "animopt/status.h"
 
 namespace animopt {
@@ -60,6 +60,14 @@ std::vector<double> sweepBounds(const SweepOptions& options);
 // Optimizes doc at every bound (in memory; nothing is written), each output sized as
 // it would be written under the input's name and format. kUsage for bad options.
 Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
+
+// sweep --peers: gltfpack and gltf-transform resample, where they are on PATH, run on
+// `input` (the file doc was loaded from) at their defaults; each output, read with
+// `load`, is compared with doc (CompareOptions' defaults) and becomes a point of
+// report->peers (its world error and animation bytes). Returns warnings: no tool on
+// PATH, or a tool that failed (left out).
+std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
+                                       const gltf::LoadOptions& load, SweepReport* report);
 
 // A table, one row a bound; JSON (schema animopt-sweep, version 1: {"rows": [{tolerance,
 // keys, animation_bytes, file_bytes, max_error}, ...]} with tolerance and max_error in

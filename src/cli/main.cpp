@@ -2,16 +2,10 @@
 // calls the library, prints the report and maps statuses to exit codes
 // (0 done, 1 usage, 2 unreadable or invalid input, 3 unsupported input, 4 output failure,
 // 5 compare: above the bound).
-#include <sys/stat.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <malloc.h>
@@ -24,12 +18,15 @@
 #include <filesystem>
 #include <string>
 
+#include "animopt/compare.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/keyposes.h"
-#include "animopt/optimize.h"
+#include "animopt/options.h"
+#include "animopt/run.h"
 #include "animopt/sweep.h"
 #include "animopt/version.h"
 #include "animopt/view.h"
+#include "animopt/views.h"
 
 namespace {
 
@@ -39,35 +36,19 @@ using animopt::StatusCode;
 constexpr int kExitAboveBound = 5;  // compare: the second file is not within the bound
 
 struct OptimizeCli {
-  std::string max_error;
-  std::string shell_distance;
-  std::string preset;
-  std::vector<std::string> joint_errors;
+  animopt::OptimizeArguments options;  // what becomes OptimizeOptions (animopt::resolveOptions)
   std::vector<std::string> inputs;  // files, or folders (searched for .gltf/.glb)
   std::string output;
   std::string out_dir;
   bool continue_on_error = false;
   bool in_place = false;
-  bool drop_rest_channels = false;
-  bool reoptimize = false;
-  bool no_quantize = false;
-  bool compare_methods = false;
   bool draco = false;
-  bool keep_layout = false;
-  bool no_cubic = false;
-  int threads = 0;
   animopt::gltf::DracoOptions draco_options;
-  std::string method;
-  std::string criterion = "absolute";
-  double lowe_threshold = 0.005;
-  double rotation_deg = 0.05;
-  std::string translation = "0.01%";
-  std::string scale = "0.01%";
-  double weights = 0.001;
   std::string report_path;
   std::string html_path;
   bool verbose = false;
   bool quiet = false;
+  std::vector<CLI::Option*> per_channel_options;  // any given: per-channel tolerances
 };
 
 struct CopyCli {
@@ -78,8 +59,8 @@ struct CopyCli {
 struct CompareCli {
   std::string first;
   std::string second;
-  std::string max_error = "0.1%";
-  std::string shell_distance = "1%";
+  std::string max_error = animopt::formatTolerance(animopt::CompareOptions().max_error);
+  std::string shell_distance = animopt::formatTolerance(animopt::CompareOptions().shell_distance);
   bool json = false;
 };
 
@@ -108,7 +89,9 @@ struct KeyposesCli {
   std::string svg;
   std::string html;
   std::string distance = "world";
-  std::string shell_distance = "1%";
+  std::string shell_distance = animopt::formatTolerance(animopt::KeyposeOptions().shell_distance);
+  CLI::Option* count_option = nullptr;
+  CLI::Option* levels_option = nullptr;
 };
 
 struct InspectCli {
@@ -128,25 +111,12 @@ int fail(const Status& status) {
   return int(status.code());
 }
 
-// "0.002" (model units) or "0.1%" (of the reference size); whole string, finite, >= 0.
+// "0.002" (model units) or "0.1%" (of the reference size), into *out.
 Status parseTolerance(const std::string& text, const char* option, animopt::Tolerance* out) {
-  std::string number = text;
-  out->percent = !number.empty() && number.back() == '%';
-  if (out->percent) number.pop_back();
-  char* end = nullptr;
-  errno = 0;
-  const double value = number.empty() ? NAN : std::strtod(number.c_str(), &end);
-  if (number.empty() || errno != 0 || *end != '\0' || !std::isfinite(value) || value < 0)
-    return animopt::usageError(std::string(option) + ": '" + text +
-                               "' is not a length >= 0 (model units, or N% of the reference size)");
-  out->value = value;
+  animopt::Result<animopt::Tolerance> tolerance = animopt::parseTolerance(text, option);
+  if (!tolerance.ok()) return tolerance.status();
+  *out = tolerance.value();
   return Status();
-}
-
-bool sameFile(const std::string& a, const std::string& b) {
-  struct stat sa, sb;
-  if (stat(a.c_str(), &sa) != 0 || stat(b.c_str(), &sb) != 0) return false;
-  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
 // --max-memory, shared by every command that loads a file.
@@ -169,16 +139,17 @@ Status parseSize(const std::string& text, uint64_t* out) {
   return Status();
 }
 
-// keep_curves false: for a copy (see LoadOptions::keep_curves).
-animopt::Result<animopt::gltf::Document> load(const std::string& path, bool keep_curves = true) {
+// How every command reads its inputs: within --max-memory.
+animopt::gltf::LoadOptions loadOptions() {
   animopt::gltf::LoadOptions options;
-  options.keep_curves = keep_curves;
   options.max_memory_bytes = g_max_memory;
   options.max_file_bytes = std::min(options.max_file_bytes, g_max_memory);
   options.max_decoded_bytes = std::min(options.max_decoded_bytes, g_max_memory);
-  animopt::Result<animopt::gltf::Document> doc = animopt::gltf::loadFile(path, options);
-  if (!doc.ok()) return Status(doc.status().code(), path + ": " + doc.status().message());
-  return doc;
+  return options;
+}
+
+animopt::Result<animopt::gltf::Document> load(const std::string& path) {
+  return animopt::loadDocument(path, loadOptions());
 }
 
 Status writeText(const std::string& path, const std::string& text) {
@@ -191,35 +162,6 @@ extern "C" void onTerminatingSignal(int sig) {
   animopt::gltf::removeTemporaryFiles();
   std::signal(sig, SIG_DFL);
   std::raise(sig);
-}
-
-// The world bound (default) or per-channel tolerances, never both.
-Status worldOptions(const OptimizeCli& cli, bool per_channel_given, animopt::OptimizeOptions* options) {
-  const bool world_given = !cli.max_error.empty() || !cli.preset.empty() || !cli.shell_distance.empty() ||
-                           !cli.joint_errors.empty();
-  if (world_given && per_channel_given)
-    return animopt::usageError("--max-error, --preset, --shell-distance and --joint-error (the world-space bound) "
-                               "cannot be combined with the per-channel options (--criterion, --*-tolerance)");
-  options->world_bound = !per_channel_given;
-  if (!cli.preset.empty() && !cli.max_error.empty())
-    return animopt::usageError("--preset and --max-error both set the bound; give one");
-  std::string bound = cli.max_error.empty() ? "0.1%" : cli.max_error;
-  if (cli.preset == "film") bound = "0.01%";
-  else if (cli.preset == "game") bound = "0.1%";
-  else if (cli.preset == "web") bound = "0.5%";
-  ANIMOPT_RETURN_IF_ERROR(parseTolerance(bound, "--max-error", &options->max_error));
-  ANIMOPT_RETURN_IF_ERROR(parseTolerance(cli.shell_distance.empty() ? std::string("1%") : cli.shell_distance,
-                                         "--shell-distance", &options->shell_distance));
-  for (const std::string& joint : cli.joint_errors) {
-    const auto equals = joint.rfind('=');
-    if (equals == std::string::npos || equals == 0)
-      return animopt::usageError("--joint-error: '" + joint + "' is not PATTERN=BOUND (e.g. 'Hand*=0.05%')");
-    animopt::JointBound bound_of_joint;
-    bound_of_joint.pattern = joint.substr(0, equals);
-    ANIMOPT_RETURN_IF_ERROR(parseTolerance(joint.substr(equals + 1), "--joint-error", &bound_of_joint.max_error));
-    options->joint_bounds.push_back(std::move(bound_of_joint));
-  }
-  return Status();
 }
 
 // A progress line on stderr, only when stderr is a terminal (and not --quiet).
@@ -242,67 +184,31 @@ class Progress {
   bool shown_ = false;
 };
 
-// One file: load, optimize, (Draco), write; prints its summary unless quiet. The
-// report (with load and write times) goes to *report when the file was written.
-Status optimizeOne(const OptimizeCli& cli, const animopt::OptimizeOptions& options, const std::string& input,
+// One file through the library's run (load, optimize, Draco, write, the page);
+// prints its warnings and, with `print`, its summary, unless quiet. *out_report: the
+// report when the file was written.
+Status optimizeOne(const OptimizeCli& cli, const animopt::RunOptions& run_options, const std::string& input,
                    const std::string& output, bool print, Progress* progress, const std::string& prefix,
                    animopt::OptimizeReport* out_report) {
-  if (!animopt::gltf::formatFromPath(output).ok())
-    return animopt::usageError(output + ": the output must end in .gltf or .glb");
-  if (!cli.in_place && sameFile(input, output))
-    return animopt::usageError(output + ": names the input; refusing to write over it (use --in-place)");
-  auto since = [](std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  auto start = std::chrono::steady_clock::now();
-  progress->show(prefix + input + ": loading");
-  auto doc = load(input);
-  if (!doc.ok()) return doc.status();
-  const double load_seconds = since(start);
-  progress->show(prefix + input + ": simplifying and verifying");
-  malloc_trim(0);  // the load's scratch (as before writing, below)
-  animopt::OptimizeResult result = animopt::optimizeDocument(doc.value(), options);
-  animopt::gltf::DracoStats draco;
-  if (cli.draco) {
-    progress->show(prefix + input + ": Draco");
-    ANIMOPT_RETURN_IF_ERROR(animopt::gltf::applyDraco(doc.value(), cli.draco_options, &draco));
-  }
-  animopt::gltf::SaveStats stats;
-  progress->show(prefix + input + ": writing");
-  start = std::chrono::steady_clock::now();
-  // The search's scratch is free by now, in pieces between live blocks (see main's
-  // mallopt): handed back to the system before the output's buffers are made, so
-  // that they do not add to the peak.
-  malloc_trim(0);
-  Status status = animopt::gltf::saveFile(doc.value(), result.edits, output, cli.in_place, &stats,
-                                          result.generator, /*never_larger=*/true);
-  if (!status.ok()) return status;
-  animopt::OptimizeReport& report = result.report;
-  report.curve_seconds = doc->curveSeconds();
-  report.load_seconds = std::max(0.0, load_seconds - report.curve_seconds);
-  report.write_seconds = since(start);
-  animopt::applySaveStats(stats, output, &report);
-  if (stats.kept_input) animopt::reportKeptInput(&report);
-  if (!cli.html_path.empty()) {
-    progress->show(prefix + input + ": the report page");
-    const std::vector<animopt::gltf::SamplerEdit> none;
-    status = writeText(cli.html_path, animopt::reportHtml(doc.value(), stats.kept_input ? none : result.edits, report));
-    if (!status.ok()) return status;
-  }
+  animopt::RunOptions options = run_options;
+  options.progress = [&](const std::string& stage) { progress->show(prefix + input + ": " + stage); };
+  animopt::Result<animopt::RunResult> run = animopt::optimizeFile(input, output, options);
+  if (!run.ok()) return run.status();
   progress->clear();
+  const animopt::OptimizeReport& report = run->report;
   if (!cli.quiet) {
     for (const std::string& warning : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", input.c_str(), warning.c_str());
     if (print) {
       std::printf("%s\n", animopt::reportSummary(report).c_str());
       if (cli.draco)
         std::printf("draco: %llu primitives, mesh data %llu -> %llu bytes\n",
-                    static_cast<unsigned long long>(draco.primitives),
-                    static_cast<unsigned long long>(draco.mesh_bytes_before),
-                    static_cast<unsigned long long>(draco.draco_bytes));
+                    static_cast<unsigned long long>(run->draco.primitives),
+                    static_cast<unsigned long long>(run->draco.mesh_bytes_before),
+                    static_cast<unsigned long long>(run->draco.draco_bytes));
       if (cli.verbose) std::printf("%s", animopt::reportTable(report).c_str());
     }
   }
-  *out_report = std::move(report);
+  *out_report = std::move(run->report);
   return Status();
 }
 
@@ -336,7 +242,7 @@ Status collectInputs(const OptimizeCli& cli, std::vector<std::pair<std::string, 
   return Status();
 }
 
-int runOptimizeFiles(const OptimizeCli& cli, const animopt::OptimizeOptions& options) {
+int runOptimizeFiles(const OptimizeCli& cli, const animopt::RunOptions& options) {
   std::vector<std::pair<std::string, std::string>> files;
   Status status = collectInputs(cli, &files);
   if (!status.ok()) return fail(status);
@@ -374,112 +280,60 @@ int runOptimizeFiles(const OptimizeCli& cli, const animopt::OptimizeOptions& opt
     outputs.push_back(output);
   }
   Progress progress(!cli.quiet && isatty(2));
-  nlohmann::ordered_json batch_json = {{"schema", "animopt-batch-report"}, {"version", 1}};
-  nlohmann::ordered_json file_rows = nlohmann::ordered_json::array();
-  std::vector<std::string> failed;
-  std::string table = "file\tstatus\tfile bytes\tanimation bytes\tkeys\tworld error\n";
-  uint64_t file_before = 0, file_after = 0, anim_before = 0, anim_after = 0, keys_before = 0, keys_after = 0;
-  int first_code = 0;
+  std::vector<animopt::BatchRow> rows;
   for (size_t i = 0; i < files.size(); ++i) {
     const std::string& input = files[i].first;
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(outputs[i]).parent_path(), ec);
-    animopt::OptimizeReport report;
-    status = optimizeOne(cli, options, input, outputs[i], false, &progress,
-                         "[" + std::to_string(i + 1) + "/" + std::to_string(files.size()) + "] ", &report);
+    animopt::BatchRow row;
+    row.input = input;
+    row.output = outputs[i];
+    row.status = optimizeOne(cli, options, input, outputs[i], false, &progress,
+                             "[" + std::to_string(i + 1) + "/" + std::to_string(files.size()) + "] ", &row.report);
     progress.clear();
-    nlohmann::ordered_json row = {{"input", input}, {"output", outputs[i]}, {"ok", status.ok()}};
-    if (!status.ok()) {
-      std::fprintf(stderr, "error: %s\n", status.message().c_str());
-      failed.push_back(input);
-      if (first_code == 0) first_code = int(status.code());
-      row["error"] = status.message();
-      table += input + "\tfailed\t-\t-\t-\t-\n";
-      file_rows.push_back(std::move(row));
-      if (!cli.continue_on_error) break;
-      continue;
-    }
-    row["report"] = nlohmann::ordered_json::parse(animopt::reportJson(report));
-    file_rows.push_back(std::move(row));
-    file_before += report.file_bytes_before, file_after += report.file_bytes_after;
-    anim_before += report.animation_bytes_before, anim_after += report.animation_bytes_after;
-    keys_before += report.keys_before, keys_after += report.keys_after;
-    char line[512];
-    std::snprintf(line, sizeof(line), "%s\tok\t%llu -> %llu\t%llu -> %llu\t%llu -> %llu\t%s\n", input.c_str(),
-                  (unsigned long long)report.file_bytes_before, (unsigned long long)report.file_bytes_after,
-                  (unsigned long long)report.animation_bytes_before, (unsigned long long)report.animation_bytes_after,
-                  (unsigned long long)report.keys_before, (unsigned long long)report.keys_after,
-                  report.world_bound ? (std::to_string(100.0 * report.world.max_error / report.reference_size) + "%").c_str()
-                                     : "-");
-    table += line;
+    const bool failed = !row.status.ok();
+    if (failed) std::fprintf(stderr, "error: %s\n", row.status.message().c_str());
+    rows.push_back(std::move(row));
+    if (failed && !cli.continue_on_error) break;
   }
-  char total[256];
-  std::snprintf(total, sizeof(total), "total (%zu of %zu files)\t%s\t%llu -> %llu\t%llu -> %llu\t%llu -> %llu\t-\n",
-                files.size() - failed.size(), files.size(), failed.empty() ? "ok" : "failed",
-                (unsigned long long)file_before, (unsigned long long)file_after, (unsigned long long)anim_before,
-                (unsigned long long)anim_after, (unsigned long long)keys_before, (unsigned long long)keys_after);
-  table += total;
-  if (!cli.quiet) std::printf("%s", table.c_str());
-  batch_json["files"] = std::move(file_rows);
-  batch_json["totals"] = {{"files", files.size()},     {"failed", failed.size()},  {"file_bytes_before", file_before},
-                          {"file_bytes_after", file_after}, {"animation_bytes_before", anim_before},
-                          {"animation_bytes_after", anim_after}, {"keys_before", keys_before}, {"keys_after", keys_after}};
+  if (!cli.quiet) std::printf("%s", animopt::batchTable(rows, files.size()).c_str());
   if (!cli.report_path.empty()) {
-    status = writeText(cli.report_path, batch_json.dump(2) + "\n");
+    status = writeText(cli.report_path, animopt::batchReportJson(rows, files.size()));
     if (!status.ok()) return fail(status);
   }
-  if (!failed.empty()) {
-    std::string names;
-    for (const std::string& f : failed) names += (names.empty() ? "" : ", ") + f;
-    std::fprintf(stderr, "error: %zu of %zu files failed: %s\n", failed.size(), files.size(), names.c_str());
+  std::string names;
+  int first_code = 0;
+  for (const animopt::BatchRow& row : rows) {
+    if (row.status.ok()) continue;
+    names += (names.empty() ? "" : ", ") + row.input;
+    if (first_code == 0) first_code = int(row.status.code());
+  }
+  if (!names.empty()) {
+    const animopt::BatchTotals totals = animopt::batchTotals(rows, files.size());
+    std::fprintf(stderr, "error: %zu of %zu files failed: %s\n", size_t(totals.failed), files.size(), names.c_str());
     return first_code != 0 ? first_code : 1;
   }
   return 0;
 }
 
-int runOptimize(const OptimizeCli& cli, bool per_channel_given) {
-  animopt::OptimizeOptions options;
-  options.rotation_tolerance_deg = cli.rotation_deg;
-  options.weights_tolerance = cli.weights;
-  options.lowe_threshold = cli.lowe_threshold;
-  options.criterion = cli.criterion == "lowe" ? animopt::Criterion::kLowe : animopt::Criterion::kAbsolute;
-  if (!cli.method.empty()) {
-    const bool lowe = cli.method == "lowe";
-    if (options.criterion == animopt::Criterion::kLowe && !lowe)
-      return fail(animopt::usageError("--method " + cli.method + " and --criterion lowe disagree; give one"));
-    if (lowe) options.criterion = animopt::Criterion::kLowe;
-    options.method = cli.method == "optimal" ? animopt::Method::kOptimal : animopt::Method::kRecursiveSplit;
-  } else if (options.criterion == animopt::Criterion::kLowe) {
-    options.method = animopt::Method::kRecursiveSplit;  // --criterion lowe: the paper's split
-  }
-  options.compare_methods = cli.compare_methods;
-  options.drop_rest_channels = cli.drop_rest_channels;
-  options.reoptimize = cli.reoptimize;
-  options.quantize = !cli.no_quantize;
-  options.share_key_times = !cli.keep_layout;
-  options.cubic = !cli.no_cubic;
-  options.threads = cli.threads;
-  Status status = parseTolerance(cli.translation, "--translation-tolerance", &options.translation);
-  if (status.ok()) status = parseTolerance(cli.scale, "--scale-tolerance", &options.scale);
-  if (status.ok()) status = worldOptions(cli, per_channel_given, &options);
-  if (status.ok()) status = animopt::validateOptions(options);
-  if (!status.ok()) return fail(status);
+int runOptimize(const OptimizeCli& cli) {
+  animopt::Result<animopt::OptimizeOptions> optimize = animopt::resolveOptions(cli.options);
+  if (!optimize.ok()) return fail(optimize.status());
+  animopt::RunOptions options;
+  options.optimize = std::move(optimize.value());
+  options.draco = cli.draco;
+  options.draco_options = cli.draco_options;
+  options.allow_overwrite_input = cli.in_place;
+  options.html_path = cli.html_path;
+  options.load = loadOptions();
   return runOptimizeFiles(cli, options);
 }
 
 int runCopy(const CopyCli& cli) {
-  if (!animopt::gltf::formatFromPath(cli.output).ok())
-    return fail(animopt::usageError(cli.output + ": the output must end in .gltf or .glb"));
-  if (sameFile(cli.input, cli.output))
-    return fail(animopt::usageError(cli.output + ": names the input; refusing to write over it"));
-  auto doc = load(cli.input, /*keep_curves=*/false);
-  if (!doc.ok()) return fail(doc.status());
-  malloc_trim(0);  // the curves went after they were checked: not held while writing
-  animopt::gltf::SaveStats stats;
-  Status status = animopt::gltf::saveFile(doc.value(), {}, cli.output, false, &stats);
-  if (!status.ok()) return fail(status);
+  animopt::Result<animopt::CopyResult> copied = animopt::copyFile(cli.input, cli.output, loadOptions());
+  if (!copied.ok()) return fail(copied.status());
   std::printf("%s -> %s: %llu -> %llu bytes\n", cli.input.c_str(), cli.output.c_str(),
-              static_cast<unsigned long long>(doc->fileBytes()), static_cast<unsigned long long>(stats.file_bytes));
+              static_cast<unsigned long long>(copied->input_bytes), static_cast<unsigned long long>(copied->output_bytes));
   return 0;
 }
 
@@ -507,82 +361,6 @@ Status parsePercent(const std::string& text, const char* option, double* out) {
   return Status();
 }
 
-extern "C" char** environ;
-
-// Runs argv[0] (searched on PATH) with its output discarded; true when it exits 0.
-bool runQuietly(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return false;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
-
-// True when `tool` is an executable file on PATH.
-bool onPath(const std::string& tool) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "";
-  size_t start = 0;
-  while (start <= dirs.size()) {
-    const size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string candidate = (end > start ? dirs.substr(start, end - start) : std::string(".")) + "/" + tool;
-    if (access(candidate.c_str(), X_OK) == 0) return true;
-    start = end + 1;
-  }
-  return false;
-}
-
-// --peers: each other tool found on PATH runs at its defaults on the input; its
-// output's animation bytes and world error (as animopt compare measures it) become a
-// point of the plot. A tool that fails is left out, with a warning.
-void addPeers(const animopt::gltf::Document& doc, const std::string& input, animopt::SweepReport* report) {
-  struct Peer {
-    std::string label;
-    std::vector<std::string> args;  // OUT stands for the output path
-  };
-  std::vector<Peer> peers;
-  if (onPath("gltfpack")) peers.push_back({"gltfpack", {"gltfpack", "-i", input, "-o", "OUT"}});
-  if (onPath("gltf-transform")) peers.push_back({"gltf-transform resample", {"gltf-transform", "resample", input, "OUT"}});
-  if (peers.empty()) {
-    std::fprintf(stderr, "warning: --peers: neither gltfpack nor gltf-transform is on PATH\n");
-    return;
-  }
-  char folder[] = "/tmp/animopt-peers.XXXXXX";
-  if (mkdtemp(folder) == nullptr) {
-    std::fprintf(stderr, "warning: --peers: cannot create a temporary folder\n");
-    return;
-  }
-  for (Peer& peer : peers) {
-    const std::string output = std::string(folder) + "/peer.glb";
-    for (std::string& a : peer.args)
-      if (a == "OUT") a = output;
-    std::remove(output.c_str());
-    auto written = runQuietly(peer.args) ? load(output) : animopt::Result<animopt::gltf::Document>(
-                                                              animopt::invalidInput("the tool failed"));
-    if (!written.ok()) {
-      std::fprintf(stderr, "warning: --peers: %s: %s\n", peer.label.c_str(), written.status().message().c_str());
-      continue;
-    }
-    const animopt::CompareReport compared = animopt::compareDocuments(doc, written.value(), animopt::CompareOptions());
-    double worst = 0;
-    for (const animopt::CompareAnimation& a : compared.animations) worst = std::max(worst, a.world.max_error);
-    report->peers.push_back({peer.label, 100.0 * worst / std::max(compared.reference_size, 1e-300),
-                             written->animationBytes()});
-    std::remove(output.c_str());
-  }
-  rmdir(folder);
-}
-
 int runSweep(const SweepCli& cli) {
   animopt::SweepOptions options;
   Status status = parsePercent(cli.from, "--from", &options.from_percent);
@@ -595,7 +373,10 @@ int runSweep(const SweepCli& cli) {
   if (!doc.ok()) return fail(doc.status());
   animopt::Result<animopt::SweepReport> report = animopt::sweepDocument(doc.value(), options);
   if (!report.ok()) return fail(report.status());
-  if (cli.peers) addPeers(doc.value(), cli.input, &report.value());
+  if (cli.peers) {
+    for (const std::string& warning : animopt::addSweepPeers(doc.value(), cli.input, loadOptions(), &report.value()))
+      std::fprintf(stderr, "warning: --peers: %s\n", warning.c_str());
+  }
   if (!cli.svg.empty()) {
     status = writeText(cli.svg, animopt::sweepSvg(report.value()));
     if (!status.ok()) return fail(Status(status.code(), cli.svg + ": " + status.message()));
@@ -617,7 +398,8 @@ int runKeyposes(const KeyposesCli& cli, bool count_given, bool levels_given) {
   // --count alone: one level, the N postures of least error; --levels: the split's nested levels.
   options.levels = count_given && !levels_given ? 1 : cli.levels;
   options.distance = cli.distance == "axis-angle" ? animopt::PoseDistance::kAxisAngle : animopt::PoseDistance::kWorld;
-  Status status = parseTolerance(cli.max_error.empty() ? std::string("0.1%") : cli.max_error, "--max-error", &options.max_error);
+  Status status;
+  if (!cli.max_error.empty()) status = parseTolerance(cli.max_error, "--max-error", &options.max_error);
   if (status.ok()) status = parseTolerance(cli.shell_distance, "--shell-distance", &options.shell_distance);
   if (!status.ok()) return fail(status);
   auto doc = load(cli.input);
@@ -663,14 +445,7 @@ int runKeyposes(const KeyposesCli& cli, bool count_given, bool levels_given) {
   }
   if (!cli.gltf.empty()) {
     // Every animation as its key postures (the finest level), so a viewer plays the summary.
-    std::vector<std::vector<uint32_t>> frames(animations.size());
-    for (uint32_t a = 0; a < animations.size(); ++a) {
-      animopt::KeyposeOptions each = options;
-      each.animation = a;
-      auto r = animopt::extractKeyposes(doc.value(), each);
-      if (r.ok()) frames[a] = r->levels.back().frames;
-    }
-    status = animopt::gltf::saveFile(doc.value(), animopt::keyposeEdits(doc.value(), frames), cli.gltf);
+    status = animopt::writeKeyposesFile(doc.value(), options, cli.gltf);
     if (!status.ok()) return fail(status);
   }
   return 0;
@@ -727,6 +502,120 @@ void useHugePages(char** argv) {
   // Only reached where exec failed: the tool runs on without.
 }
 
+// The optimize command's options, bound to *optimize.
+CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
+  CLI::App* optimize_cmd = app->add_subcommand("optimize", "Simplify every animation channel and write a smaller glTF");
+  optimize_cmd->add_option("input", optimize->inputs, "Input .gltf or .glb files, or folders (searched recursively)")
+      ->required();
+  optimize_cmd->add_option("-o,--output", optimize->output, "Output .gltf (with a .bin beside it) or .glb (one input)");
+  optimize_cmd->add_option("--out-dir", optimize->out_dir,
+                           "Batch: write each output there, under its file name (or its path below an input folder)");
+  optimize_cmd->add_flag("--continue-on-error", optimize->continue_on_error,
+                         "Batch: go on after a file fails (the exit status still says so, and names it)");
+  optimize_cmd->add_flag("--in-place", optimize->in_place, "Allow writing over the input (without -o: write to it)");
+  optimize_cmd->add_flag("--drop-rest-channels", optimize->options.drop_rest_channels,
+                         "Remove translation/rotation/scale channels equal to the node's rest value within the "
+                         "bound (verified); the report lists them");
+  optimize_cmd->add_option("--method", optimize->options.method,
+                           "optimal: the fewest keys per channel at the same tolerance (min-#; default); rdp: "
+                           "Lowe's recursive split (the paper's method); lowe: the split with the paper's "
+                           "significance criterion")
+      ->check(CLI::IsMember({"rdp", "lowe", "optimal"}));
+  optimize_cmd->add_flag("--compare-methods", optimize->options.compare_methods,
+                         "Also count each channel's keys under rdp and optimal at its tolerance (-v table, report)");
+  optimize_cmd->add_flag("--draco", optimize->draco,
+                         "Compress triangle meshes with Draco (KHR_draco_mesh_compression; primitives with morph "
+                         "targets, or with accessors used elsewhere, stay as they are)");
+  optimize_cmd->add_option("--draco-position-bits", optimize->draco_options.position_bits, "Draco: position bits")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_option("--draco-normal-bits", optimize->draco_options.normal_bits, "Draco: normal bits")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_option("--draco-texcoord-bits", optimize->draco_options.texcoord_bits, "Draco: texture coordinate bits")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_option("--draco-generic-bits", optimize->draco_options.generic_bits,
+                           "Draco: bits of other float attributes (weights); integers stay exact")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_flag("--keep-layout", optimize->options.keep_layout,
+                         "Each channel keeps exactly the keys its simplification chose (by default channels that "
+                         "keep most of their shared key times keep all and share one times accessor)");
+  optimize_cmd->add_option("-j,--threads", optimize->options.threads,
+                           "Threads for simplifying and verifying (0: one per core); the output is the same for "
+                           "every count")
+      ->check(CLI::Range(0, 1024))->capture_default_str();
+  optimize_cmd->add_flag("--no-cubic", optimize->options.no_cubic,
+                         "LINEAR channels stay LINEAR (by default one becomes CUBICSPLINE, with fitted tangents and "
+                         "fewer keys, where that takes fewer bytes)");
+  optimize_cmd->add_flag("--no-quantize", optimize->options.no_quantize,
+                         "Keep the input's component types (by default rotations become normalized SHORT, or BYTE "
+                         "where the tolerance is loose, and weights normalized integers where the bound allows)");
+  optimize_cmd->add_flag("--reoptimize", optimize->options.reoptimize,
+                         "Simplify an output of animopt again at the same bound (by default it is left as it is: "
+                         "its error budget is spent)");
+  optimize_cmd->add_option("--max-error", optimize->options.max_error,
+                           "World-space bound (default 0.1%): largest displacement of any moved node or shell "
+                           "point, model units or N% of the reference size");
+  optimize_cmd->add_option("--shell-distance", optimize->options.shell_distance,
+                           "Distance of the shell points along each node's local axes (default 1%)");
+  optimize_cmd->add_option("--preset", optimize->options.preset, "film (0.01%), game (0.1%) or web (0.5%)")
+      ->check(CLI::IsMember({"film", "game", "web"}));
+  optimize_cmd->add_option("--joint-error", optimize->options.joint_errors,
+                           "PATTERN=BOUND: bound for nodes whose name matches (* and ?), e.g. 'Hand*=0.05%'; repeatable");
+  optimize->per_channel_options.push_back(optimize_cmd->add_option("--criterion", optimize->options.criterion,
+                           "absolute: deviation at each key's own time (default); lowe: the paper's "
+                           "perpendicular deviation / segment length, with the tolerances still holding")
+      ->check(CLI::IsMember({"absolute", "lowe"}))
+      ->capture_default_str());
+  optimize->per_channel_options.push_back(optimize_cmd->add_option("--lowe-threshold", optimize->options.lowe_threshold,
+                           "lowe criterion: deviation / segment length in normalized space, > 0")
+      ->capture_default_str());
+  optimize->per_channel_options.push_back(optimize_cmd->add_option("--rotation-tolerance", optimize->options.rotation_deg,
+                           "Largest rotation error, degrees, 0 <= DEG < 180")
+      ->capture_default_str());
+  optimize->per_channel_options.push_back(optimize_cmd->add_option("--translation-tolerance", optimize->options.translation,
+                           "Largest translation error: model units, or N% of the reference size")
+      ->capture_default_str());
+  optimize->per_channel_options.push_back(optimize_cmd->add_option("--scale-tolerance", optimize->options.scale,
+                           "Largest scale error as a displacement at the reference size: model units, or N%")
+      ->capture_default_str());
+  optimize->per_channel_options.push_back(optimize_cmd->add_option("--weights-tolerance", optimize->options.weights, "Largest morph-weight error, >= 0")
+      ->capture_default_str());
+  optimize_cmd->add_option("--report", optimize->report_path, "Write a JSON report (schema animopt-report v1)");
+  optimize_cmd->add_option("--html", optimize->html_path,
+                           "Write the report page: one self-contained HTML file with the sizes, the world error over "
+                           "time and every channel's curves before and after");
+  optimize_cmd->add_flag("-v,--verbose", optimize->verbose, "Print a table per animation and path");
+  optimize_cmd->add_flag("-q,--quiet", optimize->quiet, "Print nothing but errors");
+  return optimize_cmd;
+}
+
+// The keyposes command's options, bound to *keyposes.
+CLI::App* addKeyposesCommand(CLI::App* app, KeyposesCli* keyposes) {
+  CLI::App* keyposes_cmd =
+      app->add_subcommand("keyposes", "Key postures: summarise a motion by the poses that matter (the whole body as one curve)");
+  keyposes_cmd->add_option("input", keyposes->input, "Input .gltf or .glb")->required();
+  keyposes_cmd->add_option("--animation", keyposes->animation, "Animation index or name")->capture_default_str();
+  keyposes_cmd->add_option("--max-error", keyposes->max_error,
+                           "World-space bound of the motion rebuilt from the postures (default 0.1%)");
+  keyposes->count_option = keyposes_cmd->add_option(
+      "--count", keyposes->count, "Exactly N postures (N >= 2): alone, the N of least error (min-error selection)");
+  keyposes->levels_option = keyposes_cmd->add_option(
+      "--levels", keyposes->levels,
+      "Nested levels of the recursive split, coarsest first (1..16; default 4, or 1 with --count)");
+  keyposes_cmd->add_flag("--uniform", keyposes->uniform, "Also list the uniform samples of the same counts");
+  keyposes_cmd->add_flag("--json", keyposes->json, "Print JSON (schema animopt-keyposes v1)");
+  keyposes_cmd->add_option("-o,--output", keyposes->output, "Write the JSON to a file");
+  keyposes_cmd->add_option("--svg", keyposes->svg, "Write the visual summary as a self-contained SVG");
+  keyposes_cmd->add_option("--html", keyposes->html, "Write the visual summary as a self-contained HTML page");
+  keyposes_cmd->add_option("--gltf", keyposes->gltf, "Write a .glb/.gltf whose animations hold only the key postures");
+  keyposes_cmd->add_option("--distance", keyposes->distance,
+                           "Pose distance: world (rebuild error, default) or axis-angle (the paper's pose curve)")
+      ->check(CLI::IsMember({"world", "axis-angle"}))
+      ->capture_default_str();
+  keyposes_cmd->add_option("--shell-distance", keyposes->shell_distance, "Shell points along each node's axes")
+      ->capture_default_str();
+  return keyposes_cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -742,87 +631,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", animopt::kVersion);
 
   OptimizeCli optimize;
-  CLI::App* optimize_cmd = app.add_subcommand("optimize", "Simplify every animation channel and write a smaller glTF");
-  optimize_cmd->add_option("input", optimize.inputs, "Input .gltf or .glb files, or folders (searched recursively)")
-      ->required();
-  optimize_cmd->add_option("-o,--output", optimize.output, "Output .gltf (with a .bin beside it) or .glb (one input)");
-  optimize_cmd->add_option("--out-dir", optimize.out_dir,
-                           "Batch: write each output there, under its file name (or its path below an input folder)");
-  optimize_cmd->add_flag("--continue-on-error", optimize.continue_on_error,
-                         "Batch: go on after a file fails (the exit status still says so, and names it)");
-  optimize_cmd->add_flag("--in-place", optimize.in_place, "Allow writing over the input (without -o: write to it)");
-  optimize_cmd->add_flag("--drop-rest-channels", optimize.drop_rest_channels,
-                         "Remove translation/rotation/scale channels equal to the node's rest value within the "
-                         "bound (verified); the report lists them");
-  optimize_cmd->add_option("--method", optimize.method,
-                           "optimal: the fewest keys per channel at the same tolerance (min-#; default); rdp: "
-                           "Lowe's recursive split (the paper's method); lowe: the split with the paper's "
-                           "significance criterion")
-      ->check(CLI::IsMember({"rdp", "lowe", "optimal"}));
-  optimize_cmd->add_flag("--compare-methods", optimize.compare_methods,
-                         "Also count each channel's keys under rdp and optimal at its tolerance (-v table, report)");
-  optimize_cmd->add_flag("--draco", optimize.draco,
-                         "Compress triangle meshes with Draco (KHR_draco_mesh_compression; primitives with morph "
-                         "targets, or with accessors used elsewhere, stay as they are)");
-  optimize_cmd->add_option("--draco-position-bits", optimize.draco_options.position_bits, "Draco: position bits")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  optimize_cmd->add_option("--draco-normal-bits", optimize.draco_options.normal_bits, "Draco: normal bits")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  optimize_cmd->add_option("--draco-texcoord-bits", optimize.draco_options.texcoord_bits, "Draco: texture coordinate bits")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  optimize_cmd->add_option("--draco-generic-bits", optimize.draco_options.generic_bits,
-                           "Draco: bits of other float attributes (weights); integers stay exact")
-      ->check(CLI::Range(1, 30))->capture_default_str();
-  optimize_cmd->add_flag("--keep-layout", optimize.keep_layout,
-                         "Each channel keeps exactly the keys its simplification chose (by default channels that "
-                         "keep most of their shared key times keep all and share one times accessor)");
-  optimize_cmd->add_option("-j,--threads", optimize.threads,
-                           "Threads for simplifying and verifying (0: one per core); the output is the same for "
-                           "every count")
-      ->check(CLI::Range(0, 1024))->capture_default_str();
-  optimize_cmd->add_flag("--no-cubic", optimize.no_cubic,
-                         "LINEAR channels stay LINEAR (by default one becomes CUBICSPLINE, with fitted tangents and "
-                         "fewer keys, where that takes fewer bytes)");
-  optimize_cmd->add_flag("--no-quantize", optimize.no_quantize,
-                         "Keep the input's component types (by default rotations become normalized SHORT, or BYTE "
-                         "where the tolerance is loose, and weights normalized integers where the bound allows)");
-  optimize_cmd->add_flag("--reoptimize", optimize.reoptimize,
-                         "Simplify an output of animopt again at the same bound (by default it is left as it is: "
-                         "its error budget is spent)");
-  optimize_cmd->add_option("--max-error", optimize.max_error,
-                           "World-space bound (default 0.1%): largest displacement of any moved node or shell "
-                           "point, model units or N% of the reference size");
-  optimize_cmd->add_option("--shell-distance", optimize.shell_distance,
-                           "Distance of the shell points along each node's local axes (default 1%)");
-  optimize_cmd->add_option("--preset", optimize.preset, "film (0.01%), game (0.1%) or web (0.5%)")
-      ->check(CLI::IsMember({"film", "game", "web"}));
-  optimize_cmd->add_option("--joint-error", optimize.joint_errors,
-                           "PATTERN=BOUND: bound for nodes whose name matches (* and ?), e.g. 'Hand*=0.05%'; repeatable");
-  CLI::Option* criterion_opt = optimize_cmd->add_option("--criterion", optimize.criterion,
-                           "absolute: deviation at each key's own time (default); lowe: the paper's "
-                           "perpendicular deviation / segment length, with the tolerances still holding")
-      ->check(CLI::IsMember({"absolute", "lowe"}))
-      ->capture_default_str();
-  CLI::Option* lowe_opt = optimize_cmd->add_option("--lowe-threshold", optimize.lowe_threshold,
-                           "lowe criterion: deviation / segment length in normalized space, > 0")
-      ->capture_default_str();
-  CLI::Option* rotation_opt = optimize_cmd->add_option("--rotation-tolerance", optimize.rotation_deg,
-                           "Largest rotation error, degrees, 0 <= DEG < 180")
-      ->capture_default_str();
-  CLI::Option* translation_opt = optimize_cmd->add_option("--translation-tolerance", optimize.translation,
-                           "Largest translation error: model units, or N% of the reference size")
-      ->capture_default_str();
-  CLI::Option* scale_opt = optimize_cmd->add_option("--scale-tolerance", optimize.scale,
-                           "Largest scale error as a displacement at the reference size: model units, or N%")
-      ->capture_default_str();
-  CLI::Option* weights_opt = optimize_cmd->add_option("--weights-tolerance", optimize.weights, "Largest morph-weight error, >= 0")
-      ->capture_default_str();
-  optimize_cmd->add_option("--report", optimize.report_path, "Write a JSON report (schema animopt-report v1)");
-  optimize_cmd->add_option("--html", optimize.html_path,
-                           "Write the report page: one self-contained HTML file with the sizes, the world error over "
-                           "time and every channel's curves before and after");
-  optimize_cmd->add_flag("-v,--verbose", optimize.verbose, "Print a table per animation and path");
-  optimize_cmd->add_flag("-q,--quiet", optimize.quiet, "Print nothing but errors");
+  CLI::App* optimize_cmd = addOptimizeCommand(&app, &optimize);
 
   CopyCli copy;
   CLI::App* copy_cmd = app.add_subcommand("copy", "Write the document without any change (also .gltf <-> .glb)");
@@ -858,29 +667,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024))->capture_default_str();
 
   KeyposesCli keyposes;
-  CLI::App* keyposes_cmd =
-      app.add_subcommand("keyposes", "Key postures: summarise a motion by the poses that matter (the whole body as one curve)");
-  keyposes_cmd->add_option("input", keyposes.input, "Input .gltf or .glb")->required();
-  keyposes_cmd->add_option("--animation", keyposes.animation, "Animation index or name")->capture_default_str();
-  keyposes_cmd->add_option("--max-error", keyposes.max_error,
-                           "World-space bound of the motion rebuilt from the postures (default 0.1%)");
-  CLI::Option* count_opt = keyposes_cmd->add_option(
-      "--count", keyposes.count, "Exactly N postures (N >= 2): alone, the N of least error (min-error selection)");
-  CLI::Option* levels_opt = keyposes_cmd->add_option(
-      "--levels", keyposes.levels,
-      "Nested levels of the recursive split, coarsest first (1..16; default 4, or 1 with --count)");
-  keyposes_cmd->add_flag("--uniform", keyposes.uniform, "Also list the uniform samples of the same counts");
-  keyposes_cmd->add_flag("--json", keyposes.json, "Print JSON (schema animopt-keyposes v1)");
-  keyposes_cmd->add_option("-o,--output", keyposes.output, "Write the JSON to a file");
-  keyposes_cmd->add_option("--svg", keyposes.svg, "Write the visual summary as a self-contained SVG");
-  keyposes_cmd->add_option("--html", keyposes.html, "Write the visual summary as a self-contained HTML page");
-  keyposes_cmd->add_option("--gltf", keyposes.gltf, "Write a .glb/.gltf whose animations hold only the key postures");
-  keyposes_cmd->add_option("--distance", keyposes.distance,
-                           "Pose distance: world (rebuild error, default) or axis-angle (the paper's pose curve)")
-      ->check(CLI::IsMember({"world", "axis-angle"}))
-      ->capture_default_str();
-  keyposes_cmd->add_option("--shell-distance", keyposes.shell_distance, "Shell points along each node's axes")
-      ->capture_default_str();
+  CLI::App* keyposes_cmd = addKeyposesCommand(&app, &keyposes);
 
   InspectCli inspect;
   CLI::App* inspect_cmd = app.add_subcommand("inspect", "List animations, channels, samplers, keys, durations, bytes");
@@ -924,13 +711,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (*optimize_cmd) {
-      bool per_channel = false;
-      for (const CLI::Option* option : {criterion_opt, lowe_opt, rotation_opt, translation_opt, scale_opt, weights_opt})
-        per_channel = per_channel || option->count() > 0;
-      return runOptimize(optimize, per_channel);
+      for (const CLI::Option* option : optimize.per_channel_options)
+        optimize.options.per_channel_given = optimize.options.per_channel_given || option->count() > 0;
+      return runOptimize(optimize);
     }
     if (*compare_cmd) return runCompare(compare);
-    if (*keyposes_cmd) return runKeyposes(keyposes, count_opt->count() > 0, levels_opt->count() > 0);
+    if (*keyposes_cmd) return runKeyposes(keyposes, keyposes.count_option->count() > 0, keyposes.levels_option->count() > 0);
     if (*sweep_cmd) return runSweep(sweep);
     if (*copy_cmd) return runCopy(copy);
     if (*inspect_cmd) return runInspect(inspect);

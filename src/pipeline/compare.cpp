@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <map>
 
-#include "animopt/optimize.h"
+#include "animopt/compare.h"
 #include "animopt/world.h"
 
 namespace animopt {

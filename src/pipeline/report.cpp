@@ -7,7 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "animopt/optimize.h"
+#include "animopt/report.h"
+#include "animopt/views.h"
 #include "pipeline/markup.h"
 
 namespace animopt {

@@ -5,11 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "animopt/optimize.h"
 #include "animopt/rotation.h"
 #include "animopt/sample.h"
+#include "animopt/views.h"
 #include "animopt/world.h"
 #include "pipeline/markup.h"
 
@@ -214,9 +215,9 @@ const char* kStyle =
     "details{margin:4px 0}summary{cursor:pointer}table.channels td,table.channels th{font-size:12px;padding:2px 6px}"
     ".caption{font-size:11px;margin-top:2px}.note{font-size:12px;color:#555}.over{color:#e00;font-weight:bold}";
 
-}  // namespace
-
-std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::SamplerEdit>& edits, const OptimizeReport& r) {
+// The top of the page: the summary, the sizes split, keys, channels, the bound asked
+// and reached, per path the largest tolerance and error, the options and run time.
+std::string pageTop(const OptimizeReport& r) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>animopt report: " +
                   escape(r.input) + "</title><style>" + kStyle + "</style></head><body>\n";
   h += "<h1>animopt optimize</h1>\n<p>" + escape(r.input) + " &rarr; " + escape(r.output) + "</p>\n";
@@ -259,8 +260,13 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
   }
   h += "<tr><th>options</th><td>" + escape(optimizeGenerator(r.options)) + "</td></tr>\n";
   h += "<tr><th>run time</th><td id=\"run-time\">" + format("%.3f s", r.seconds) + "</td></tr></table>\n";
+  return h;
+}
 
-  // Per animation.
+// Per animation: a row of its totals, then its channels (folded): what each became,
+// and why a channel was removed or left alone.
+std::string animationTables(const OptimizeReport& r) {
+  std::string h;
   h += "<h2>Animations</h2><table><tr><th>animation</th><th>channels</th><th>keys</th><th>bytes</th><th>max error</th>"
        "<th>RMS error</th><th>removed channels</th></tr>\n";
   for (const AnimationReport& an : r.animations) {
@@ -274,8 +280,6 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
          (removed ? std::to_string(removed) + " (equal to their rest value)" : std::string("0")) + "</td></tr>\n";
   }
   h += "</table>\n";
-  // Per animation, its channels (folded): what each became, and why a channel was
-  // removed or left alone.
   for (const AnimationReport& an : r.animations) {
     h += "<details><summary>animation " + std::to_string(an.index) + (an.name.empty() ? "" : " '" + escape(an.name) + "'") +
          ": " + std::to_string(an.channels) + " channels</summary>\n<table class=\"channels\"><tr><th>channel</th>"
@@ -305,8 +309,18 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
     }
     h += "</table></details>\n";
   }
+  return h;
+}
 
-  // Edited curves, per animation and sampler.
+// The curve each sampler plays after the edits, per animation and sampler: the edit
+// that made it (null: none), and whether it is present (not dropped).
+struct EditedCurves {
+  std::vector<std::vector<const gltf::SamplerEdit*>> edit_of;
+  std::vector<std::vector<Curve>> edited;
+  std::vector<std::vector<uint8_t>> present;
+};
+
+EditedCurves editedCurves(const gltf::Document& doc, const std::vector<gltf::SamplerEdit>& edits) {
   const auto& animations = doc.animations();
   std::vector<std::vector<const gltf::SamplerEdit*>> edit_of(animations.size());
   for (size_t an = 0; an < animations.size(); ++an) edit_of[an].assign(animations[an].samplers.size(), nullptr);
@@ -320,33 +334,45 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
     for (size_t s = 0; s < animations[an].samplers.size(); ++s)
       present[an][s] = editedCurve(animations[an].samplers[s], edit_of[an][s], &edited[an][s]);
   }
+  return EditedCurves{std::move(edit_of), std::move(edited), std::move(present)};
+}
 
-  // World error over time.
-  if (r.world_bound) {
-    const Skeleton skeleton = gltf::skeletonOf(doc);
-    std::vector<std::string> names;
-    for (const gltf::Node& node : doc.nodes()) names.push_back(node.name);
-    std::vector<int> identity(skeleton.nodeCount());
-    for (size_t n = 0; n < identity.size(); ++n) identity[n] = int(n);
-    h += "<h2>World error over time</h2>\n";
-    for (size_t an = 0; an < animations.size(); ++an) {
-      const std::vector<ChannelRef> original = gltf::channelsOf(doc, an);
-      std::vector<ChannelRef> optimized;
-      for (const gltf::Channel& channel : animations[an].channels)
-        if (channel.core_path && present[an][channel.sampler])
-          optimized.push_back(ChannelRef{channel.node, channel.path, &edited[an][channel.sampler]});
-      WorldErrorOptions options;
-      options.shell_distance = r.shell_distance;
-      options.threads = r.options.threads;
-      options.by_time = true;
-      const WorldError error = measureWorldError(skeleton, original, skeleton, optimized, identity, options);
-      h += "<h3>animation " + std::to_string(an) +
-           (animations[an].name.empty() ? "" : " '" + escape(animations[an].name) + "'") + "</h3>\n";
-      h += worldErrorPlot(error, r.max_error, names);
-    }
+// World-bound mode: per animation, its world error over time between the original
+// and the edited curves.
+std::string worldErrorSection(const gltf::Document& doc, const OptimizeReport& r, const EditedCurves& curves) {
+  const auto& animations = doc.animations();
+  const auto& edited = curves.edited;
+  const auto& present = curves.present;
+  std::string h;
+  const Skeleton skeleton = gltf::skeletonOf(doc);
+  std::vector<std::string> names;
+  for (const gltf::Node& node : doc.nodes()) names.push_back(node.name);
+  std::vector<int> identity(skeleton.nodeCount());
+  for (size_t n = 0; n < identity.size(); ++n) identity[n] = int(n);
+  h += "<h2>World error over time</h2>\n";
+  for (size_t an = 0; an < animations.size(); ++an) {
+    const std::vector<ChannelRef> original = gltf::channelsOf(doc, an);
+    std::vector<ChannelRef> optimized;
+    for (const gltf::Channel& channel : animations[an].channels)
+      if (channel.core_path && present[an][channel.sampler])
+        optimized.push_back(ChannelRef{channel.node, channel.path, &edited[an][channel.sampler]});
+    WorldErrorOptions options;
+    options.shell_distance = r.shell_distance;
+    options.threads = r.options.threads;
+    options.by_time = true;
+    const WorldError error = measureWorldError(skeleton, original, skeleton, optimized, identity, options);
+    h += "<h3>animation " + std::to_string(an) +
+         (animations[an].name.empty() ? "" : " '" + escape(animations[an].name) + "'") + "</h3>\n";
+    h += worldErrorPlot(error, r.max_error, names);
   }
+  return h;
+}
 
-  // Channels, worst first (by their share of the tolerance).
+// The channels' cards, worst first (by their share of the tolerance), at most kCards.
+std::string channelCards(const gltf::Document& doc, const OptimizeReport& r, const EditedCurves& curves) {
+  const auto& animations = doc.animations();
+  const auto& edit_of = curves.edit_of;
+  std::string h;
   std::vector<const ChannelReport*> order;
   for (const ChannelReport& c : r.channels)
     if (c.simplified && c.animation < animations.size() && c.sampler < animations[c.animation].samplers.size())
@@ -375,12 +401,22 @@ std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::Sample
         if (it != sampler.curve.times.end() && *it == t) kept.push_back(uint32_t(it - sampler.curve.times.begin()));
       }
     }
-    const Curve* optimized = present[c.animation][c.sampler] ? &edited[c.animation][c.sampler] : nullptr;
+    const Curve* optimized = curves.present[c.animation][c.sampler] ? &curves.edited[c.animation][c.sampler] : nullptr;
     h += channelCard(c, sampler.curve, optimized, kept);
   }
   h += "</div>\n";
   if (order.size() > kCards)
     h += "<p class=\"note\">" + std::to_string(order.size() - kCards) + " more channels not shown (the best ones).</p>\n";
+  return h;
+}
+
+}  // namespace
+
+std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::SamplerEdit>& edits, const OptimizeReport& r) {
+  std::string h = pageTop(r) + animationTables(r);
+  const EditedCurves curves = editedCurves(doc, edits);
+  if (r.world_bound) h += worldErrorSection(doc, r, curves);
+  h += channelCards(doc, r, curves);
   h += "</body></html>\n";
   return h;
 }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "animopt/run.h"
 #include "pipeline/markup.h"
 
 namespace animopt {
@@ -48,27 +49,25 @@ Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions&
   // Written under the input's own name (it names a .gltf's .bin, whose length counts).
   const std::string name = doc.path().substr(doc.path().find_last_of('/') + 1);
   for (const double bound : sweepBounds(options)) {
-    OptimizeOptions optimize = options.optimize;
-    optimize.world_bound = true;
-    optimize.max_error = Tolerance{bound, true};
-    const OptimizeResult result = optimizeDocument(doc, optimize);
-    gltf::SaveStats stats;
-    Result<std::vector<gltf::OutputFile>> files =
-        gltf::saveMemory(doc, result.edits, doc.format(), name, &stats, result.generator);
-    if (!files.ok()) return files.status();
+    RunOptions run_options;
+    run_options.optimize = options.optimize;
+    run_options.optimize.world_bound = true;
+    run_options.optimize.max_error = Tolerance{bound, true};
+    Result<RunResult> run = optimizeMemory(doc, doc.format(), name, run_options);
+    if (!run.ok()) return run.status();
     SweepRow row;
     row.tolerance_percent = bound;
     // As optimize writes it: the input as it was where nothing is smaller.
-    if (stats.file_bytes >= report.file_bytes_before) {
+    if (run->kept_input) {
       row.kept_input = true;
       row.keys = report.keys_before;
       row.animation_bytes = report.animation_bytes_before;
       row.file_bytes = report.file_bytes_before;
     } else {
-      row.keys = result.report.keys_after;
-      row.animation_bytes = stats.animation_bytes;
-      row.file_bytes = stats.file_bytes;
-      row.max_error = 100.0 * result.report.world.max_error / std::max(report.reference_size, 1e-300);
+      row.keys = run->report.keys_after;
+      row.animation_bytes = run->report.animation_bytes_after;
+      row.file_bytes = run->report.file_bytes_after;
+      row.max_error = 100.0 * run->report.world.max_error / std::max(report.reference_size, 1e-300);
     }
     report.rows.push_back(row);
   }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/compare.h"
 #include "animopt/error.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/optimize.h"

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "animopt/optimize.h"
+#include "animopt/views.h"
 #include "pipeline/markup.h"
 #include "text_count.h"
 

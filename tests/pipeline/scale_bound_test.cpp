@@ -9,6 +9,7 @@
 
 #include "../gltf/gltf_builder.h"
 #include "../independent/gltf_fk.h"
+#include "animopt/compare.h"
 #include "animopt/optimize.h"
 #include "animopt/world.h"
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "animopt/optimize.h"
 #include "animopt/sweep.h"
 #include "text_count.h"
 

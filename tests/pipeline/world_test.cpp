@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../gltf/gltf_builder.h"
+#include "animopt/compare.h"
 #include "animopt/optimize.h"
 #include "animopt/world.h"
 
