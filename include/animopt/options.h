@@ -100,6 +100,8 @@ Status validateOptions(const OptimizeOptions& options);
 // The presets of `optimize --preset`, world bounds in % of the reference size:
 // "film" 0.01%, "game" 0.1% (the default bound), "web" 0.5%. kUsage for another name.
 Result<Tolerance> presetBound(const std::string& name);
+// The presets' names, tightest first: "film", "game", "web".
+std::vector<std::string> presetNames();
 // The default options with the preset's bound. kUsage for an unknown name.
 Result<OptimizeOptions> presetOptions(const std::string& name);
 

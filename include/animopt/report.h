@@ -104,8 +104,9 @@ struct OptimizeReport {
   double simplify_seconds = 0.0;
   double verify_seconds = 0.0;
   double verify_cpu_seconds = 0.0;
-  // Set by the caller that loads and writes (the CLI): seconds, or -1. load_seconds
-  // leaves out curve_seconds, the load's decoding of the animation curves.
+  // Set by the run that loads and writes (run.h: optimizeFile; write_seconds also
+  // optimizeMemory): seconds, or -1. load_seconds leaves out curve_seconds, the
+  // load's decoding of the animation curves.
   double load_seconds = -1.0;
   double curve_seconds = -1.0;
   double write_seconds = -1.0;

@@ -66,8 +66,8 @@ struct CompareCli {
 
 struct SweepCli {
   std::string input;
-  std::string from = "0.001%";
-  std::string to = "2%";
+  std::string from = animopt::formatTolerance({animopt::SweepOptions().from_percent, true});
+  std::string to = animopt::formatTolerance({animopt::SweepOptions().to_percent, true});
   int steps = 12;
   bool json = false;
   std::string svg;
@@ -502,6 +502,16 @@ void useHugePages(char** argv) {
   // Only reached where exec failed: the tool runs on without.
 }
 
+// "film (0.01%), game (0.1%) or web (0.5%)": the library's presets.
+std::string presetHelp() {
+  const std::vector<std::string> names = animopt::presetNames();
+  std::string help;
+  for (size_t i = 0; i < names.size(); ++i)
+    help += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i] + " (" +
+            animopt::formatTolerance(animopt::presetBound(names[i]).value()) + ")";
+  return help;
+}
+
 // The optimize command's options, bound to *optimize.
 CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
   CLI::App* optimize_cmd = app->add_subcommand("optimize", "Simplify every animation channel and write a smaller glTF");
@@ -552,12 +562,14 @@ CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
                          "Simplify an output of animopt again at the same bound (by default it is left as it is: "
                          "its error budget is spent)");
   optimize_cmd->add_option("--max-error", optimize->options.max_error,
-                           "World-space bound (default 0.1%): largest displacement of any moved node or shell "
-                           "point, model units or N% of the reference size");
+                           "World-space bound (default " + animopt::formatTolerance(animopt::OptimizeOptions().max_error) +
+                               "): largest displacement of any moved node or shell point, model units or N% of the "
+                               "reference size");
   optimize_cmd->add_option("--shell-distance", optimize->options.shell_distance,
-                           "Distance of the shell points along each node's local axes (default 1%)");
-  optimize_cmd->add_option("--preset", optimize->options.preset, "film (0.01%), game (0.1%) or web (0.5%)")
-      ->check(CLI::IsMember({"film", "game", "web"}));
+                           "Distance of the shell points along each node's local axes (default " +
+                               animopt::formatTolerance(animopt::OptimizeOptions().shell_distance) + ")");
+  optimize_cmd->add_option("--preset", optimize->options.preset, presetHelp())
+      ->check(CLI::IsMember(animopt::presetNames()));
   optimize_cmd->add_option("--joint-error", optimize->options.joint_errors,
                            "PATTERN=BOUND: bound for nodes whose name matches (* and ?), e.g. 'Hand*=0.05%'; repeatable");
   optimize->per_channel_options.push_back(optimize_cmd->add_option("--criterion", optimize->options.criterion,

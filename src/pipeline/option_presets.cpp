@@ -7,16 +7,32 @@
 #include <cstdlib>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "animopt/options.h"
 
 namespace animopt {
 
+namespace {
+
+struct Preset {
+  const char* name;
+  double percent;  // of the reference size
+};
+constexpr Preset kPresets[] = {{"film", 0.01}, {"game", 0.1}, {"web", 0.5}};
+
+}  // namespace
+
 Result<Tolerance> presetBound(const std::string& name) {
-  if (name == "film") return Tolerance{0.01, true};
-  if (name == "game") return Tolerance{0.1, true};
-  if (name == "web") return Tolerance{0.5, true};
+  for (const Preset& preset : kPresets)
+    if (name == preset.name) return Tolerance{preset.percent, true};
   return usageError("--preset: '" + name + "' is not film, game or web");
+}
+
+std::vector<std::string> presetNames() {
+  std::vector<std::string> names;
+  for (const Preset& preset : kPresets) names.push_back(preset.name);
+  return names;
 }
 
 Result<OptimizeOptions> presetOptions(const std::string& name) {

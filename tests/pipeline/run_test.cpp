@@ -174,6 +174,7 @@ TEST(Presets, FilmGameWeb) {
     ASSERT_TRUE(resolved.ok());
     EXPECT_EQ(boundSpec(resolved.value()), boundSpec(options.value()));
   }
+  EXPECT_EQ(presetNames(), (std::vector<std::string>{"film", "game", "web"}));
   // game is the default bound.
   EXPECT_EQ(presetBound("game")->value, OptimizeOptions().max_error.value);
   EXPECT_EQ(presetBound("cinema").status().code(), StatusCode::kUsage);
