@@ -62,7 +62,7 @@ uint64_t writtenBytes(const gltf::Document& doc, const std::vector<SamplerStorag
   }
   gltf::SaveStats stats;
   Result<std::vector<gltf::OutputFile>> files =
-      gltf::saveMemory(doc, edits, gltf::FileFormat::kGlb, "out.glb", &stats);
+      gltf::saveMemory(doc, edits, gltf::FileFormat::kGlb, "out.glb", {}, &stats);
   EXPECT_TRUE(files.ok()) << files.status().message();
   return stats.animation_bytes;
 }
