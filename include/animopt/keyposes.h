@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "animopt/gltf/gltf_io.h"
-#include "animopt/optimize.h"
+#include "animopt/options.h"
 
 namespace animopt {
 

@@ -128,21 +128,18 @@ void projectionAxes(const std::vector<Figure>& figures, double* right, double* u
   }
 }
 
-}  // namespace
+// One row of the summary: a level of the selection, or the uniform samples.
+struct SummaryRow {
+  std::string label;  // "name: details"
+  std::vector<uint32_t> frames;
+  bool uniform;
+  std::string note;   // a third line, or empty
+};
 
-std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) {
-  const Rig rig = makeRig(doc, result.animation);
-  const std::vector<double>& times = result.frame_times;
-  const double t0 = times.front(), t1 = times.back(), duration = std::max(t1 - t0, 1e-9);
-
-  struct Row {
-    std::string label;  // "name: details"
-    std::vector<uint32_t> frames;
-    bool uniform;
-    std::string note;   // a third line, or empty
-  };
+// The rows, coarsest level first, the uniform samples of the finest count last.
+std::vector<SummaryRow> summaryRows(const KeyposeResult& result) {
   const bool min_error = result.selection == KeyposeSelection::kMinError;
-  std::vector<Row> rows;
+  std::vector<SummaryRow> rows;
   for (size_t l = 0; l < result.levels.size(); ++l) {
     const KeyposeLevel& level = result.levels[l];
     rows.push_back({format("level %.0f: %.0f postures, error %.3g%%", double(l), double(level.frames.size()),
@@ -154,6 +151,35 @@ std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) 
   rows.push_back({format("uniform: %.0f samples, error %.3g%%", double(finest.uniform_frames.size()),
                          100 * finest.uniform_error / result.reference_size),
                   finest.uniform_frames, true, std::string()});
+  return rows;
+}
+
+// The shared time axis below the rows: ticks every `step` seconds, labelled with the
+// clip's own times.
+std::string timeAxis(double axis_left, double axis_right, double axis_y, double t0, double duration,
+                     double x_per_second) {
+  std::string svg;
+  svg += format("<line x1=\"%.0f\" y1=\"%.1f\" x2=\"%.0f\" y2=\"%.1f\" stroke=\"#333\"/>\n", axis_left, axis_y, axis_right, axis_y);
+  const double step = duration <= 2 ? 0.25 : duration <= 5 ? 0.5 : duration <= 20 ? 2 : 10;
+  for (double t = 0; t <= duration + 1e-9; t += step) {
+    const double x = axis_left + t * x_per_second;
+    svg += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>", x, axis_y, x, axis_y + 5);
+    svg += format("<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"#333\" text-anchor=\"middle\">%.2f s</text>\n", x,
+                  axis_y + 17, t0 + t);
+  }
+  return svg;
+}
+
+}  // namespace
+
+std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) {
+  const Rig rig = makeRig(doc, result.animation);
+  const std::vector<double>& times = result.frame_times;
+  const double t0 = times.front(), t1 = times.back(), duration = std::max(t1 - t0, 1e-9);
+
+  const bool min_error = result.selection == KeyposeSelection::kMinError;
+  using Row = SummaryRow;
+  const std::vector<Row> rows = summaryRows(result);
 
   // Every figure drawn, for the projection and a common scale.
   std::vector<std::vector<Figure>> figures(rows.size());
@@ -273,14 +299,7 @@ std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result) 
   }
   // The shared time axis.
   const double axis_y = top + row_height * double(rows.size()) - row_gap + 26;
-  svg += format("<line x1=\"%.0f\" y1=\"%.1f\" x2=\"%.0f\" y2=\"%.1f\" stroke=\"#333\"/>\n", axis_left, axis_y, axis_right, axis_y);
-  const double step = duration <= 2 ? 0.25 : duration <= 5 ? 0.5 : duration <= 20 ? 2 : 10;
-  for (double t = 0; t <= duration + 1e-9; t += step) {
-    const double x = axis_left + t * x_per_second;
-    svg += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>", x, axis_y, x, axis_y + 5);
-    svg += format("<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"#333\" text-anchor=\"middle\">%.2f s</text>\n", x,
-                  axis_y + 17, t0 + t);
-  }
+  svg += timeAxis(axis_left, axis_right, axis_y, t0, duration, x_per_second);
   svg += "</svg>\n";
   return svg;
 }
