@@ -126,7 +126,7 @@ void reportKeptInput(OptimizeReport* report);
 void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);
 
 // Views of the report: the one-line summary, the -v table, the JSON report
-// (schema "animopt-report", version 1; see README).
+// (schema "animopt-report", version 1; see docs/report-schema.md).
 std::string reportSummary(const OptimizeReport& report);
 std::string reportTable(const OptimizeReport& report);
 std::string reportJson(const OptimizeReport& report);
