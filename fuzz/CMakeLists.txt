@@ -26,6 +26,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(draco REQUIRED)
 
 # UBSan findings abort (else they are only printed and libFuzzer never sees them).
 set(ANIMOPT_FUZZ_SANITIZE address,undefined)
@@ -38,8 +39,11 @@ file(GLOB ANIMOPT_PIPELINE_SOURCES CONFIGURE_DEPENDS ${ANIMOPT_ROOT}/src/pipelin
 # The library: instrumented for coverage (fuzzer-no-link: no main), sanitized.
 add_library(animopt_fuzzlib STATIC ${ANIMOPT_CORE_SOURCES} ${ANIMOPT_GLTF_SOURCES} ${ANIMOPT_PIPELINE_SOURCES})
 target_include_directories(animopt_fuzzlib PUBLIC ${ANIMOPT_ROOT}/include PRIVATE ${ANIMOPT_ROOT}/src)
+# Draco as in ../CMakeLists.txt (static: Debian's libdraco.so exports an older tinygltf);
+# the library's run (run.cpp: optimizeFile applies Draco) pulls draco.cpp into every
+# target that calls the run.
 target_link_libraries(animopt_fuzzlib PRIVATE glm::glm nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer
-                                              Eigen3::Eigen)
+                                              Eigen3::Eigen PUBLIC draco::draco_static)
 target_compile_options(animopt_fuzzlib PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers
                                                -fsanitize=fuzzer-no-link,${ANIMOPT_FUZZ_SANITIZE}
                                                ${ANIMOPT_FUZZ_FLAGS})
