@@ -59,19 +59,20 @@ std::vector<float> keptTimes(const gltf::Sampler& sampler, const SimplifyResult&
 }
 
 uint64_t valueBytesPerKey(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                          const SimplifyResult& r) {
-  const gltf::ComponentType type = storage.choices[storage.pick(tolerance)].type;
+                          const SimplifyResult& r, int choice) {
+  const gltf::ComponentType type = storage.choices[storage.index(tolerance, choice)].type;
   return uint64_t(sampler.curve.dimension) * (r.interpolation == Interpolation::kCubicSpline ? 3 : 1) *
          gltf::componentBytes(type);
 }
 
 uint64_t ownKeyBytes(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                     const SimplifyResult& r) {
-  return uint64_t(r.kept.size()) * (4 + valueBytesPerKey(sampler, storage, tolerance, r));
+                     const SimplifyResult& r, int choice) {
+  return uint64_t(r.kept.size()) * (4 + valueBytesPerKey(sampler, storage, tolerance, r, choice));
 }
 
 uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
-                                 const std::vector<double>& tolerance, const std::vector<SimplifyResult>& results) {
+                                 const std::vector<double>& tolerance, const std::vector<SimplifyResult>& results,
+                                 const std::vector<int>* choice) {
   uint64_t bytes = 0;
   std::set<std::vector<float>> time_sets;
   for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
@@ -83,14 +84,15 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
     const SimplifyResult& r = results[s];
     if (r.kept.empty()) continue;
     if (time_sets.insert(keptTimes(sampler, r)).second) bytes += 4 * r.kept.size();
-    bytes += r.kept.size() * valueBytesPerKey(sampler, storage[s], tolerance[s], r);
+    bytes += r.kept.size() * valueBytesPerKey(sampler, storage[s], tolerance[s], r, choice ? (*choice)[s] : -1);
   }
   return bytes;
 }
 
 bool shareFullKeySets(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
                       const std::vector<double>& tolerance, std::vector<SimplifyResult>* results,
-                      std::vector<std::pair<uint32_t, std::vector<uint32_t>>>* replaced) {
+                      std::vector<std::pair<uint32_t, std::vector<uint32_t>>>* replaced,
+                      const std::vector<int>* choice) {
   std::map<std::vector<float>, std::vector<uint32_t>> by_input;
   for (uint32_t s = 0; s < animation.samplers.size(); ++s) {
     const gltf::Sampler& sampler = animation.samplers[s];
@@ -113,7 +115,7 @@ bool shareFullKeySets(const gltf::Animation& animation, const std::vector<Sample
         grid_needed = true;
         continue;
       }
-      const gltf::ComponentType type = storage[s].choices[storage[s].pick(tolerance[s])].type;
+      const gltf::ComponentType type = storage[s].choices[storage[s].index(tolerance[s], choice ? (*choice)[s] : -1)].type;
       const uint64_t v = uint64_t(sampler.curve.dimension) * gltf::componentBytes(type);
       if (v * n < (4 + v) * k) {
         savings += int64_t((4 + v) * k) - int64_t(v * n);

@@ -34,18 +34,21 @@ std::vector<float> keptTimes(const gltf::Sampler& sampler, const SimplifyResult&
 
 // Bytes of one kept key's values as stored at `tolerance` (three values a key for
 // CUBICSPLINE).
+// choice: the storage choice (-1: picked by tolerance; see SamplerStorage::index).
 uint64_t valueBytesPerKey(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                          const SimplifyResult& r);
+                          const SimplifyResult& r, int choice = -1);
 
 // Bytes of a sampler's keys with times of their own: 4 a key, plus the values.
 uint64_t ownKeyBytes(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                     const SimplifyResult& r);
+                     const SimplifyResult& r, int choice = -1);
 
 // Bytes the animation's samplers will take as written: each distinct kept key set's
 // times once (the writer stores identical accessors once), the values in their
-// stored types, and the samplers that are not simplified as they are.
+// stored types, and the samplers that are not simplified as they are. choice: per
+// sampler its storage choice, or null (all picked by tolerance).
 uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
-                                 const std::vector<double>& tolerance, const std::vector<SimplifyResult>& results);
+                                 const std::vector<double>& tolerance, const std::vector<SimplifyResult>& results,
+                                 const std::vector<int>* choice = nullptr);
 
 // Shared key times: samplers whose inputs hold the same key times (often the same
 // accessor). A channel that keeps k of those N keys costs (4 + v) k bytes with its own
@@ -53,10 +56,12 @@ uint64_t estimatedAnimationBytes(const gltf::Animation& animation, const std::ve
 // accessor holds for all such channels. Where that is cheaper overall (the shared
 // times cost 4 N once), those channels keep every key: exact (but the storage
 // rounding), and under the world bound verified like any change.
-// replaced: where given, each changed sampler with the keys it kept before.
+// replaced: where given, each changed sampler with the keys it kept before. choice:
+// per sampler its storage choice, or null (all picked by tolerance).
 bool shareFullKeySets(const gltf::Animation& animation, const std::vector<SamplerStorage>& storage,
                       const std::vector<double>& tolerance, std::vector<SimplifyResult>* results,
-                      std::vector<std::pair<uint32_t, std::vector<uint32_t>>>* replaced = nullptr);
+                      std::vector<std::pair<uint32_t, std::vector<uint32_t>>>* replaced = nullptr,
+                      const std::vector<int>* choice = nullptr);
 
 // The distinct key times of the channels: the times a verification measures at.
 size_t sampleTimeCount(const std::vector<ChannelRef>& channels);

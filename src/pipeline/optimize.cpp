@@ -45,6 +45,7 @@ struct AnimationPlan {
   std::vector<double> tolerance;
   std::vector<SimplifyResult> simplified;
   std::vector<SamplerStorage> storage;
+  std::vector<int> choice;  // storage choice per sampler; -1: picked by tolerance (SamplerStorage::index)
 };
 
 // The report's fields known before any plan, and whether the input was optimized
@@ -105,6 +106,7 @@ void keepEverything(const gltf::Animation& animation, const OptimizeOptions& opt
     simplified[s].interpolation = curve.interpolation;
     tolerance[s] = 0.0;
     storage[s] = storageOf(animation.samplers[s], false);
+    plan->choice[s] = -1;
   }
   if (options.world_bound) animation_report->world = WorldErrorReport{true};
 }
@@ -125,8 +127,8 @@ WorldPlan planWorld(const gltf::Document& doc, uint32_t a, const OptimizeOptions
     // spans).
     WorldPlan other = WorldPlanner(doc, a, options, storage, bounds, cache).searchOptimal();
     other.passes += plan.passes;
-    if (estimatedAnimationBytes(animation, storage, other.tolerance, other.simplified) <
-        estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified))
+    if (estimatedAnimationBytes(animation, storage, other.tolerance, other.simplified, &other.choice) <
+        estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified, &plan.choice))
       plan = std::move(other);
     else plan.passes = other.passes;
   }
@@ -152,9 +154,11 @@ void planWorldBound(const gltf::Document& doc, uint32_t a, const OptimizeOptions
   report->verify_cpu_seconds += cache.verify_cpu_seconds;
   tolerance = std::move(plan.tolerance);
   simplified = std::move(plan.simplified);
+  animation_plan->choice = std::move(plan.choice);
+  const std::vector<int>& choice = animation_plan->choice;
   // The plan's results come unmeasured (see reduceSampler).
   detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
-    if (tolerance[s] >= 0) measureResult(animation.samplers[s], storage[s], tolerance[s], &simplified[s]);
+    if (tolerance[s] >= 0) measureResult(animation.samplers[s], storage[s], tolerance[s], &simplified[s], choice[s]);
   });
   animation_report->world = worldReport(doc, plan.error);
   animation_report->verify_passes = plan.passes;
@@ -208,7 +212,8 @@ std::vector<size_t> appendEdits(const gltf::Document& doc, uint32_t a, Animation
     const std::vector<uint32_t>& kept = simplified[s].kept;
     edit.interpolation = simplified[s].interpolation;
     edit.drop = kept.empty();
-    const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
+    const int forced = plan->choice[s];
+    const StorageChoice& choice = storage[s].choices[storage[s].index(tolerance[s], forced)];
     // Kept keys of a compact stored curve that it rounds plainly (none of its
     // exceptions): the writer's own rounding of the input's values to the type
     // writes the same codes (GltfSaveEdit.StoredCodesReadBackAsThemselves), so no
@@ -221,7 +226,7 @@ std::vector<size_t> appendEdits(const gltf::Document& doc, uint32_t a, Animation
       // or a constant's one key.
       edit.replace = true;
       edit.replacement = simplified[s].curve.keyCount() > 0 ? std::move(simplified[s].curve)
-                                                            : reducedCurve(sampler, storage[s], tolerance[s], simplified[s]);
+                                                            : reducedCurve(sampler, storage[s], tolerance[s], simplified[s], forced);
     }
     kept_count[s] = kept.size();
     edit.kept = std::move(simplified[s].kept);
@@ -282,10 +287,12 @@ void addChannelRows(const gltf::Document& doc, uint32_t a, const OptimizeOptions
         OptimizeOptions other = options;
         other.cubic = false;
         other.method = Method::kRecursiveSplit;
-        row.keys_split = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other).kept.size();
+        SamplerReduceOptions how;
+        how.choice = plan.choice[channel.sampler];
+        row.keys_split = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other, how).kept.size();
         other.method = Method::kOptimal;
         other.criterion = Criterion::kAbsolute;
-        row.keys_optimal = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other).kept.size();
+        row.keys_optimal = simplifySampler(sampler, storage[channel.sampler], row.tolerance, other, how).kept.size();
       }
       row.max_error = r.max_error;
       row.max_error_time = r.max_error_time;
@@ -314,6 +321,7 @@ void optimizeAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOpti
   plan.tolerance.assign(animation.samplers.size(), -1.0);
   plan.simplified.resize(animation.samplers.size());
   plan.storage.resize(animation.samplers.size());
+  plan.choice.assign(animation.samplers.size(), -1);
   std::vector<SamplerStorage>& storage = plan.storage;
   detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
     storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized);
@@ -331,7 +339,8 @@ void optimizeAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOpti
   // the animation keeps the input's.
   if (!report.already_optimized &&
       a < doc.animationBytesPerAnimation().size() &&
-      estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified) >= doc.animationBytesPerAnimation()[a]) {
+      estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified, &plan.choice) >=
+          doc.animationBytesPerAnimation()[a]) {
     keepEverything(animation, options, &plan, &animation_report);
     animation_report.kept_layout = true;
   }

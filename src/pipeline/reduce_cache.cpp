@@ -6,16 +6,17 @@
 
 namespace animopt::pipeline {
 
-bool SimplifyCache::find(size_t sampler, double tolerance, Method method, bool cubic, SimplifyResult* out) const {
+bool SimplifyCache::find(size_t sampler, double tolerance, Method method, bool cubic, SimplifyResult* out,
+                         int choice) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = results_.find(key(sampler, tolerance, method, cubic));
+  const auto it = results_.find(key(sampler, tolerance, method, cubic, choice));
   if (it == results_.end()) return false;
   *out = it->second;
   return true;
 }
 
 void SimplifyCache::insert(size_t sampler, double tolerance, Method method, bool cubic, const SimplifyResult& result,
-                           double seconds) {
+                           double seconds, int choice) {
   std::lock_guard<std::mutex> lock(mutex_);
   simplify_seconds += seconds;
   // The split alone is a cut of the tree, as quick to redo as to copy out: not held
@@ -24,13 +25,13 @@ void SimplifyCache::insert(size_t sampler, double tolerance, Method method, bool
   if (!hold_results) return;
   const size_t keys = result.kept.size() + result.curve.keyCount();
   if (held_ + keys > kMaxKeys) return;
-  if (results_.emplace(key(sampler, tolerance, method, cubic), result).second) held_ += keys;
+  if (results_.emplace(key(sampler, tolerance, method, cubic, choice), result).second) held_ += keys;
 }
 
-SimplifyCache::Key SimplifyCache::key(size_t sampler, double tolerance, Method method, bool cubic) {
+SimplifyCache::Key SimplifyCache::key(size_t sampler, double tolerance, Method method, bool cubic, int choice) {
   uint64_t bits;
   std::memcpy(&bits, &tolerance, sizeof(bits));
-  return Key(sampler, bits, int(method), cubic);
+  return Key(sampler, bits, int(method), cubic, choice);
 }
 
 const CurveSimplifier& SimplifyCache::tree(size_t s, size_t choice, const Curve& source, const OptimizeOptions& options) {

@@ -1,5 +1,5 @@
 // The memo of one animation's sampler reductions, by (sampler, tolerance, method,
-// cubic fits), and the split trees of the samplers' stored curves. A pure function's
+// cubic fits, storage choice), and the split trees of the samplers' stored curves. A pure function's
 // memo: the output is the same with or without it (tolerances in the path's error
 // units, compared bit for bit). Also the plan's timing and work counters (seconds;
 // sample times x points).
@@ -25,10 +25,11 @@ namespace animopt::pipeline {
 class SimplifyCache {
  public:
   // Thread-safe; a found result is copied out.
-  bool find(size_t sampler, double tolerance, Method method, bool cubic, SimplifyResult* out) const;
+  // choice: the storage choice the reduction was made with (-1: picked by tolerance).
+  bool find(size_t sampler, double tolerance, Method method, bool cubic, SimplifyResult* out, int choice = -1) const;
   // Thread-safe; seconds (the reduction's time) is added to simplify_seconds.
   void insert(size_t sampler, double tolerance, Method method, bool cubic, const SimplifyResult& result,
-              double seconds);
+              double seconds, int choice = -1);
 
   // The split tree of sampler s's stored curve `source` (storage choice `choice`),
   // built on first use. Thread-safe; the tree lives as long as the cache, and is
@@ -55,8 +56,8 @@ class SimplifyCache {
 
  private:
   static constexpr size_t kMaxKeys = size_t(1) << 24;
-  using Key = std::tuple<size_t, uint64_t, int, bool>;
-  static Key key(size_t sampler, double tolerance, Method method, bool cubic);
+  using Key = std::tuple<size_t, uint64_t, int, bool, int>;
+  static Key key(size_t sampler, double tolerance, Method method, bool cubic, int choice);
   mutable std::mutex mutex_;
   std::map<Key, SimplifyResult> results_;
   size_t held_ = 0;

@@ -95,9 +95,9 @@ Curve oneKey(const Curve& curve, const float* value) {
 }
 
 Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                   const SimplifyResult& result) {
+                   const SimplifyResult& result, int choice_index) {
   if (result.curve.keyCount() > 0) return result.curve;
-  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
+  const StorageChoice& choice = storage.choices[storage.index(tolerance, choice_index)];
   if (choice.original || !choice.compact)
     return selectKeys(choice.original ? sampler.curve : choice.curve, result.kept, result.interpolation);
   // selectKeys of the stored curve, from the kept keys alone: the input's, rounded
@@ -126,7 +126,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
   const bool allow_constant = how.allow_constant, measure = how.measure;
   const CurveSimplifier* tree = how.tree;
   const Curve* stored = how.stored;
-  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
+  const StorageChoice& choice = storage.choices[storage.index(tolerance, how.choice)];
   SimplifyOptions simplify_options;
   simplify_options.tolerance = std::max(0.0, tolerance - choice.error);
   simplify_options.criterion = options.criterion;
@@ -139,7 +139,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
   auto finish = [&](SimplifyResult r) {
     if (measure && !r.kept.empty() && (!choice.original || r.curve.keyCount() > 0)) {
       // The error against the input's values, as it will be stored.
-      const CurveError error = measureCurveError(input, reducedCurve(sampler, storage, tolerance, r));
+      const CurveError error = measureCurveError(input, reducedCurve(sampler, storage, tolerance, r, how.choice));
       r.max_error = error.max_error;
       r.max_error_time = error.time;
     }
@@ -213,12 +213,12 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
 }
 
 void measureResult(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                   SimplifyResult* r) {
+                   SimplifyResult* r, int choice_index) {
   if (r->kept.empty() || !sampler.simplifiable) return;
-  const StorageChoice& choice = storage.choices[storage.pick(tolerance)];
+  const StorageChoice& choice = storage.choices[storage.index(tolerance, choice_index)];
   CurveError error;
   if (!choice.original || r->curve.keyCount() > 0) {
-    error = measureCurveError(sampler.curve, reducedCurve(sampler, storage, tolerance, *r));
+    error = measureCurveError(sampler.curve, reducedCurve(sampler, storage, tolerance, *r, choice_index));
   } else {
     const bool cubic = sampler.curve.interpolation == Interpolation::kCubicSpline;
     error = measureCurveError(sampler.curve, selectKeys(sampler.curve, r->kept, r->interpolation), cubic ? kCubicCheckSubsamples : 0);
@@ -250,7 +250,7 @@ const float* restValueOf(const gltf::Document& doc, uint32_t a, size_t s) {
 
 SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, const std::vector<int>& rest_node,
                              const std::vector<SamplerStorage>& storage, double tolerance,
-                             const OptimizeOptions& options, SimplifyCache* cache) {
+                             const OptimizeOptions& options, SimplifyCache* cache, int choice_index) {
   const gltf::Animation& animation = doc.animations()[a];
   if (rest_node[s] >= 0) {
     Path path = Path::kTranslation;
@@ -260,11 +260,15 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
     if (deviation <= tolerance) return droppedResult(deviation);
   }
   SimplifyResult result;
-  if (cache == nullptr)
-    return simplifySampler(animation.samplers[s], storage[s], tolerance, options, {restValueOf(doc, a, s)});
-  if (cache->find(s, tolerance, options.method, options.cubic, &result)) return result;
+  if (cache == nullptr) {
+    SamplerReduceOptions how;
+    how.rest = restValueOf(doc, a, s);
+    how.choice = choice_index;
+    return simplifySampler(animation.samplers[s], storage[s], tolerance, options, how);
+  }
+  if (cache->find(s, tolerance, options.method, options.cubic, &result, choice_index)) return result;
   const gltf::Sampler& sampler = animation.samplers[s];
-  const size_t choice = storage[s].pick(tolerance);
+  const size_t choice = storage[s].index(tolerance, choice_index);
   const Curve& stored = storedCurveInto(sampler, storage[s].choices[choice], &threadStoredCurve());
   const CurveSimplifier& tree = cache->tree(s, choice, stored, options);
   const auto start = std::chrono::steady_clock::now();
@@ -273,8 +277,9 @@ SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, co
   how.tree = &tree;
   how.measure = false;
   how.stored = &stored;
+  how.choice = choice_index;
   result = simplifySampler(sampler, storage[s], tolerance, options, how);
-  cache->insert(s, tolerance, options.method, options.cubic, result, secondsSince(start));
+  cache->insert(s, tolerance, options.method, options.cubic, result, secondsSince(start), choice_index);
   if (cache->drop_trees) cache->dropTree(s, choice);
   return result;
 }

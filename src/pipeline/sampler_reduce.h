@@ -24,9 +24,10 @@ bool constantKey(const Curve& curve, double tolerance, uint32_t* key, double* de
 // A one-key curve: `value` at the curve's first time.
 Curve oneKey(const Curve& curve, const float* value);
 
-// The curve a result stands for, as it will be written and read back.
+// The curve a result stands for, as it will be written and read back (choice: the
+// storage choice it was made with, -1: storage.pick(tolerance); see SamplerStorage::index).
 Curve reducedCurve(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                   const SimplifyResult& result);
+                   const SimplifyResult& result, int choice = -1);
 
 // How simplifySampler runs (the defaults: a constant may be tried, simplifyCurve
 // from scratch, the result measured).
@@ -43,6 +44,9 @@ struct SamplerReduceOptions {
   bool measure = true;
   // The curve as stored (storedCurveInto of the picked choice), or null: made here.
   const Curve* stored = nullptr;
+  // The storage choice (an index of storage.choices whose error is below the
+  // tolerance), or -1: storage.pick(tolerance).
+  int choice = -1;
 };
 
 // The fewest bytes for one sampler at `tolerance`, from the input's values
@@ -59,7 +63,7 @@ SimplifyResult simplifySampler(const gltf::Sampler& sampler, const SamplerStorag
 // Measures a result simplifySampler left unmeasured: its error against the input's
 // values, as it will be stored (dropped samplers keep theirs).
 void measureResult(const gltf::Sampler& sampler, const SamplerStorage& storage, double tolerance,
-                   SimplifyResult* r);
+                   SimplifyResult* r, int choice = -1);
 
 // Per sampler of animation a: the node whose rest value it may be dropped to, or -1
 // (option off, shared by several channels, weights, passed through).
@@ -73,8 +77,9 @@ const float* restValueOf(const gltf::Document& doc, uint32_t a, size_t s);
 // rest_node[s] >= 0 and that holds, else simplifySampler. With a cache, a result
 // found there, else one reduced on the sampler's split tree and left unmeasured
 // (measureResult), then offered to the cache.
+// choice: the storage choice (-1: picked by tolerance).
 SimplifyResult reduceSampler(const gltf::Document& doc, uint32_t a, size_t s, const std::vector<int>& rest_node,
                              const std::vector<SamplerStorage>& storage, double tolerance,
-                             const OptimizeOptions& options, SimplifyCache* cache = nullptr);
+                             const OptimizeOptions& options, SimplifyCache* cache = nullptr, int choice = -1);
 
 }  // namespace animopt::pipeline

@@ -72,6 +72,10 @@ struct SamplerStorage {
       if (choices[i].original || choices[i].error <= storageShare(choices[i].type, cubic) * tolerance) return i;
     return choices.size() - 1;
   }
+
+  // The choice a plan holds for a sampler: `choice` where it is one (>= 0: chosen by
+  // the storage step of the planner), else pick(tolerance).
+  size_t index(double tolerance, int choice) const { return choice >= 0 ? size_t(choice) : pick(tolerance); }
 };
 
 // The nearest of the 16 floor/ceil roundings of quaternion `original` to steps of

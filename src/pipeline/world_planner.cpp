@@ -121,7 +121,8 @@ std::vector<double> WorldPlanner::baseTolerances(const std::vector<uint8_t>& liv
   return base;
 }
 
-WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance) {
+WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
+                                const std::vector<int>* choice_of) {
   releaseFreeMemory();
   std::vector<const Curve*> curve_of(samplers, nullptr);
   std::vector<KeyView> view_of(samplers);
@@ -129,11 +130,12 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
     const SimplifyResult& r = results[s];
     if (base[s] < 0 || r.kept.empty()) continue;
     const gltf::Sampler& sampler = animation.samplers[s];
-    const StorageChoice& choice = storage[s].choices[storage[s].pick(tolerance[s])];
+    const int forced = choice_of ? (*choice_of)[s] : -1;
+    const StorageChoice& choice = storage[s].choices[storage[s].index(tolerance[s], forced)];
     if (r.curve.keyCount() > 0) {
       curve_of[s] = &r.curve;
     } else if (r.interpolation == Interpolation::kCubicSpline) {
-      reduced[s] = reducedCurve(sampler, storage[s], tolerance[s], r);
+      reduced[s] = reducedCurve(sampler, storage[s], tolerance[s], r, forced);
       curve_of[s] = &reduced[s];
     } else {
       curve_of[s] = choice.original || choice.compact ? &sampler.curve : &choice.curve;
@@ -574,6 +576,7 @@ WorldPlan WorldPlanner::refine(WorldPlan* start) {
     balanceBudget();
     halveWhereFree();
     loosenOneByOne();
+    chooseStorageByPrice();
   }
   if (options.share_key_times) shareKeyTimes();
   return finish();
@@ -583,6 +586,8 @@ WorldPlan WorldPlanner::refine(WorldPlan* start) {
 void WorldPlanner::takePlan(WorldPlan* start) {
   best_results = std::move(start->simplified);
   best_tolerance = start->tolerance;
+  best_choice = start->choice;
+  best_choice.resize(samplers, -1);
   best_error = start->error;
   found = start->found;
   heavy = start->heavy;
@@ -764,8 +769,8 @@ bool WorldPlanner::tradable(size_t s) const {
 // 6. Shared key times where they cost fewer bytes, if the bound still holds.
 void WorldPlanner::shareKeyTimes() {
   results = best_results;
-  if (shareFullKeySets(animation, storage, best_tolerance, &results)) {
-    WorldError error = verify(results, best_tolerance);
+  if (shareFullKeySets(animation, storage, best_tolerance, &results, nullptr, &best_choice)) {
+    WorldError error = verify(results, best_tolerance, &best_choice);
     if (failingNodes(error).empty()) {
       best_results = std::move(results);
       best_error = std::move(error);
@@ -778,6 +783,8 @@ WorldPlan WorldPlanner::finish() {
   plan.passes = passes;
   plan.tolerance = best_tolerance;
   plan.simplified = std::move(best_results);
+  plan.choice = best_choice;
+  plan.choice.resize(samplers, -1);
   plan.error = best_error;
   plan.found = found;
   plan.heavy = heavy;

@@ -12,7 +12,8 @@
 //   3. where factor 1 fails: the channels above the failing nodes tighten;
 //   4. optimal spans and cubic fits at the tolerances found;
 //   then, on the winning plan only: 5a a budget balanced by cost, 5b trading budget
-//   for bytes channel by channel, and 6 shared key times. Every change is verified.
+//   for bytes channel by channel, 5c storage and keys chosen together by price
+//   (world_planner_storage.cpp), and 6 shared key times. Every change is verified.
 // Deterministic: the steps stop on counted work (sample times x points), never on
 // time, and the parallel reductions write one slot a sampler.
 #pragma once
@@ -112,6 +113,9 @@ struct WorldBounds {
 struct WorldPlan {
   std::vector<double> tolerance;
   std::vector<SimplifyResult> simplified;
+  // Per sampler its storage choice (an index of SamplerStorage::choices), or -1:
+  // picked by its tolerance (SamplerStorage::index).
+  std::vector<int> choice;
   WorldError error;
   int passes = 0;      // verifications run
   bool found = false;  // a plan that verifies (else every key, error 0)
@@ -190,6 +194,7 @@ class WorldPlanner {
   // (run, runWith) before it reads it.
   std::vector<SimplifyResult> results, best_results;
   std::vector<double> best_tolerance;
+  std::vector<int> best_choice;  // -1: picked by tolerance; set by step 5c
   WorldError best_error;
   bool found = false;
   bool heavy = false;
@@ -209,7 +214,8 @@ class WorldPlanner {
 
   // Shared helpers.
   std::vector<double> baseTolerances(const std::vector<uint8_t>& live);
-  WorldError verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance);
+  WorldError verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
+                    const std::vector<int>* choice = nullptr);
   std::vector<size_t> failingNodes(const WorldError& error) const;
   double worstShare(const WorldError& error) const;
   void reduceAll(const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out,
@@ -245,6 +251,19 @@ class WorldPlanner {
   void loosenOneByOne();          // 5b
   uint64_t bytesOf(size_t s, const SimplifyResult& r, double t) const;
   bool tradable(size_t s) const;
+  // 5c (world_planner_storage.cpp).
+  struct StorageCandidate {
+    double tolerance = 0;
+    int choice = -1;
+    double error = 0;   // measured, path's units
+    double bytes = 0;   // as priced (see storageCandidates)
+    SimplifyResult result;
+  };
+  void chooseStorageByPrice();
+  std::vector<double> subtreeRoom(const WorldError& error) const;
+  std::vector<std::vector<StorageCandidate>> storageCandidates(const std::vector<size_t>& in_play);
+  uint64_t sharedPlanBytes(std::vector<SimplifyResult>* results, const std::vector<double>& tolerance,
+                           const std::vector<int>& choice) const;
   void shareKeyTimes();           // 6
   WorldPlan finish();
 };

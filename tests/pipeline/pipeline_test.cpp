@@ -276,9 +276,10 @@ TEST(Report, JsonCarriesKeysBytesTolerancesAndWhere) {
     for (const auto& c : a["channel_reports"]) {
       EXPECT_LE(c["max_error"].get<double>(), c["tolerance"].get<double>());
       if (c["path"] == "rotation" && c["interpolation_after"] == "LINEAR") {
-        // Quantized to normalized SHORT (the default) unless the bound leaves no room.
-        const uint64_t value_bytes = c["component_after"] == "SHORT" ? 8 : 16;
-        EXPECT_TRUE(c["component_after"] == "SHORT" || c["component_after"] == "FLOAT") << c["component_after"];
+        // Quantized to normalized SHORT or BYTE (the default) unless the bound leaves no room.
+        const uint64_t value_bytes = c["component_after"] == "SHORT" ? 8 : c["component_after"] == "BYTE" ? 4 : 16;
+        EXPECT_TRUE(c["component_after"] == "SHORT" || c["component_after"] == "BYTE" || c["component_after"] == "FLOAT")
+            << c["component_after"];
         EXPECT_EQ(c["bytes_after"].get<uint64_t>(), c["keys_after"].get<uint64_t>() * (4 + value_bytes));
       }
     }

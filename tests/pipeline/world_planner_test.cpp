@@ -142,18 +142,28 @@ TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBound) {
   ASSERT_TRUE(refined.found);
   EXPECT_LE(refined.error.max_error, 0.01);
   for (double e : refined.error.node_max_error) EXPECT_LE(e, 0.01);
-  const uint64_t refined_bytes = estimatedAnimationBytes(animation, storage, refined.tolerance, refined.simplified);
-  // The budget steps change no key here; step 6 then has both swinging rotations
-  // keep all 17 keys with the shared input times: shareFullKeySets counts each
-  // channel's times as its own (16 x 4 bytes each), but these two already shared one
-  // kept-key set, so the estimate grows by 20 bytes (a known limit of that rule,
-  // pinned here; the verification only checks the bound).
+  const uint64_t refined_bytes =
+      estimatedAnimationBytes(animation, storage, refined.tolerance, refined.simplified, &refined.choice);
+  // Step 5c stores the two upper rotations as SHORT with every key on the input's
+  // shared times, the rounding taking the whole of their tolerance (the fixed rule
+  // of the steps before, a quarter of it, keeps FLOAT there: pick); the lower one
+  // stays BYTE at 6 keys, the translation one key. 408 bytes -> 404: 17 x 4 shared
+  // times + 2 x 17 x 8, 6 x (4 + 4), 4 + 12.
   EXPECT_EQ(searched_bytes, 408u);
-  EXPECT_EQ(refined_bytes, 428u);
+  EXPECT_EQ(refined_bytes, 404u);
+  auto typeOf = [&](size_t s) { return storage[s].choices[storage[s].index(refined.tolerance[s], refined.choice[s])].type; };
   std::vector<size_t> keys;
   for (const SimplifyResult& r : refined.simplified) keys.push_back(r.kept.size());
   EXPECT_EQ(keys, (std::vector<size_t>{17, 17, 6, 1}));
-  EXPECT_EQ(refined.passes, 16);
+  ASSERT_EQ(refined.choice.size(), 4u);
+  EXPECT_EQ(typeOf(0), gltf::ComponentType::kShort);
+  EXPECT_EQ(storage[0].choices[storage[0].pick(refined.tolerance[0])].type, gltf::ComponentType::kFloat);
+  EXPECT_DOUBLE_EQ(refined.tolerance[0], storage[0].choices[refined.choice[0]].error);
+  EXPECT_EQ(typeOf(1), gltf::ComponentType::kShort);
+  EXPECT_EQ(storage[1].choices[storage[1].pick(refined.tolerance[1])].type, gltf::ComponentType::kFloat);
+  EXPECT_EQ(typeOf(2), gltf::ComponentType::kByte);
+  EXPECT_EQ(refined.choice[3], -1);
+  EXPECT_EQ(refined.passes, 27);
 }
 
 TEST_F(WorldPlannerChain, ATightBoundKeepsMoreKeysThanALooseOne) {
