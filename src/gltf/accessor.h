@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -45,5 +46,14 @@ std::vector<uint64_t> animationAccessorBytes(const Json& root, uint64_t* out_tot
 // The size split of a document's JSON (see SizeSplit), for a file of file_bytes
 // whose JSON text is json_bytes long.
 SizeSplit sizeSplitOf(const Json& root, uint64_t json_bytes, uint64_t file_bytes);
+
+// The JSON text the animations take (docs/bytes.md, "Measures"): the byte length of each
+// object below written compactly (Json::dump() without indentation), plus 1 byte each for
+// the comma that separates it from the next: every object of "animations" in full, the
+// accessors only animation samplers use (none of forEachMeshAccessorRef's, nor a number in
+// *unknown_numbers when that is not null), and the bufferViews whose every accessor (sparse
+// parts included) is such an accessor and that nothing else names (images, Draco, an
+// unknown number). Never fails: malformed entries count as written.
+uint64_t animationJsonBytes(const Json& root, const std::set<uint64_t>* unknown_numbers);
 
 }  // namespace animopt::gltf

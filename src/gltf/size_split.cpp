@@ -1,5 +1,7 @@
-// Where a file's bytes go: animation times and values, meshes, images, JSON, other.
+// Where a file's bytes go: animation times and values, meshes, images, JSON, other; and the
+// JSON text the animations take (their cost is that plus their accessors' bytes).
 #include <set>
+#include <vector>
 
 #include "gltf/accessor.h"
 #include "gltf/document_impl.h"
@@ -75,6 +77,50 @@ SizeSplit sizeSplitOf(const Json& root, uint64_t json_bytes, uint64_t file_bytes
   return split;
 }
 
+uint64_t animationJsonBytes(const Json& root, const std::set<uint64_t>* unknown_numbers) {
+  const Json& accessors = rootArray(root, "accessors");
+  const Json& views = rootArray(root, "bufferViews");
+  constexpr uint8_t kAnimation = 1, kOther = 2;  // who uses an accessor or a bufferView
+  std::vector<uint8_t> accessor_use(accessors.size(), 0), view_use(views.size(), 0);
+  auto mark = [](std::vector<uint8_t>& use, int index, uint8_t who) {
+    if (index >= 0 && size_t(index) < use.size()) use[size_t(index)] |= who;
+  };
+  for (const Json& animation : rootArray(root, "animations"))
+    for (const Json& sampler : rootArray(animation, "samplers"))
+      if (sampler.is_object())
+        for (const char* key : {"input", "output"})
+          if (auto it = sampler.find(key); it != sampler.end()) mark(accessor_use, asIndex(*it), kAnimation);
+  forEachMeshAccessorRef(root, [&](const Json& index) { mark(accessor_use, asIndex(index), kOther); });
+  forEachOtherBufferViewRef(root, [&](const Json& index) { mark(view_use, asIndex(index), kOther); });
+  if (unknown_numbers)
+    for (uint64_t n : *unknown_numbers) {
+      if (n < accessor_use.size()) accessor_use[size_t(n)] |= kOther;
+      if (n < view_use.size()) view_use[size_t(n)] |= kOther;
+    }
+  // A bufferView read by an accessor that is not animation-only (or by none) is shared.
+  for (size_t a = 0; a < accessors.size(); ++a) {
+    const uint8_t who = accessor_use[a] == kAnimation ? kAnimation : kOther;
+    forEachAccessorBufferViewRef(accessors[a], [&](const Json& index) { mark(view_use, asIndex(index), who); });
+  }
+  // Replacing invalid UTF-8 rather than throwing: the parser has already refused it.
+  auto text = [](const Json& object) {
+    return uint64_t(object.dump(-1, ' ', false, Json::error_handler_t::replace).size()) + 1;
+  };
+  uint64_t total = 0;
+  for (const Json& animation : rootArray(root, "animations")) total += text(animation);
+  for (size_t a = 0; a < accessors.size(); ++a)
+    if (accessor_use[a] == kAnimation) total += text(accessors[a]);
+  for (size_t v = 0; v < views.size(); ++v)
+    if (view_use[v] == kAnimation) total += text(views[v]);
+  return total;
+}
+
 SizeSplit Document::sizeSplit() const { return sizeSplitOf(impl_->json, impl_->json_bytes, impl_->file_bytes); }
+
+uint64_t Document::animationJsonBytes() const {
+  return gltf::animationJsonBytes(impl_->json, impl_->unknown_references ? &impl_->unknown_numbers : nullptr);
+}
+
+uint64_t Document::animationCost() const { return animationBytes() + animationJsonBytes(); }
 
 }  // namespace animopt::gltf

@@ -251,7 +251,10 @@ std::string inspectText(const gltf::Document& doc) {
                            doc.path().c_str(), doc.format() == gltf::FileFormat::kGlb ? "GLB" : "glTF",
                            bytesText(doc.fileBytes()).c_str(), doc.nodes().size(), doc.skins().size(),
                            doc.animations().size(), doc.referenceSize(), doc.referenceBasis().c_str());
-  out += format("  animation bytes %s\n", bytesText(doc.animationBytes()).c_str());
+  const uint64_t animation_json = doc.animationJsonBytes();
+  out += format("  animation bytes %s, animation cost %s (the bytes plus %s of JSON)\n",
+                bytesText(doc.animationBytes()).c_str(), bytesText(doc.animationBytes() + animation_json).c_str(),
+                bytesText(animation_json).c_str());
   for (size_t a = 0; a < doc.animations().size(); ++a) {
     const gltf::Animation& animation = doc.animations()[a];
     double start = 0, end = 0;
@@ -294,6 +297,9 @@ std::string inspectJson(const gltf::Document& doc) {
   j["file_bytes"] = doc.fileBytes();
   j["json_bytes"] = doc.jsonBytes();
   j["animation_bytes"] = doc.animationBytes();
+  const uint64_t animation_json = doc.animationJsonBytes();
+  j["animation_json_bytes"] = animation_json;
+  j["animation_cost"] = doc.animationBytes() + animation_json;
   j["nodes"] = doc.nodes().size();
   j["skins"] = doc.skins().size();
   j["reference"] = {{"size", doc.referenceSize()}, {"basis", doc.referenceBasis()}};

@@ -42,6 +42,9 @@ cli_test(optimize_verbose 0 "animation 0 'Walk' +rotation +24 " -- ${TOOL} optim
 cli_test(copy 0 "rigid.gltf -> .*rigid_copy.glb" -- ${TOOL} copy ${SAMPLES}/rigid.gltf ${WORK}/rigid_copy.glb)
 cli_test(inspect 0 "animation 0 'Walk': 26 channels, 26 samplers, 9386 keys" -- ${TOOL} inspect ${SAMPLES}/walker.glb)
 cli_test(inspect_json 0 "\"schema\": \"animopt-inspect\"" -- ${TOOL} inspect --json ${SAMPLES}/walker.glb)
+# The animation cost (docs/bytes.md, "Measures"): bytes 159864 plus 6940 of JSON.
+cli_test(inspect_cost 0 "\"animation_cost\": 166804," -- ${TOOL} inspect --json ${SAMPLES}/walker.glb)
+cli_test(inspect_cost_text 0 "animation bytes 156.1 KiB, animation cost 162.9 KiB \\(the bytes plus 6.8 KiB of JSON\\)" -- ${TOOL} inspect ${SAMPLES}/walker.glb)
 
 # External images go along when the output is in another folder.
 file(MAKE_DIRECTORY ${WORK}/images/tex ${WORK}/images_out)

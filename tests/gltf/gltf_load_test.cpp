@@ -1160,6 +1160,78 @@ TEST(GltfDocument, LoadFileErrors) {
   EXPECT_LOAD_ERROR(loadFile(dir.file("big.glb"), options), kInvalid, "exceeds the limit of 100 bytes");
 }
 
+// ---- Animation cost (docs/bytes.md, "Measures") -------------------------------
+
+// One node with a mesh, animated by a translation and a rotation of 2 keys each. The
+// times (accessor 1) share bufferView 1 with the translations (accessor 2); the
+// rotations (accessor 3) have bufferView 2 to themselves. With `times_in_mesh`, the
+// mesh also reads the times as its attribute _TIME.
+GltfBuilder costDocument(bool times_in_mesh) {
+  GltfBuilder b;
+  b.json = OJson::parse(std::string(R"({"asset":{"version":"2.0"},"nodes":[{"mesh":0}],)") +
+                        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0)" + (times_in_mesh ? R"(,"_TIME":1)" : "") +
+                        R"(}}]}],"accessors":[)"
+                        R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)"
+                        R"({"bufferView":1,"componentType":5126,"count":2,"type":"SCALAR"},)"
+                        R"({"bufferView":1,"byteOffset":8,"componentType":5126,"count":2,"type":"VEC3"},)"
+                        R"({"bufferView":2,"componentType":5126,"count":2,"type":"VEC4"}],)"
+                        R"("bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":32},)"
+                        R"({"buffer":0,"byteOffset":68,"byteLength":32}],)"
+                        R"("animations":[{"name":"A","channels":[{"sampler":0,"target":{"node":0,"path":"translation"}},)"
+                        R"({"sampler":1,"target":{"node":0,"path":"rotation"}}],)"
+                        R"("samplers":[{"input":1,"output":2},{"input":1,"output":3}]}]})");
+  const std::vector<float> floats = {0, 0, 0, 1, 0, 0, 0, 1, 0,  // positions
+                                     0, 1,                       // times
+                                     0, 0, 0, 1, 2, 3,           // translations
+                                     0, 0, 0, 1, 0, 0, 0, 1};    // rotations
+  b.bin = toBytes(floats);
+  return b;
+}
+
+// Animation bytes: times 2 x 4 + translations 2 x 12 + rotations 2 x 16 = 64.
+// JSON text, each object compact plus its comma:
+//   the animation: {"name":"A",  12 + "channels":[  12 + channel 0 54 ({"sampler":0, 13
+//     "target":{ 10 "node":0, 9 "path":"translation" 20 }} 2) + , 1 + channel 1 51
+//     ("rotation" is 3 shorter) + ], 2 + "samplers":[ 12 + {"input":1,"output":2} 22 + , 1
+//     + 22 + ]} 2 = 191, + 1 = 192;
+//   accessor 2: {"bufferView":1, 16 "byteOffset":8, 15 "componentType":5126, 21 "count":2, 10
+//     "type":"VEC3"} 14 = 76, + 1 = 77;  accessor 3: 16 + 21 + 10 + 14 = 61, + 1 = 62;
+//   bufferView 2: {"buffer":0, 12 "byteOffset":68, 16 "byteLength":32} 16 = 44, + 1 = 45;
+//   accessor 1 (16 + 21 + 10 + "type":"SCALAR"} 16 = 63, + 1 = 64) and bufferView 1 (44 + 1 =
+//     45) count only when the mesh does not read the times.
+// With the mesh reading them: 192 + 77 + 62 + 45 = 376 of JSON, cost 64 + 376 = 440. Without:
+// 376 + 64 + 45 = 485, cost 549. Accessor 0 and bufferView 0 (the mesh's) never count.
+TEST(AnimationCost, CountsTheJsonOfWhatOnlyTheAnimationsUse) {
+  for (bool times_in_mesh : {true, false}) {
+    Result<Document> doc = loadGlb(costDocument(times_in_mesh));
+    ASSERT_LOADS(doc);
+    EXPECT_EQ(doc->animationBytes(), 64u);
+    EXPECT_EQ(doc->animationJsonBytes(), times_in_mesh ? 376u : 485u);
+    EXPECT_EQ(doc->animationCost(), times_in_mesh ? 440u : 549u);
+  }
+}
+
+// An image in bufferView 2 (with the rotations) keeps that bufferView out: 376 - 45 = 331.
+TEST(AnimationCost, ABufferViewAnImageReadsIsNotTheAnimations) {
+  GltfBuilder b = costDocument(true);
+  b.json["images"] = OJson::array({{{"bufferView", 2}, {"mimeType", "image/png"}}});
+  Result<Document> doc = loadGlb(b);
+  ASSERT_LOADS(doc);
+  EXPECT_EQ(doc->animationJsonBytes(), 331u);
+}
+
+// Pinned on the bundled walker: 26 channels, 26 samplers over 32 accessors in 32
+// bufferViews, none of them read by the mesh or the skin (all 32 of each count). The
+// JSON figure was checked once by an independent count (Python's json.dumps with
+// separators (',', ':') over the GLB's JSON chunk): a regression check, not a target.
+TEST(AnimationCost, Walker) {
+  Result<Document> doc = loadFile(std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb");
+  ASSERT_LOADS(doc);
+  EXPECT_EQ(doc->animationBytes(), 159864u);
+  EXPECT_EQ(doc->animationJsonBytes(), 6940u);
+  EXPECT_EQ(doc->animationCost(), 166804u);
+}
+
 // ---- Shared data ---------------------------------------------------------------
 
 TEST(GltfSharedData, EveryFileLoads) {

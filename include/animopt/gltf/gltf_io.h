@@ -104,6 +104,11 @@ class Document {
   uint64_t animationBytes() const;      // bytes of the accessors that animation samplers use
   const std::vector<uint64_t>& animationBytesPerAnimation() const;  // the same per animation
   uint64_t jsonBytes() const;           // bytes of the JSON text
+  // Bytes of the JSON text of the animations and of the accessors and bufferViews only
+  // they use, each object written compactly plus 1 byte for its comma (docs/bytes.md,
+  // "Measures"); computed from the JSON on each call.
+  uint64_t animationJsonBytes() const;
+  uint64_t animationCost() const;       // animationBytes() + animationJsonBytes(), in bytes
   std::string generator() const;        // asset.generator, or "" when absent
   SizeSplit sizeSplit() const;          // of the input as loaded
   double curveSeconds() const;          // of the load's time: decoding the animation curves
