@@ -28,7 +28,13 @@ namespace {
 // The simplifier tolerances tried above each choice's rounding error, as multiples
 // of the channel's tolerance in the plan: 0 (every key), then 2^(k/2) for k in
 // [kGridLow, kGridHigh].
-constexpr int kGridLow = -8, kGridHigh = 8;
+constexpr int kGridLow = -6, kGridHigh = 6;
+// Within this many steps of the plan's tolerance every step is tried, further out
+// every other one.
+constexpr int kDenseGrid = 2;
+// See storageCandidates: a larger type is not tried where a smaller one's rounding
+// takes at most this share of the simplifier's tolerance.
+constexpr double kDominatedShare = 0.0;
 
 // Bisection steps of the price (as kBalanceSteps).
 constexpr int kPriceSteps = 12;
@@ -81,8 +87,17 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
       const double rounding = st.choices[c].original ? 0.0 : st.choices[c].error;
       if (!lengthUnseen(s, c)) trials.push_back({s, int(c), rounding});
       for (int k = kGridLow; k <= kGridHigh; ++k) {
-        const double t = rounding + best_tolerance[s] * std::pow(2.0, 0.5 * k);
-        if (!lengthUnseen(s, c) || rounding <= storageShare(st.choices[c].type, st.cubic) * t) trials.push_back({s, int(c), t});
+        if (std::abs(k) > kDenseGrid && k % 2 != 0) continue;
+        const double simplifier = best_tolerance[s] * std::pow(2.0, 0.5 * k);
+        const double t = rounding + simplifier;
+        if (lengthUnseen(s, c) && rounding > storageShare(st.choices[c].type, st.cubic) * t) continue;
+        // A larger type at a tolerance where a smaller one's rounding takes at most
+        // kDominatedShare of it: the smaller one keeps about as many keys, in fewer bytes.
+        bool dominated = false;
+        for (size_t d = 0; d < c && !dominated; ++d)
+          dominated = !lengthUnseen(s, d) && gltf::componentBytes(st.choices[d].type) < gltf::componentBytes(st.choices[c].type) &&
+                      st.choices[d].error <= kDominatedShare * simplifier;
+        if (!dominated) trials.push_back({s, int(c), t});
       }
     }
   }
