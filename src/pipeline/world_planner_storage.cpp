@@ -32,9 +32,6 @@ constexpr int kGridLow = -6, kGridHigh = 6;
 // Within this many steps of the plan's tolerance every step is tried, further out
 // every other one.
 constexpr int kDenseGrid = 2;
-// See storageCandidates: a larger type is not tried where a smaller one's rounding
-// takes at most this share of the simplifier's tolerance.
-constexpr double kDominatedShare = 0.0;
 
 // Bisection steps of the price (as kBalanceSteps).
 constexpr int kPriceSteps = 12;
@@ -91,13 +88,7 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
         const double simplifier = best_tolerance[s] * std::pow(2.0, 0.5 * k);
         const double t = rounding + simplifier;
         if (lengthUnseen(s, c) && rounding > storageShare(st.choices[c].type, st.cubic) * t) continue;
-        // A larger type at a tolerance where a smaller one's rounding takes at most
-        // kDominatedShare of it: the smaller one keeps about as many keys, in fewer bytes.
-        bool dominated = false;
-        for (size_t d = 0; d < c && !dominated; ++d)
-          dominated = !lengthUnseen(s, d) && gltf::componentBytes(st.choices[d].type) < gltf::componentBytes(st.choices[c].type) &&
-                      st.choices[d].error <= kDominatedShare * simplifier;
-        if (!dominated) trials.push_back({s, int(c), t});
+        trials.push_back({s, int(c), t});
       }
     }
   }

@@ -228,7 +228,9 @@ TEST(WorldBound, PerJointOverrides) {
   }
 }
 
-TEST(WorldBound, PresetsOrderTheKeyCounts) {
+// Looser presets write fewer animation bytes (not always fewer keys: step 5c may
+// keep every key of a channel on shared times, in fewer bytes than a sparse set).
+TEST(WorldBound, PresetsOrderTheAnimationBytes) {
   auto doc = gltf::loadFile(std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb");
   ASSERT_TRUE(doc.ok());
   uint64_t previous = UINT64_MAX;
@@ -237,8 +239,8 @@ TEST(WorldBound, PresetsOrderTheKeyCounts) {
     options.max_error = {percent, true};
     const Outcome o = optimizeAndCompare(doc.value(), options);
     EXPECT_TRUE(o.compare.within) << percent;
-    EXPECT_LT(o.report.keys_after, previous) << percent;
-    previous = o.report.keys_after;
+    EXPECT_LT(o.output.animationBytes(), previous) << percent;
+    previous = o.output.animationBytes();
     EXPECT_LE(o.report.world.max_error, o.report.max_error);
     EXPECT_GT(o.report.world.max_error, 0.3 * o.report.max_error) << "the budget is used";
   }
