@@ -50,6 +50,12 @@ struct SweepReport {
     std::string tool;
     double max_error = 0.0;
     uint64_t animation_bytes = 0;
+    // animopt optimize at exactly the peer's error (where measured): its animation
+    // bytes and the error it reaches (% of the reference size). The peer's point lies
+    // on or above animopt's curve where animopt_bytes <= animation_bytes.
+    bool animopt_measured = false;
+    uint64_t animopt_bytes = 0;
+    double animopt_error = 0.0;
   };
   std::vector<Peer> peers;
 };
@@ -64,10 +70,14 @@ Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions&
 // sweep --peers: gltfpack and gltf-transform resample, where they are on PATH, run on
 // `input` (the file doc was loaded from) at their defaults; each output, read with
 // `load`, is compared with doc (CompareOptions' defaults) and becomes a point of
-// report->peers (its world error and animation bytes). Returns warnings: no tool on
-// PATH, or a tool that failed (left out).
+// report->peers (its world error and animation bytes). Where `options` is given,
+// animopt is also run at exactly each peer's error (in model units; an error of 0 as
+// 1e-9 of the reference size) with options.optimize, and that point recorded
+// (Peer::animopt_bytes). Returns warnings: no tool on PATH, or a tool that failed
+// (left out).
 std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
-                                       const gltf::LoadOptions& load, SweepReport* report);
+                                       const gltf::LoadOptions& load, SweepReport* report,
+                                       const SweepOptions* options = nullptr);
 
 // A table, one row a bound; JSON (schema animopt-sweep, version 1: {"rows": [{tolerance,
 // keys, animation_bytes, file_bytes, max_error}, ...]} with tolerance and max_error in

@@ -374,7 +374,7 @@ int runSweep(const SweepCli& cli) {
   animopt::Result<animopt::SweepReport> report = animopt::sweepDocument(doc.value(), options);
   if (!report.ok()) return fail(report.status());
   if (cli.peers) {
-    for (const std::string& warning : animopt::addSweepPeers(doc.value(), cli.input, loadOptions(), &report.value()))
+    for (const std::string& warning : animopt::addSweepPeers(doc.value(), cli.input, loadOptions(), &report.value(), &options))
       std::fprintf(stderr, "warning: --peers: %s\n", warning.c_str());
   }
   if (!cli.svg.empty()) {

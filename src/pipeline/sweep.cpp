@@ -89,10 +89,17 @@ std::string sweepText(const SweepReport& r) {
     out += format("%10.0f (%5.1f%%)  ", double(row.file_bytes), percentOf(row.file_bytes, r.file_bytes_before));
     out += format("%.4g%%", row.max_error) + (row.kept_input ? "  (input kept: nothing smaller)" : "") + "\n";
   }
-  for (const SweepReport::Peer& peer : r.peers)
+  for (const SweepReport::Peer& peer : r.peers) {
     out += "  " + peer.tool + ": " +
-           format("%.0f animation bytes (%.1f%%), error %.4g%%\n", double(peer.animation_bytes),
+           format("%.0f animation bytes (%.1f%%), error %.4g%%", double(peer.animation_bytes),
                   percentOf(peer.animation_bytes, r.animation_bytes_before), peer.max_error);
+    if (peer.animopt_measured)
+      out += format("; animopt at that error: %.0f animation bytes (%.2f of the peer's), error %.4g%%: ",
+                    double(peer.animopt_bytes), double(peer.animopt_bytes) / std::max(1.0, double(peer.animation_bytes)),
+                    peer.animopt_error) +
+             (peer.animopt_bytes <= peer.animation_bytes ? "on or above animopt's curve" : "below animopt's curve");
+    out += "\n";
+  }
   return out;
 }
 
@@ -115,8 +122,14 @@ std::string sweepJson(const SweepReport& r) {
                              {"max_error", row.max_error},
                              {"kept_input", row.kept_input}});
   j["peers"] = Json::array();
-  for (const SweepReport::Peer& peer : r.peers)
-    j["peers"].push_back(Json{{"tool", peer.tool}, {"max_error", peer.max_error}, {"animation_bytes", peer.animation_bytes}});
+  for (const SweepReport::Peer& peer : r.peers) {
+    Json p = {{"tool", peer.tool}, {"max_error", peer.max_error}, {"animation_bytes", peer.animation_bytes}};
+    if (peer.animopt_measured) {
+      p["animopt_at_its_error"] = Json{{"animation_bytes", peer.animopt_bytes}, {"max_error", peer.animopt_error}};
+      p["on_or_above_animopt"] = peer.animopt_bytes <= peer.animation_bytes;
+    }
+    j["peers"].push_back(p);
+  }
   return j.dump(2) + "\n";
 }
 
@@ -197,6 +210,11 @@ std::string sweepSvg(const SweepReport& r) {
     const double x = px(std::max(p.max_error, std::pow(10.0, x_lo))), y = py(percentOf(p.animation_bytes, r.animation_bytes_before));
     s += format("<rect x=\"%.1f\" y=\"%.1f\" width=\"7\" height=\"7\" fill=\"#c0392b\"/>\n", x - 3.5, y - 3.5);
     s += format("<text x=\"%.1f\" y=\"%.1f\" fill=\"#c0392b\">", x + 6, y - 4) + escape(p.tool) + "</text>\n";
+    if (p.animopt_measured)  // animopt at exactly the peer's error: an open circle below (or above) it
+      s += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"white\" stroke=\"#1f5fbf\" stroke-width=\"2\">", x,
+                  py(percentOf(p.animopt_bytes, r.animation_bytes_before))) +
+           "<title>" + escape("animopt at " + p.tool + "'s error: ") +
+           format("%.1f%% of the animation bytes", percentOf(p.animopt_bytes, r.animation_bytes_before)) + "</title></circle>\n";
   }
   // Legend.
   s += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" fill=\"#1f5fbf\"/>", kLeft + pw - 150, kTop + 16) +

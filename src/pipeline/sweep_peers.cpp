@@ -57,7 +57,8 @@ bool onPath(const std::string& tool) {
 }  // namespace
 
 std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
-                                       const gltf::LoadOptions& load, SweepReport* report) {
+                                       const gltf::LoadOptions& load, SweepReport* report,
+                                       const SweepOptions* options) {
   struct Peer {
     std::string label;
     std::vector<std::string> args;  // OUT stands for the output path
@@ -83,9 +84,28 @@ std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::str
     const CompareReport compared = compareDocuments(doc, written.value(), CompareOptions());
     double worst = 0;
     for (const CompareAnimation& a : compared.animations) worst = std::max(worst, a.world.max_error);
-    report->peers.push_back({peer.label, 100.0 * worst / std::max(compared.reference_size, 1e-300),
-                             written->animationBytes()});
+    SweepReport::Peer point;
+    point.tool = peer.label;
+    point.max_error = 100.0 * worst / std::max(compared.reference_size, 1e-300);
+    point.animation_bytes = written->animationBytes();
     std::remove(output.c_str());
+    if (options != nullptr) {
+      RunOptions run_options;
+      run_options.optimize = options->optimize;
+      run_options.optimize.world_bound = true;
+      run_options.optimize.max_error = Tolerance{worst > 0 ? worst : 1e-9 * doc.referenceSize(), false};
+      const std::string name = doc.path().substr(doc.path().find_last_of('/') + 1);
+      Result<RunResult> run = optimizeMemory(doc, doc.format(), name, run_options);
+      if (!run.ok()) {
+        warnings.push_back(peer.label + ": animopt at its error: " + run.status().message());
+      } else {
+        point.animopt_measured = true;
+        point.animopt_bytes = run->kept_input ? doc.animationBytes() : run->report.animation_bytes_after;
+        point.animopt_error = run->kept_input ? 0.0
+                                              : 100.0 * run->report.world.max_error / std::max(doc.referenceSize(), 1e-300);
+      }
+    }
+    report->peers.push_back(point);
   }
   rmdir(folder);
   return warnings;

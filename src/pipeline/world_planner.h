@@ -261,7 +261,8 @@ class WorldPlanner {
   };
   void chooseStorageByPrice();
   std::vector<double> subtreeRoom(const WorldError& error) const;
-  std::vector<std::vector<StorageCandidate>> storageCandidates(const std::vector<size_t>& in_play);
+  std::vector<std::vector<StorageCandidate>> storageCandidates(const std::vector<size_t>& in_play,
+                                                               std::vector<size_t>* own_index);
   uint64_t sharedPlanBytes(std::vector<SimplifyResult>* results, const std::vector<double>& tolerance,
                            const std::vector<int>& choice) const;
   void shareKeyTimes();           // 6

@@ -60,7 +60,7 @@ uint64_t WorldPlanner::sharedPlanBytes(std::vector<SimplifyResult>* results, con
 // key is kept and other samplers share the input's key times, the values and that
 // share of the times.
 std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCandidates(
-    const std::vector<size_t>& in_play) {
+    const std::vector<size_t>& in_play, std::vector<size_t>* own_index) {
   std::map<std::vector<float>, size_t> sharing;
   for (const gltf::Sampler& sampler : animation.samplers)
     if (sampler.simplifiable) ++sharing[sampler.curve.times.vector()];
@@ -137,13 +137,31 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
   std::vector<std::vector<StorageCandidate>> all_of(samplers);
   for (size_t i = 0; i < trials.size(); ++i)
     if (made[i].result.kept.size() >= 2) all_of[trials[i].sampler].push_back(std::move(made[i]));
+  own_index->assign(samplers, 0);
   for (size_t s : in_play) {
+    // The plan's own result, kept on the frontier where it is off it (the one-by-one
+    // step may start there).
+    StorageCandidate own;
+    own.tolerance = best_tolerance[s];
+    own.choice = best_choice[s];
+    own.result = best_results[s];
+    measureResult(animation.samplers[s], storage[s], own.tolerance, &own.result, own.choice);
+    own.error = own.result.max_error;
+    own.bytes = -1;  // marks it (its bytes are set below)
     std::vector<StorageCandidate>& all = all_of[s];
+    all.push_back(std::move(own));
     std::stable_sort(all.begin(), all.end(), [](const StorageCandidate& x, const StorageCandidate& y) {
       return x.error != y.error ? x.error < y.error : x.bytes < y.bytes;
     });
-    for (StorageCandidate& c : all)
-      if (frontier[s].empty() || c.bytes < frontier[s].back().bytes) frontier[s].push_back(std::move(c));
+    for (StorageCandidate& c : all) {
+      if (c.bytes < 0) {
+        c.bytes = double(ownKeyBytes(animation.samplers[s], storage[s], c.tolerance, c.result, c.choice));
+        (*own_index)[s] = frontier[s].size();
+        frontier[s].push_back(std::move(c));
+      } else if (frontier[s].empty() || c.bytes < frontier[s].back().bytes) {
+        frontier[s].push_back(std::move(c));
+      }
+    }
   }
   return frontier;
 }
@@ -172,7 +190,8 @@ void WorldPlanner::chooseStorageByPrice() {
     if (base[s] >= 0 && live[s] && world_unit[s] > 0 && tradable(s) && animation.samplers[s].simplifiable)
       in_play.push_back(s);
   if (in_play.empty()) return;
-  const std::vector<std::vector<StorageCandidate>> frontier = storageCandidates(in_play);
+  std::vector<size_t> own_index;
+  const std::vector<std::vector<StorageCandidate>> frontier = storageCandidates(in_play, &own_index);
   double lo_rate = HUGE_VAL, hi_rate = 0;
   for (size_t s : in_play)
     for (size_t j = 1; j < frontier[s].size(); ++j) {
@@ -241,7 +260,15 @@ void WorldPlanner::chooseStorageByPrice() {
     if (tryPlan(pick, true)) hi = std::log(lambda);
     else lo = std::log(lambda);  // too loose: a higher price
   }
-  if (!improved) return;
+  if (!improved) {
+    // No price gave fewer bytes: the one-by-one step starts from the plan itself
+    // (each channel's own candidate), as verified before this step.
+    for (size_t s : in_play) at[s] = own_index[s];
+    found_tolerance = best_tolerance;
+    found_choice = best_choice;
+    found_results = best_results;
+    found_error = best_error;
+  }
 
   // Then one by one, the most bytes saved first: each channel takes its candidate of
   // fewest bytes whose added error (times world_unit) fits the room its subtree has
@@ -258,7 +285,7 @@ void WorldPlanner::chooseStorageByPrice() {
       const double limit = now.error * world_unit[s] + room[s];
       size_t j = at[s];
       while (j + 1 < frontier[s].size() && frontier[s][j + 1].error * world_unit[s] <= limit) ++j;
-      if (j != at[s]) gains.push_back({now.bytes - frontier[s][j].bytes, s, j});
+      if (j != at[s] && frontier[s][j].bytes < now.bytes) gains.push_back({now.bytes - frontier[s][j].bytes, s, j});
     }
     std::sort(gains.begin(), gains.end(), [](const Gain& x, const Gain& y) {
       return x.bytes != y.bytes ? x.bytes > y.bytes : x.sampler < y.sampler;

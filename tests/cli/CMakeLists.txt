@@ -77,6 +77,10 @@ set_tests_properties(cli.report_browser PROPERTIES SKIP_RETURN_CODE 77)
 # Issue 6: fewer animation bytes than the best peer at the same world bound.
 add_test(NAME cli.compare_bytes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_bytes.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
 set_tests_properties(cli.compare_bytes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# Issue 22: sweep --peers puts every peer's point on or above animopt's curve (animopt at
+# exactly the peer's error writes at most its bytes), on every file of ../shared/data.
+add_test(NAME cli.sweep_peers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_peers.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
+set_tests_properties(cli.sweep_peers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 # Issue 22: animopt at each peer's own measured error never breaks that bound (the targets
 # of the issue are measured by the same script, --check-targets, and not asserted yet).
 add_test(NAME cli.equal_error COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/equal_error.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
