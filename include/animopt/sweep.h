@@ -50,12 +50,11 @@ struct SweepReport {
     std::string tool;
     double max_error = 0.0;
     uint64_t animation_bytes = 0;
-    // animopt optimize at exactly the peer's error (where measured): its animation
-    // bytes and the error it reaches (% of the reference size). The peer's point lies
-    // on or above animopt's curve where animopt_bytes <= animation_bytes.
+    // animopt optimize at exactly the peer's error (where measured), as a sweep row
+    // at that bound. The peer's point lies on or above animopt's curve where
+    // animopt.animation_bytes <= animation_bytes.
     bool animopt_measured = false;
-    uint64_t animopt_bytes = 0;
-    double animopt_error = 0.0;
+    SweepRow animopt;
   };
   std::vector<Peer> peers;
 };
@@ -66,6 +65,11 @@ std::vector<double> sweepBounds(const SweepOptions& options);
 // Optimizes doc at every bound (in memory; nothing is written), each output sized as
 // it would be written under the input's name and format. kUsage for bad options.
 Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
+
+// One row: what `animopt optimize` writes of doc with `optimize` (world bound forced
+// on) at `bound` (% of the reference size, or model units), sized as sweepDocument
+// sizes its rows.
+Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound);
 
 // sweep --peers: gltfpack and gltf-transform resample, where they are on PATH, run on
 // `input` (the file doc was loaded from) at their defaults; each output, read with

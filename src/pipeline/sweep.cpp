@@ -33,6 +33,34 @@ std::vector<double> sweepBounds(const SweepOptions& options) {
   return bounds;
 }
 
+Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound) {
+  RunOptions run_options;
+  run_options.optimize = optimize;
+  run_options.optimize.world_bound = true;
+  run_options.optimize.max_error = bound;
+  // Written under the input's own name (it names a .gltf's .bin, whose length counts).
+  const std::string name = doc.path().substr(doc.path().find_last_of('/') + 1);
+  Result<RunResult> run = optimizeMemory(doc, doc.format(), name, run_options);
+  if (!run.ok()) return run.status();
+  const double reference = std::max(doc.referenceSize(), 1e-300);
+  SweepRow row;
+  row.tolerance_percent = bound.percent ? bound.value : 100.0 * bound.value / reference;
+  // As optimize writes it: the input as it was where nothing is smaller.
+  if (run->kept_input) {
+    row.kept_input = true;
+    for (const gltf::Animation& animation : doc.animations())
+      for (const gltf::Sampler& sampler : animation.samplers) row.keys += sampler.curve.keyCount();
+    row.animation_bytes = doc.animationBytes();
+    row.file_bytes = doc.fileBytes();
+  } else {
+    row.keys = run->report.keys_after;
+    row.animation_bytes = run->report.animation_bytes_after;
+    row.file_bytes = run->report.file_bytes_after;
+    row.max_error = 100.0 * run->report.world.max_error / reference;
+  }
+  return row;
+}
+
 Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options) {
   if (!(options.from_percent > 0) || !(options.to_percent >= options.from_percent) || !std::isfinite(options.to_percent))
     return usageError("sweep: --from and --to must be bounds above 0 with --from <= --to");
@@ -46,30 +74,10 @@ Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions&
   report.default_percent = OptimizeOptions().max_error.value;
   for (const gltf::Animation& animation : doc.animations())
     for (const gltf::Sampler& sampler : animation.samplers) report.keys_before += sampler.curve.keyCount();
-  // Written under the input's own name (it names a .gltf's .bin, whose length counts).
-  const std::string name = doc.path().substr(doc.path().find_last_of('/') + 1);
   for (const double bound : sweepBounds(options)) {
-    RunOptions run_options;
-    run_options.optimize = options.optimize;
-    run_options.optimize.world_bound = true;
-    run_options.optimize.max_error = Tolerance{bound, true};
-    Result<RunResult> run = optimizeMemory(doc, doc.format(), name, run_options);
-    if (!run.ok()) return run.status();
-    SweepRow row;
-    row.tolerance_percent = bound;
-    // As optimize writes it: the input as it was where nothing is smaller.
-    if (run->kept_input) {
-      row.kept_input = true;
-      row.keys = report.keys_before;
-      row.animation_bytes = report.animation_bytes_before;
-      row.file_bytes = report.file_bytes_before;
-    } else {
-      row.keys = run->report.keys_after;
-      row.animation_bytes = run->report.animation_bytes_after;
-      row.file_bytes = run->report.file_bytes_after;
-      row.max_error = 100.0 * run->report.world.max_error / std::max(report.reference_size, 1e-300);
-    }
-    report.rows.push_back(row);
+    Result<SweepRow> row = sweepRow(doc, options.optimize, Tolerance{bound, true});
+    if (!row.ok()) return row.status();
+    report.rows.push_back(row.value());
   }
   return report;
 }
@@ -93,11 +101,12 @@ std::string sweepText(const SweepReport& r) {
     out += "  " + peer.tool + ": " +
            format("%.0f animation bytes (%.1f%%), error %.4g%%", double(peer.animation_bytes),
                   percentOf(peer.animation_bytes, r.animation_bytes_before), peer.max_error);
+    const uint64_t animopt_bytes = peer.animopt.animation_bytes;
     if (peer.animopt_measured)
       out += format("; animopt at that error: %.0f animation bytes (%.2f of the peer's), error %.4g%%: ",
-                    double(peer.animopt_bytes), double(peer.animopt_bytes) / std::max(1.0, double(peer.animation_bytes)),
-                    peer.animopt_error) +
-             (peer.animopt_bytes <= peer.animation_bytes ? "on or above animopt's curve" : "below animopt's curve");
+                    double(animopt_bytes), double(animopt_bytes) / std::max(1.0, double(peer.animation_bytes)),
+                    peer.animopt.max_error) +
+             (animopt_bytes <= peer.animation_bytes ? "on or above animopt's curve" : "below animopt's curve");
     out += "\n";
   }
   return out;
@@ -125,8 +134,8 @@ std::string sweepJson(const SweepReport& r) {
   for (const SweepReport::Peer& peer : r.peers) {
     Json p = {{"tool", peer.tool}, {"max_error", peer.max_error}, {"animation_bytes", peer.animation_bytes}};
     if (peer.animopt_measured) {
-      p["animopt_at_its_error"] = Json{{"animation_bytes", peer.animopt_bytes}, {"max_error", peer.animopt_error}};
-      p["on_or_above_animopt"] = peer.animopt_bytes <= peer.animation_bytes;
+      p["animopt_at_its_error"] = Json{{"animation_bytes", peer.animopt.animation_bytes}, {"max_error", peer.animopt.max_error}};
+      p["on_or_above_animopt"] = peer.animopt.animation_bytes <= peer.animation_bytes;
     }
     j["peers"].push_back(p);
   }
@@ -212,9 +221,10 @@ std::string sweepSvg(const SweepReport& r) {
     s += format("<text x=\"%.1f\" y=\"%.1f\" fill=\"#c0392b\">", x + 6, y - 4) + escape(p.tool) + "</text>\n";
     if (p.animopt_measured)  // animopt at exactly the peer's error: an open circle below (or above) it
       s += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"white\" stroke=\"#1f5fbf\" stroke-width=\"2\">", x,
-                  py(percentOf(p.animopt_bytes, r.animation_bytes_before))) +
+                  py(percentOf(p.animopt.animation_bytes, r.animation_bytes_before))) +
            "<title>" + escape("animopt at " + p.tool + "'s error: ") +
-           format("%.1f%% of the animation bytes", percentOf(p.animopt_bytes, r.animation_bytes_before)) + "</title></circle>\n";
+           format("%.1f%% of the animation bytes", percentOf(p.animopt.animation_bytes, r.animation_bytes_before)) +
+           "</title></circle>\n";
   }
   // Legend.
   s += format("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" fill=\"#1f5fbf\"/>", kLeft + pw - 150, kTop + 16) +

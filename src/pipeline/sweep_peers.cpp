@@ -90,19 +90,12 @@ std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::str
     point.animation_bytes = written->animationBytes();
     std::remove(output.c_str());
     if (options != nullptr) {
-      RunOptions run_options;
-      run_options.optimize = options->optimize;
-      run_options.optimize.world_bound = true;
-      run_options.optimize.max_error = Tolerance{worst > 0 ? worst : 1e-9 * doc.referenceSize(), false};
-      const std::string name = doc.path().substr(doc.path().find_last_of('/') + 1);
-      Result<RunResult> run = optimizeMemory(doc, doc.format(), name, run_options);
-      if (!run.ok()) {
-        warnings.push_back(peer.label + ": animopt at its error: " + run.status().message());
-      } else {
+      Result<SweepRow> row = sweepRow(doc, options->optimize, Tolerance{worst > 0 ? worst : 1e-9 * doc.referenceSize(), false});
+      if (row.ok()) {
         point.animopt_measured = true;
-        point.animopt_bytes = run->kept_input ? doc.animationBytes() : run->report.animation_bytes_after;
-        point.animopt_error = run->kept_input ? 0.0
-                                              : 100.0 * run->report.world.max_error / std::max(doc.referenceSize(), 1e-300);
+        point.animopt = row.value();
+      } else {
+        warnings.push_back(peer.label + ": animopt at its error: " + row.status().message());
       }
     }
     report->peers.push_back(point);

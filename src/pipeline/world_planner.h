@@ -257,6 +257,7 @@ class WorldPlanner {
     int choice = -1;
     double error = 0;   // measured, path's units
     double bytes = 0;   // as priced (see storageCandidates)
+    bool own = false;   // the plan's own result
     SimplifyResult result;
   };
   void chooseStorageByPrice();

@@ -75,7 +75,8 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
   struct Trial {
     size_t sampler;
     int choice;
-    double tolerance;
+    double tolerance;  // the reduction's (unused for a stride)
+    int stride = 0;    // > 0: every stride-th key and the last, not reduced
   };
   std::vector<Trial> trials;
   for (size_t s : in_play) {
@@ -99,7 +100,7 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     if (sampler.curve.interpolation != Interpolation::kLinear) continue;
     for (size_t c = 0; c < storage[s].choices.size(); ++c)
       for (int m : kStrides)
-        if (!lengthUnseen(s, c) && sampler.curve.keyCount() >= size_t(2 * m)) trials.push_back({s, int(c), -double(m)});
+        if (!lengthUnseen(s, c) && sampler.curve.keyCount() >= size_t(2 * m)) trials.push_back({s, int(c), 0.0, m});
   }
   std::vector<StorageCandidate> made(trials.size());
   detail::parallelFor(trials.size(), options.threads, [&](size_t i) {
@@ -108,9 +109,9 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     c.tolerance = trial.tolerance;
     c.choice = trial.choice;
     const gltf::Sampler& sampler = animation.samplers[trial.sampler];
-    const bool stride = trial.tolerance < 0;
+    const bool stride = trial.stride > 0;
     if (stride) {
-      const uint32_t m = uint32_t(-trial.tolerance), n = uint32_t(sampler.curve.keyCount());
+      const uint32_t m = uint32_t(trial.stride), n = uint32_t(sampler.curve.keyCount());
       for (uint32_t k = 0; k < n; k += m) c.result.kept.push_back(k);
       if (c.result.kept.back() != n - 1) c.result.kept.push_back(n - 1);
       c.result.interpolation = Interpolation::kLinear;
@@ -118,13 +119,15 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     } else {
       c.result = reduceSampler(doc, a, trial.sampler, rest_node, storage, trial.tolerance, options, cache, trial.choice);
     }
-    measureResult(sampler, storage[trial.sampler], std::max(trial.tolerance, 0.0), &c.result, trial.choice);
-    c.error = c.result.max_error;
-    if (stride) c.tolerance = c.error;
     // A fitted cubic may bend between the input's keys, where verification measures
-    // too: its error counts the points between keys as well.
-    if (c.result.interpolation == Interpolation::kCubicSpline && c.result.curve.keyCount() > 0)
-      c.error = std::max(c.error, measureCurveError(sampler.curve, c.result.curve, kCubicCheckSubsamples).max_error);
+    // too: its error counts the points between keys as well (and the keys).
+    if (c.result.interpolation == Interpolation::kCubicSpline && c.result.curve.keyCount() > 0) {
+      c.error = measureCurveError(sampler.curve, c.result.curve, kCubicCheckSubsamples).max_error;
+    } else {
+      measureResult(sampler, storage[trial.sampler], trial.tolerance, &c.result, trial.choice);
+      c.error = c.result.max_error;
+    }
+    if (stride) c.tolerance = c.error;
     const uint64_t n = sampler.curve.keyCount(), k = c.result.kept.size();
     const uint64_t v = valueBytesPerKey(sampler, storage[trial.sampler], trial.tolerance, c.result, trial.choice);
     const double group = double(sharing.at(sampler.curve.times.vector()));
@@ -147,14 +150,14 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     own.result = best_results[s];
     measureResult(animation.samplers[s], storage[s], own.tolerance, &own.result, own.choice);
     own.error = own.result.max_error;
-    own.bytes = -1;  // marks it (its bytes are set below)
+    own.own = true;
     std::vector<StorageCandidate>& all = all_of[s];
     all.push_back(std::move(own));
     std::stable_sort(all.begin(), all.end(), [](const StorageCandidate& x, const StorageCandidate& y) {
       return x.error != y.error ? x.error < y.error : x.bytes < y.bytes;
     });
     for (StorageCandidate& c : all) {
-      if (c.bytes < 0) {
+      if (c.own) {
         c.bytes = double(ownKeyBytes(animation.samplers[s], storage[s], c.tolerance, c.result, c.choice));
         (*own_index)[s] = frontier[s].size();
         frontier[s].push_back(std::move(c));
@@ -203,8 +206,9 @@ void WorldPlanner::chooseStorageByPrice() {
 
   std::vector<SimplifyResult> plan_results = best_results;
   uint64_t best_bytes = sharedPlanBytes(&plan_results, best_tolerance, best_choice);
-  std::vector<size_t> at(samplers, 0);  // each in-play sampler's candidate in the best plan found here
-  bool improved = false;
+  // Each in-play sampler's candidate in the best plan found here: at first the plan
+  // itself (its own candidates), as verified before this step.
+  std::vector<size_t> at = own_index;
   auto assemble = [&](const std::vector<size_t>& pick, std::vector<double>* t, std::vector<int>* choice,
                       std::vector<SimplifyResult>* r) {
     *t = best_tolerance;
@@ -217,11 +221,12 @@ void WorldPlanner::chooseStorageByPrice() {
       (*r)[s] = c.result;
     }
   };
-  // The best plan found here, as verified (shared key times applied).
-  std::vector<double> found_tolerance;
-  std::vector<int> found_choice;
-  std::vector<SimplifyResult> found_results;
-  WorldError found_error;
+  // The best plan found here, as verified (shared key times applied where it is not
+  // the plan itself).
+  std::vector<double> found_tolerance = best_tolerance;
+  std::vector<int> found_choice = best_choice;
+  std::vector<SimplifyResult> found_results = best_results;
+  WorldError found_error = best_error;
   // Verifies the plan of candidates `pick`; kept where it holds with fewer bytes.
   // Returns whether it holds.
   auto tryPlan = [&](const std::vector<size_t>& pick, bool verify_anyway) {
@@ -236,7 +241,6 @@ void WorldPlanner::chooseStorageByPrice() {
     if (bytes < best_bytes) {
       best_bytes = bytes;
       at = pick;
-      improved = true;
       found_tolerance = std::move(t);
       found_choice = std::move(choice);
       found_results = std::move(r);
@@ -259,15 +263,6 @@ void WorldPlanner::chooseStorageByPrice() {
     }
     if (tryPlan(pick, true)) hi = std::log(lambda);
     else lo = std::log(lambda);  // too loose: a higher price
-  }
-  if (!improved) {
-    // No price gave fewer bytes: the one-by-one step starts from the plan itself
-    // (each channel's own candidate), as verified before this step.
-    for (size_t s : in_play) at[s] = own_index[s];
-    found_tolerance = best_tolerance;
-    found_choice = best_choice;
-    found_results = best_results;
-    found_error = best_error;
   }
 
   // Then one by one, the most bytes saved first: each channel takes its candidate of
