@@ -137,7 +137,10 @@ TEST(ScaleBound, InterpolationTestHoldsWhenRebuiltIndependently) {
   }
 }
 
-// Every shared file and sample at 0.1% and 0.01%, rebuilt independently.
+// Every shared file and sample at 0.1%, 0.01% and 0.005% (about gltfpack's own error
+// on the pab files, where step 5c stores every rotation as SHORT with its rounding
+// taking the whole tolerance), rebuilt independently; the defaults and, at 0.005%,
+// --drop-rest-channels too.
 TEST(ScaleBound, SharedFilesHoldWhenRebuiltIndependently) {
   std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
   const std::string dir = ANIMOPT_SHARED_DATA_DIR;
@@ -148,13 +151,19 @@ TEST(ScaleBound, SharedFilesHoldWhenRebuiltIndependently) {
     auto doc = gltf::loadFile(file);
     ASSERT_TRUE(doc.ok()) << file;
     const independent::File in = independent::parseFile(file);
-    for (double percent : {0.1, 0.01}) {
-      OptimizeOptions options;
-      options.max_error = {percent, true};
-      const Written w = optimizeToGlb(doc.value(), options);
-      const std::vector<double> errors = independent::animationErrors(in, independent::parse(w.bytes), shellOf(doc.value()), 3);
-      for (size_t a = 0; a < errors.size(); ++a)
-        EXPECT_LE(errors[a], percent / 100 * doc->referenceSize() * (1 + 1e-6)) << file << " animation " << a << " at " << percent << "%";
+    for (double percent : {0.1, 0.01, 0.005}) {
+      for (bool drop : {false, true}) {
+        if (drop && percent != 0.005) continue;
+        OptimizeOptions options;
+        options.max_error = {percent, true};
+        options.drop_rest_channels = drop;
+        const Written w = optimizeToGlb(doc.value(), options);
+        const std::vector<double> errors =
+            independent::animationErrors(in, independent::parse(w.bytes), shellOf(doc.value()), 3);
+        for (size_t a = 0; a < errors.size(); ++a)
+          EXPECT_LE(errors[a], percent / 100 * doc->referenceSize() * (1 + 1e-6))
+              << file << " animation " << a << " at " << percent << "%" << (drop ? " --drop-rest-channels" : "");
+      }
     }
   }
 }
