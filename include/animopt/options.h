@@ -83,6 +83,13 @@ struct OptimizeOptions {
   // World bound: after the uniform split of the budget, channels just short of a
   // step in their key count trade budget with channels that do not need theirs.
   bool trade_budget = true;
+  // Plan for EXT_meshopt_compression: the planner's storage step (5c) prices each
+  // candidate by its encoded bytes (meshoptimizer's vertex codec, pipeline/
+  // encoded_bytes.h) and also offers the QUATERNION filter on rotations and the
+  // EXPONENTIAL filter on translations and scales, bits chosen per channel. The
+  // values written are those a decoder of the filtered data yields, and the bound is
+  // verified on them.
+  bool compress = false;
   // Threads for simplifying channels and verifying (0: one per core). The output is
   // the same for every count.
   int threads = 0;

@@ -324,7 +324,7 @@ void optimizeAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOpti
   plan.choice.assign(animation.samplers.size(), -1);
   std::vector<SamplerStorage>& storage = plan.storage;
   detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
-    storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized);
+    storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized, options.compress);
   });
   AnimationReport animation_report;
   report.bone_samples += boneSamples(doc, a);

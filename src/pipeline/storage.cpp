@@ -118,7 +118,49 @@ double byteCubicValues(const Curve& curve, Curve* stored) {
   return worst;
 }
 
-SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
+namespace {
+
+// The meshopt filter choices of a LINEAR or STEP channel (see storageOf).
+void addFilterChoices(const gltf::Sampler& sampler, const gltf::ComponentType own, SamplerStorage* storage) {
+  const Curve& curve = sampler.curve;
+  const size_t n = curve.keyCount();
+  const uint32_t d = curve.dimension;
+  if (n == 0 || n > kFilterKeys || curve.interpolation == Interpolation::kCubicSpline) return;
+  const bool rotation = curve.path == Path::kRotation && d == 4;
+  const bool vector = (curve.path == Path::kTranslation || curve.path == Path::kScale) && d == 3 &&
+                      own == gltf::ComponentType::kFloat;
+  if (!rotation && !vector) return;
+  for (float v : curve.values)
+    if (!std::isfinite(v)) return;
+  auto add = [&](gltf::MeshoptFilter filter, int bits) {
+    StorageChoice choice;
+    choice.type = rotation ? gltf::ComponentType::kShort : gltf::ComponentType::kFloat;
+    choice.filter = filter;
+    choice.filter_bits = bits;
+    choice.curve = curve;
+    if (rotation)
+      gltf::quaternionFilter(curve.values.data(), n, bits, nullptr, choice.curve.values.data());
+    else
+      gltf::exponentialFilter(curve.values.data(), n, d, bits, nullptr, choice.curve.values.data());
+    double a[4], b[4];
+    for (size_t k = 0; k < n; ++k) {
+      for (uint32_t i = 0; i < d; ++i) {
+        a[i] = curve.keyValue(k)[i];
+        b[i] = choice.curve.keyValue(k)[i];
+      }
+      choice.error = std::max(choice.error, valueError(curve.path, d, b, a));
+    }
+    storage->choices.push_back(std::move(choice));
+  };
+  if (rotation)
+    for (int bits : kQuaternionFilterBits) add(gltf::MeshoptFilter::kQuaternion, bits);
+  else
+    for (int bits : kExponentialFilterBits) add(gltf::MeshoptFilter::kExponential, bits);
+}
+
+}  // namespace
+
+SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize, bool filters) {
   SamplerStorage storage;
   const Curve& curve = sampler.curve;
   StorageChoice own;
@@ -188,6 +230,7 @@ SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize) {
     makeCompact(curve, &choice);
     storage.choices.push_back(std::move(choice));
   }
+  if (quantize && filters && sampler.simplifiable) addFilterChoices(sampler, own.type, &storage);
   storage.choices.push_back(std::move(own));
   return storage;
 }

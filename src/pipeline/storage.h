@@ -8,6 +8,7 @@
 
 #include "animopt/curve.h"
 #include "animopt/gltf/gltf_io.h"
+#include "animopt/gltf/meshopt_filters.h"
 #include "animopt/simplify.h"
 
 #include <cstddef>
@@ -51,6 +52,12 @@ struct StorageChoice {
   std::vector<float> exception_values;    // stride() floats a key
   double error = 0.0;  // largest over the keys
   bool original = false;
+  // EXT_meshopt_compression (OptimizeOptions::compress): the values go through this
+  // filter of `filter_bits` bits (gltf/meshopt_filters.h) and `curve` holds them as
+  // a decoder yields them (QUATERNION: type SHORT; EXPONENTIAL: FLOAT). Chosen only by
+  // the planner's storage step, never by pick.
+  gltf::MeshoptFilter filter = gltf::MeshoptFilter::kNone;
+  int filter_bits = 0;
 };
 
 // Keys [first, first + count) of `input` as `choice` stores them, stride() floats
@@ -69,7 +76,9 @@ struct SamplerStorage {
 
   size_t pick(double tolerance) const {
     for (size_t i = 0; i < choices.size(); ++i)
-      if (choices[i].original || choices[i].error <= storageShare(choices[i].type, cubic) * tolerance) return i;
+      if (choices[i].original || (choices[i].filter == gltf::MeshoptFilter::kNone &&
+                                  choices[i].error <= storageShare(choices[i].type, cubic) * tolerance))
+        return i;
     return choices.size() - 1;
   }
 
@@ -120,8 +129,16 @@ double byteRotations(const Curve& curve, Curve* stored);
 // HUGE_VAL where a key has no rounding near unit length.
 double byteCubicValues(const Curve& curve, Curve* stored);
 
+// The QUATERNION filter's bit counts offered for a LINEAR or STEP rotation, and the
+// EXPONENTIAL filter's mantissa bits for a LINEAR or STEP translation or scale, where
+// the output is compressed; on channels of at most kFilterKeys keys (each choice holds
+// a copy of the curve).
+constexpr int kQuaternionFilterBits[] = {16, 14, 12, 11, 10, 9, 8, 7, 6};
+constexpr int kExponentialFilterBits[] = {20, 16, 14, 12, 10, 8};
+constexpr size_t kFilterKeys = 4096;
 // The storage choices of one sampler (quantize false: the input's own type only).
-SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize);
+// filters: also the meshopt filter choices (after the types, before the input's own).
+SamplerStorage storageOf(const gltf::Sampler& sampler, bool quantize, bool filters = false);
 
 // The curve a sampler is simplified from and rebuilt with for a tolerance: the
 // input's own, the choice's full copy, or (compact) made in *scratch.

@@ -14,6 +14,7 @@
 
 #include "animopt/error.h"
 #include "animopt/parallel.h"
+#include "pipeline/encoded_bytes.h"
 #include "pipeline/layout_bytes.h"
 #include "pipeline/sampler_reduce.h"
 
@@ -52,6 +53,7 @@ constexpr int kStrides[] = {2, 3, 4};
 uint64_t WorldPlanner::sharedPlanBytes(std::vector<SimplifyResult>* results, const std::vector<double>& tolerance,
                                        const std::vector<int>& choice) const {
   if (options.share_key_times) shareFullKeySets(animation, storage, tolerance, results, nullptr, &choice);
+  if (options.compress) return encodedAnimationBytes(animation, storage, tolerance, *results, &choice);
   return estimatedAnimationBytes(animation, storage, tolerance, *results, &choice);
 }
 
@@ -102,6 +104,18 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
       for (int m : kStrides)
         if (!lengthUnseen(s, c) && sampler.curve.keyCount() >= size_t(2 * m)) trials.push_back({s, int(c), 0.0, m});
   }
+  // A filtered channel stays LINEAR or STEP (a filter needs unit quaternions, or one
+  // exponent a value, which CUBICSPLINE tangents are not).
+  OptimizeOptions linear = options;
+  linear.cubic = false;
+  // Compressed (options.compress): the encoded bytes of each distinct times set a
+  // dense or strided channel shares, per sharer.
+  std::map<std::vector<float>, double> shared_times;
+  auto sharedTimeBytes = [&](const std::vector<float>& times, double group) {
+    auto it = shared_times.find(times);
+    if (it == shared_times.end()) it = shared_times.emplace(times, double(encodedTimeBytes(times))).first;
+    return it->second / group;
+  };
   std::vector<StorageCandidate> made(trials.size());
   detail::parallelFor(trials.size(), options.threads, [&](size_t i) {
     const Trial& trial = trials[i];
@@ -117,7 +131,9 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
       c.result.interpolation = Interpolation::kLinear;
       c.result.split_keys = uint32_t(c.result.kept.size());
     } else {
-      c.result = reduceSampler(doc, a, trial.sampler, rest_node, storage, trial.tolerance, options, cache, trial.choice);
+      const bool filtered = storage[trial.sampler].choices[size_t(trial.choice)].filter != gltf::MeshoptFilter::kNone;
+      c.result = reduceSampler(doc, a, trial.sampler, rest_node, storage, trial.tolerance, filtered ? linear : options,
+                               cache, trial.choice);
     }
     // A fitted cubic may bend between the input's keys, where verification measures
     // too: its error counts the points between keys as well (and the keys).
@@ -129,6 +145,7 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     }
     if (stride) c.tolerance = c.error;
     const uint64_t n = sampler.curve.keyCount(), k = c.result.kept.size();
+    if (options.compress) return;  // priced below, one thread (the shared times' memo)
     const uint64_t v = valueBytesPerKey(sampler, storage[trial.sampler], trial.tolerance, c.result, trial.choice);
     const double group = double(sharing.at(sampler.curve.times.vector()));
     double bytes = stride ? double(k * v) + 4.0 * double(k) / group : double(k * (4 + v));
@@ -136,6 +153,20 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
       bytes = std::min(bytes, double(v * n) + 4.0 * double(n) / group);
     c.bytes = bytes;
   });
+  // Compressed: values and own times encoded; a channel that keeps every key, or a
+  // stride, reads times it shares with the channels of the same input times.
+  auto encodedBytes = [&](size_t s, const StorageCandidate& c, bool strided) {
+    const gltf::Sampler& sampler = animation.samplers[s];
+    const std::vector<float> times = keptTimes(sampler, c.result);
+    const bool shared = strided || c.result.kept.size() == sampler.curve.keyCount();
+    const double time_bytes = shared ? sharedTimeBytes(times, double(sharing.at(sampler.curve.times.vector())))
+                                     : double(encodedTimeBytes(times));
+    return double(encodedValueBytes(sampler, storage[s].choices[storage[s].index(c.tolerance, c.choice)], c.result)) +
+           time_bytes;
+  };
+  if (options.compress)
+    for (size_t i = 0; i < trials.size(); ++i)
+      if (made[i].result.kept.size() >= 2) made[i].bytes = encodedBytes(trials[i].sampler, made[i], trials[i].stride > 0);
   std::vector<std::vector<StorageCandidate>> frontier(samplers);
   std::vector<std::vector<StorageCandidate>> all_of(samplers);
   for (size_t i = 0; i < trials.size(); ++i)
@@ -158,7 +189,8 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     });
     for (StorageCandidate& c : all) {
       if (c.own) {
-        c.bytes = double(ownKeyBytes(animation.samplers[s], storage[s], c.tolerance, c.result, c.choice));
+        c.bytes = options.compress ? encodedBytes(s, c, false)
+                                   : double(ownKeyBytes(animation.samplers[s], storage[s], c.tolerance, c.result, c.choice));
         (*own_index)[s] = frontier[s].size();
         frontier[s].push_back(std::move(c));
       } else if (frontier[s].empty() || c.bytes < frontier[s].back().bytes) {

@@ -140,7 +140,9 @@ TEST(ScaleBound, InterpolationTestHoldsWhenRebuiltIndependently) {
 // Every shared file and sample at 0.1%, 0.01% and 0.005% (about gltfpack's own error
 // on the pab files, where step 5c stores every rotation as SHORT with its rounding
 // taking the whole tolerance), rebuilt independently; the defaults and, at 0.005%,
-// --drop-rest-channels too.
+// --drop-rest-channels too; at 0.1% and 0.01% the plan for compression too (its
+// rotations and translations through the meshopt filters, the values written those a
+// decoder yields).
 TEST(ScaleBound, SharedFilesHoldWhenRebuiltIndependently) {
   std::vector<std::string> files = {std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb"};
   const std::string dir = ANIMOPT_SHARED_DATA_DIR;
@@ -152,17 +154,21 @@ TEST(ScaleBound, SharedFilesHoldWhenRebuiltIndependently) {
     ASSERT_TRUE(doc.ok()) << file;
     const independent::File in = independent::parseFile(file);
     for (double percent : {0.1, 0.01, 0.005}) {
-      for (bool drop : {false, true}) {
+      for (int variant = 0; variant < 3; ++variant) {
+        const bool drop = variant == 1, compress = variant == 2;
         if (drop && percent != 0.005) continue;
+        if (compress && percent == 0.005) continue;
         OptimizeOptions options;
         options.max_error = {percent, true};
         options.drop_rest_channels = drop;
+        options.compress = compress;
         const Written w = optimizeToGlb(doc.value(), options);
         const std::vector<double> errors =
             independent::animationErrors(in, independent::parse(w.bytes), shellOf(doc.value()), 3);
         for (size_t a = 0; a < errors.size(); ++a)
           EXPECT_LE(errors[a], percent / 100 * doc->referenceSize() * (1 + 1e-6))
-              << file << " animation " << a << " at " << percent << "%" << (drop ? " --drop-rest-channels" : "");
+              << file << " animation " << a << " at " << percent << "%" << (drop ? " --drop-rest-channels" : "")
+              << (compress ? " compress" : "");
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 #include <vector>
 
 #include "animopt/rotation.h"
@@ -89,6 +90,78 @@ TEST(Storage, PickTakesByteWhenLooseShortWhenTightFloatBelowAQuarter) {
   // Where even SHORT's rounding would take more than a quarter: the input's floats.
   EXPECT_EQ(storage.pick(short_error / kStorageShare * 0.999), 2u);
   EXPECT_EQ(storage.pick(0.0), 2u);
+}
+
+// --compress (filters on): a LINEAR rotation also offers the QUATERNION filter at each
+// bit count of kQuaternionFilterBits, stored as SHORT, between the types and its own
+// FLOAT; each choice's curve is what meshopt's decoder yields (quaternionFilter) and
+// its error the largest angle to the input. pick never takes one (only the planner's
+// storage step does).
+TEST(Storage, CompressedRotationsOfferTheQuaternionFilterThatPickNeverTakes) {
+  const gltf::Sampler sampler = turningRotation();
+  const SamplerStorage storage = storageOf(sampler, true, /*filters=*/true);
+  const size_t filters = std::size(kQuaternionFilterBits);
+  ASSERT_EQ(storage.choices.size(), 3u + filters);
+  EXPECT_EQ(storage.choices[0].type, ComponentType::kByte);
+  EXPECT_EQ(storage.choices[1].type, ComponentType::kShort);
+  EXPECT_TRUE(storage.choices.back().original);
+  std::vector<double> errors;
+  for (size_t i = 0; i < filters; ++i) {
+    const StorageChoice& c = storage.choices[2 + i];
+    EXPECT_EQ(c.type, ComponentType::kShort);
+    EXPECT_EQ(c.filter, gltf::MeshoptFilter::kQuaternion);
+    EXPECT_EQ(c.filter_bits, kQuaternionFilterBits[i]);
+    EXPECT_FALSE(c.compact);
+    std::vector<float> decoded(sampler.curve.values.size());
+    gltf::quaternionFilter(sampler.curve.values.data(), sampler.curve.keyCount(), c.filter_bits, nullptr,
+                           decoded.data());
+    EXPECT_EQ(c.curve.values, decoded);
+    EXPECT_DOUBLE_EQ(c.error, largestAngle(sampler, c));
+    errors.push_back(c.error);
+  }
+  // Radians: 16 bits give SHORT's rounding here (the decoded int16 rounds again),
+  // 12 bits 14 times it, 6 bits about BYTE's; fewer bits never less error.
+  EXPECT_DOUBLE_EQ(errors.front(), storage.choices[1].error);
+  EXPECT_NEAR(errors[2], 3.8060509657575093e-4, 1e-15);
+  EXPECT_NEAR(errors.back(), 1.6335937839704533e-2, 1e-15);
+  for (size_t i = 1; i < errors.size(); ++i) EXPECT_GE(errors[i], errors[i - 1]) << kQuaternionFilterBits[i];
+  for (double t : {0.0, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0}) {
+    const size_t picked = storage.pick(t);
+    EXPECT_EQ(storage.choices[picked].filter, gltf::MeshoptFilter::kNone) << t;
+    EXPECT_EQ(picked, t >= 0.2 ? 0u : (t >= 1e-3 ? 1u : storage.choices.size() - 1)) << t;
+  }
+  // Without filters, the same choices as before.
+  EXPECT_EQ(storageOf(sampler, true).choices.size(), 3u);
+  EXPECT_EQ(storageOf(sampler, false, true).choices.size(), 1u);
+}
+
+// A FLOAT translation offers the EXPONENTIAL filter at each mantissa width of
+// kExponentialFilterBits (one exponent a vector), stored as FLOAT: the error of k bits
+// is at most the vector's largest component over 2^(k-1).
+TEST(Storage, CompressedTranslationsOfferTheExponentialFilter) {
+  std::vector<float> v;
+  for (int k = 0; k < 9; ++k) v.insert(v.end(), {0.25f * float(k), 1.5f - 0.1f * float(k), 3.0f});
+  const gltf::Sampler sampler = samplerOf(Path::kTranslation, 3, v);
+  const SamplerStorage storage = storageOf(sampler, true, true);
+  const size_t filters = std::size(kExponentialFilterBits);
+  ASSERT_EQ(storage.choices.size(), 1u + filters);
+  for (size_t i = 0; i < filters; ++i) {
+    const StorageChoice& c = storage.choices[i];
+    EXPECT_EQ(c.type, ComponentType::kFloat);
+    EXPECT_EQ(c.filter, gltf::MeshoptFilter::kExponential);
+    EXPECT_FALSE(c.original);
+    EXPECT_GT(c.error, 0.0);
+    EXPECT_LE(c.error, 3.0 * std::sqrt(3.0) / std::ldexp(1.0, kExponentialFilterBits[i] - 1)) << c.filter_bits;
+  }
+  // Model units: 20 bits 3.1e-6, 12 bits 7.8e-4 (a step of 4 / 2^12 at 3).
+  EXPECT_NEAR(storage.choices[0].error, 3.0994415283203125e-06, 1e-18);
+  EXPECT_NEAR(storage.choices[3].error, 7.8129768371582031e-4, 1e-16);
+  EXPECT_EQ(storage.pick(1.0), filters);  // the input's own FLOAT
+  // A rotation's or translation's CUBICSPLINE input has no filter choices.
+  gltf::Sampler cubic = sampler;
+  cubic.curve.interpolation = Interpolation::kCubicSpline;
+  cubic.curve.values.resize(cubic.curve.values.size() * 3, 0.0f);
+  EXPECT_EQ(storageOf(cubic, true, true).choices.size(), 1u);
 }
 
 TEST(Storage, NoQuantizeKeepsTheInputsTypeOnly) {

@@ -8,6 +8,7 @@
 
 #include "../gltf/gltf_builder.h"
 #include "animopt/world.h"
+#include "pipeline/encoded_bytes.h"
 #include "pipeline/layout_bytes.h"
 #include "pipeline/sampler_reduce.h"
 #include "pipeline/storage.h"
@@ -164,6 +165,43 @@ TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBound) {
   EXPECT_EQ(typeOf(2), gltf::ComponentType::kByte);
   EXPECT_EQ(refined.choice[3], -1);
   EXPECT_EQ(refined.passes, 27);
+}
+
+// --compress: step 5c prices candidates by their encoded bytes and may filter. The
+// steps before never take a filter (pick), so the searched plan is the uncompressed
+// one; the refined plan verifies with fewer encoded bytes, its rotations through the
+// QUATERNION filter.
+TEST_F(WorldPlannerChain, CompressedPlansAreChosenByTheirEncodedBytes) {
+  options.compress = true;
+  std::vector<SamplerStorage> filtered;
+  for (const gltf::Sampler& sampler : doc.animations()[0].samplers) filtered.push_back(storageOf(sampler, true, true));
+  SimplifyCache cache;
+  WorldPlan searched = WorldPlanner(doc, 0, options, filtered, bounds, &cache).searchSplit();
+  ASSERT_TRUE(searched.found);
+  const gltf::Animation& animation = doc.animations()[0];
+  const uint64_t searched_bytes = encodedAnimationBytes(animation, filtered, searched.tolerance, searched.simplified);
+  WorldPlan refined = WorldPlanner(doc, 0, options, filtered, bounds, &cache).refine(&searched);
+  ASSERT_TRUE(refined.found);
+  EXPECT_LE(refined.error.max_error, 0.01);
+  for (double e : refined.error.node_max_error) EXPECT_LE(e, 0.01);
+  const uint64_t refined_bytes =
+      encodedAnimationBytes(animation, filtered, refined.tolerance, refined.simplified, &refined.choice);
+  std::vector<size_t> keys;
+  std::vector<int> bits;
+  for (size_t s = 0; s < refined.simplified.size(); ++s) {
+    keys.push_back(refined.simplified[s].kept.size());
+    const StorageChoice& c = filtered[s].choices[filtered[s].index(refined.tolerance[s], refined.choice[s])];
+    bits.push_back(c.filter == gltf::MeshoptFilter::kNone ? 0 : c.filter_bits);
+  }
+  // 319 encoded bytes -> 268: every key of the two upper rotations through 10 and 11
+  // bits on the input's shared times, the lower one at 9 keys and 7 bits, the
+  // translation one key (unfiltered: a one-key channel is not in play).
+  EXPECT_EQ(searched_bytes, 319u);
+  EXPECT_EQ(refined_bytes, 268u);
+  EXPECT_EQ(keys, (std::vector<size_t>{17, 17, 9, 1}));
+  EXPECT_EQ(bits, (std::vector<int>{10, 11, 7, 0}));
+  EXPECT_EQ(refined.passes, 27);
+  EXPECT_LT(refined_bytes, searched_bytes);
 }
 
 TEST_F(WorldPlannerChain, ATightBoundKeepsMoreKeysThanALooseOne) {
