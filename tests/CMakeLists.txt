@@ -27,7 +27,8 @@ endif()
 
 file(GLOB ANIMOPT_PIPELINE_TESTS CONFIGURE_DEPENDS pipeline/*_test.cpp)
 add_executable(animopt_pipeline_tests ${ANIMOPT_PIPELINE_TESTS})
-target_link_libraries(animopt_pipeline_tests PRIVATE animopt::animopt GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(animopt_pipeline_tests PRIVATE animopt::animopt GTest::gtest_main nlohmann_json::nlohmann_json
+                      meshoptimizer::meshoptimizer)
 target_include_directories(animopt_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(animopt_pipeline_tests PRIVATE ${ANIMOPT_WARNINGS})
 target_compile_definitions(animopt_pipeline_tests PRIVATE

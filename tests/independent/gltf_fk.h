@@ -1,6 +1,7 @@
 // An independent check of the world-space bound: what a viewer shows of a glTF file,
 // rebuilt from the file's bytes by code that shares nothing with animopt's loader,
-// curves or forward kinematics (src/gltf, src/core). Only nlohmann-json and GLM.
+// curves or forward kinematics (src/gltf, src/core). Only nlohmann-json, GLM and, for
+// EXT_meshopt_compression, meshoptimizer's own decoders.
 //
 // It reads a .glb or a .gltf with external buffers, evaluates every animation
 // channel as the glTF 2.0 specification (and three.js) plays it: STEP, LINEAR (slerp
@@ -27,6 +28,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -45,6 +47,36 @@ inline std::vector<uint8_t> readBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + path);
   return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// EXT_meshopt_compression: each compressed bufferView decoded (meshoptimizer's
+// decoders and filters, as the extension specifies) into a buffer of its own, and
+// the view pointed at it.
+inline void decodeMeshopt(File* file) {
+  if (!file->json.contains("bufferViews")) return;
+  for (Json& view : file->json["bufferViews"]) {
+    if (!view.contains("extensions") || !view["extensions"].contains("EXT_meshopt_compression")) continue;
+    const Json ext = view["extensions"]["EXT_meshopt_compression"];
+    const std::vector<uint8_t>& source = file->buffers.at(size_t(ext["buffer"].get<int>()));
+    const size_t offset = ext.value("byteOffset", size_t(0)), length = ext["byteLength"];
+    const size_t count = ext["count"], stride = ext["byteStride"];
+    if (offset + length > source.size()) throw std::runtime_error("meshopt stream out of its buffer");
+    std::vector<uint8_t> out(count * stride);
+    const unsigned char* in = source.data() + offset;
+    const std::string mode = ext["mode"], filter = ext.value("filter", std::string("NONE"));
+    int rc = -1;
+    if (mode == "ATTRIBUTES") rc = meshopt_decodeVertexBuffer(out.data(), count, stride, in, length);
+    else if (mode == "TRIANGLES") rc = meshopt_decodeIndexBuffer(out.data(), count, stride, in, length);
+    else if (mode == "INDICES") rc = meshopt_decodeIndexSequence(out.data(), count, stride, in, length);
+    if (rc != 0) throw std::runtime_error("meshopt stream does not decode");
+    if (filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out.data(), count, stride);
+    else if (filter == "QUATERNION") meshopt_decodeFilterQuat(out.data(), count, stride);
+    else if (filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data(), count, stride);
+    out.resize(std::min(out.size(), size_t(view["byteLength"])));
+    view["buffer"] = file->buffers.size();
+    view["byteOffset"] = 0;
+    file->buffers.push_back(std::move(out));
+  }
 }
 
 // A .glb's bytes, or a .gltf's text with its buffers' files under base_dir (no data: URIs).
@@ -74,6 +106,7 @@ inline File parse(const std::vector<uint8_t>& bytes, const std::string& base_dir
     if (uri.rfind("data:", 0) == 0) throw std::runtime_error("data: URIs are not read here");
     file.buffers.push_back(readBytes(base_dir + "/" + uri));
   }
+  decodeMeshopt(&file);
   return file;
 }
 
