@@ -86,6 +86,17 @@ struct OptimizeOptions {
   // Threads for simplifying channels and verifying (0: one per core). The output is
   // the same for every count.
   int threads = 0;
+  // Write the output with EXT_meshopt_compression (gltf::SaveOptions::compress):
+  // lossless (each decoded bufferView is the bytes the output has without it), so
+  // the bound holds as verified; never larger than the output without it. Off by
+  // default. The keys and types are chosen as without it (the planner does not yet
+  // price encoded bytes).
+  bool compress = false;
+  // With compress, an experiment: the QUATERNION filter at this many bits (4..16)
+  // on every rotation output that is not CUBICSPLINE. Lossy beyond what was verified:
+  // the world error of the result is not checked (measure it with compare). 0 (the
+  // default): no filter.
+  int compress_rotation_bits = 0;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"
@@ -140,6 +151,8 @@ struct OptimizeArguments {
   bool keep_layout = false;
   bool no_cubic = false;
   int threads = 0;
+  bool compress = false;
+  int compress_rotation_bits = 0;
 };
 
 // The options the arguments ask for, checked (validateOptions). The rules: the

@@ -47,6 +47,7 @@ struct RunResult {
   // load and curves (optimizeFile), write (seconds; -1 where not measured).
   OptimizeReport report;
   gltf::DracoStats draco;  // options.draco only
+  gltf::CompressedSplit compressed;  // options.optimize.compress: the output's views as stored and decoded
   bool kept_input = false;  // never_larger: the input as it was was written
   // optimizeMemory: the output's files (files[0] the .gltf or .glb). optimizeFile: empty.
   std::vector<gltf::OutputFile> files;
@@ -74,16 +75,18 @@ Result<RunResult> optimizeMemory(const gltf::Document& doc, gltf::FileFormat for
 
 // `animopt copy`: the document without any change (also .gltf <-> .glb). kUsage for an
 // output that is not .gltf/.glb or that names the input; load (the curves are checked
-// and not kept) and write failures as they come.
+// and not kept) and write failures as they come. compress: written with
+// EXT_meshopt_compression (gltf::SaveOptions::compress; lossless: the same data).
 struct CopyResult {
   uint64_t input_bytes = 0;   // Document::fileBytes of the input
   uint64_t output_bytes = 0;  // all files written
+  gltf::CompressedSplit compressed;  // compress: the output's views as stored and decoded
 };
 Result<CopyResult> copyFile(const std::string& input, const std::string& output,
-                            const gltf::LoadOptions& options = {});
+                            const gltf::LoadOptions& options = {}, bool compress = false);
 // The same in memory: a faithful copy of doc as `name` in `format`.
 Result<std::vector<gltf::OutputFile>> copyMemory(const gltf::Document& doc, gltf::FileFormat format,
-                                                 const std::string& name);
+                                                 const std::string& name, bool compress = false);
 
 // `keyposes --gltf`: doc written to `path` with every animation reduced to its key
 // postures (the finest level of extractKeyposes with `options`, each animation in

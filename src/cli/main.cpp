@@ -54,6 +54,7 @@ struct OptimizeCli {
 struct CopyCli {
   std::string input;
   std::string output;
+  bool compress = false;
 };
 
 struct CompareCli {
@@ -184,6 +185,15 @@ class Progress {
   bool shown_ = false;
 };
 
+// The line `--compress` adds: the views as stored and as decoded.
+void printCompressed(const animopt::gltf::CompressedSplit& c) {
+  auto u = [](uint64_t v) { return static_cast<unsigned long long>(v); };
+  std::printf("meshopt: %llu views compressed; stored/decoded bytes: animation %llu/%llu, mesh %llu/%llu, "
+              "images %llu/%llu, other %llu/%llu\n",
+              u(c.views_compressed), u(c.animation_encoded), u(c.animation_decoded), u(c.mesh_encoded),
+              u(c.mesh_decoded), u(c.images_encoded), u(c.images_decoded), u(c.other_encoded), u(c.other_decoded));
+}
+
 // One file through the library's run (load, optimize, Draco, write, the page);
 // prints its warnings and, with `print`, its summary, unless quiet. *out_report: the
 // report when the file was written.
@@ -205,6 +215,7 @@ Status optimizeOne(const OptimizeCli& cli, const animopt::RunOptions& run_option
                     static_cast<unsigned long long>(run->draco.primitives),
                     static_cast<unsigned long long>(run->draco.mesh_bytes_before),
                     static_cast<unsigned long long>(run->draco.draco_bytes));
+      if (cli.options.compress) printCompressed(run->compressed);
       if (cli.verbose) std::printf("%s", animopt::reportTable(report).c_str());
     }
   }
@@ -330,10 +341,11 @@ int runOptimize(const OptimizeCli& cli) {
 }
 
 int runCopy(const CopyCli& cli) {
-  animopt::Result<animopt::CopyResult> copied = animopt::copyFile(cli.input, cli.output, loadOptions());
+  animopt::Result<animopt::CopyResult> copied = animopt::copyFile(cli.input, cli.output, loadOptions(), cli.compress);
   if (!copied.ok()) return fail(copied.status());
   std::printf("%s -> %s: %llu -> %llu bytes\n", cli.input.c_str(), cli.output.c_str(),
               static_cast<unsigned long long>(copied->input_bytes), static_cast<unsigned long long>(copied->output_bytes));
+  if (cli.compress) printCompressed(copied->compressed);
   return 0;
 }
 
@@ -545,6 +557,13 @@ CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
   optimize_cmd->add_option("--draco-generic-bits", optimize->draco_options.generic_bits,
                            "Draco: bits of other float attributes (weights); integers stay exact")
       ->check(CLI::Range(1, 30))->capture_default_str();
+  optimize_cmd->add_flag("--compress", optimize->options.compress,
+                         "Write EXT_meshopt_compression (every bufferView it makes smaller; lossless: each decoded "
+                         "view holds the bytes written without it; never larger). Off by default");
+  optimize_cmd->add_option("--compress-rotation-bits", optimize->options.compress_rotation_bits,
+                           "With --compress, an experiment: the QUATERNION filter at K bits (4..16) on every rotation "
+                           "that is not CUBICSPLINE; lossy beyond the verified bound (measure with compare). 0: none")
+      ->check(CLI::Range(0, 16))->capture_default_str();
   optimize_cmd->add_flag("--keep-layout", optimize->options.keep_layout,
                          "Each channel keeps exactly the keys its simplification chose (by default channels that "
                          "keep most of their shared key times keep all and share one times accessor)");
@@ -649,6 +668,8 @@ int main(int argc, char** argv) {
   CLI::App* copy_cmd = app.add_subcommand("copy", "Write the document without any change (also .gltf <-> .glb)");
   copy_cmd->add_option("input", copy.input, "Input .gltf or .glb")->required();
   copy_cmd->add_option("output", copy.output, "Output .gltf or .glb")->required();
+  copy_cmd->add_flag("--compress", copy.compress,
+                     "Write EXT_meshopt_compression (lossless: the same data; never larger than without it)");
 
   CompareCli compare;
   CLI::App* compare_cmd = app.add_subcommand(

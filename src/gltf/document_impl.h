@@ -59,6 +59,9 @@ struct Document::Impl {
   // Buffers hold bytes no bufferView needs (decoded EXT_meshopt_compression): the
   // writer copies bufferViews, never whole buffers.
   bool compact_buffers = false;
+  // Per bufferView of the input: its EXT_meshopt_compression stream's bytes (0: not
+  // compressed); empty for an input without the extension.
+  std::vector<uint64_t> meshopt_encoded;
   // bufferViews no longer needed (their data went into a Draco stream): dropped on save.
   std::vector<uint8_t> released_views;
 };

@@ -71,6 +71,22 @@ void forEachMeshAccessorRef(J& root, F&& f) {
     }
 }
 
+// Every animation sampler's input and output accessor references: f(value).
+template <class J, class F>
+void forEachSamplerAccessorRef(J& root, F&& f) {
+  auto animations = root.find("animations");
+  if (animations == root.end() || !animations->is_array()) return;
+  for (auto& animation : *animations) {
+    if (!animation.is_object()) continue;
+    auto samplers = animation.find("samplers");
+    if (samplers == animation.end() || !samplers->is_array()) continue;
+    for (auto& sampler : *samplers)
+      if (sampler.is_object())
+        for (const char* key : {"input", "output"})
+          if (auto it = sampler.find(key); it != sampler.end()) f(*it);
+  }
+}
+
 // The KHR_draco_mesh_compression object of a primitive, or nullptr.
 template <class J>
 J* dracoExtensionOf(J& primitive) {

@@ -67,6 +67,7 @@ Status decodeMeshopt(Document::Impl& doc, uint64_t max_decoded_bytes) {
   const size_t new_buffer = doc.buffers.size();
   if (root.contains("bufferViews") && root["bufferViews"].is_array()) {
     Json& views = root["bufferViews"];
+    doc.meshopt_encoded.assign(views.size(), 0);
     for (size_t v = 0; v < views.size(); ++v) {
       const Json* extension = extensionOf(views[v]);
       if (!extension) continue;
@@ -114,6 +115,7 @@ Status decodeMeshopt(Document::Impl& doc, uint64_t max_decoded_bytes) {
       if (filter == "OCTAHEDRAL") meshopt_decodeFilterOct(target, size_t(count), size_t(stride));
       else if (filter == "QUATERNION") meshopt_decodeFilterQuat(target, size_t(count), size_t(stride));
       else if (filter == "EXPONENTIAL") meshopt_decodeFilterExp(target, size_t(count), size_t(stride));
+      doc.meshopt_encoded[v] = std::max<uint64_t>(length, 1);
       views[v]["buffer"] = new_buffer;
       views[v]["byteOffset"] = at;
       eraseExtension(views[v]);

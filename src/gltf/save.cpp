@@ -15,15 +15,32 @@
 #include "gltf/accessor.h"
 #include "gltf/atomic_write.h"
 #include "gltf/json_util.h"
+#include "gltf/meshopt_views.h"
 #include "gltf/save_steps.h"
 
 namespace animopt::gltf {
 namespace {
 
+// Steps 4b and 5 with compress, with *out_root the JSON written. root and buffer:
+// the output without 4b.
+Result<std::vector<OutputFile>> compressedContainer(const Document::Impl& doc, Json& root, OutputBuffer& buffer,
+                                                    FileFormat format, const std::string& name, Json* out_root,
+                                                    uint64_t* out_json_bytes, CompressedSplit* out_split) {
+  std::vector<FilteredView> filters(rootArray(root, "bufferViews").size());
+  for (NewView& view : buffer.new_views)
+    if (view.filter != MeshoptFilter::kNone && size_t(view.index) < filters.size())
+      filters[size_t(view.index)] = FilteredView{view.filter, view.filter_stride, std::move(view.codec)};
+  std::vector<uint8_t> compressed_bin;
+  const uint64_t fallback = compressViews(root, buffer.bin, filters, &compressed_bin, out_split);
+  if (fallback > 0) buffer.bin = std::move(compressed_bin);
+  *out_root = std::move(root);
+  return container(doc, *out_root, std::move(buffer.bin), format, name, fallback, out_json_bytes);
+}
+
 // saveMemory without never_larger.
 Result<std::vector<OutputFile>> saveOnce(const Document& document, const std::vector<SamplerEdit>& edits,
                                          FileFormat format, const std::string& name, const std::string& generator,
-                                         SaveStats* out_stats) {
+                                         bool compress, SaveStats* out_stats) {
   const Document::Impl& doc = document.impl();
   Json root = doc.json;
   if (!generator.empty()) {
@@ -34,18 +51,43 @@ Result<std::vector<OutputFile>> saveOnce(const Document& document, const std::ve
   ANIMOPT_RETURN_IF_ERROR(planSamplers(doc, edits, &plan));
   const KeptElements kept = keptElements(doc, plan, root);
   OutputBuffer buffer;
-  ANIMOPT_RETURN_IF_ERROR(buildBuffer(doc, kept, format, &plan, &buffer));
+  ANIMOPT_RETURN_IF_ERROR(buildBuffer(doc, kept, format, compress, &plan, &buffer));
   ANIMOPT_RETURN_IF_ERROR(patchJson(doc, plan, kept, buffer, root));
   uint64_t json_bytes = 0;
-  Result<std::vector<OutputFile>> files = container(doc, root, std::move(buffer.bin), format, name, &json_bytes);
+  CompressedSplit compressed;
+  Json written;
+  Result<std::vector<OutputFile>> files =
+      compress ? compressedContainer(doc, root, buffer, format, name, &written, &json_bytes, &compressed)
+               : container(doc, root, std::move(buffer.bin), format, name, 0, &json_bytes);
   if (!files.ok() || !out_stats) return files;
+  const Json& out_root = compress ? written : root;
   SaveStats stats;
   for (const OutputFile& file : files.value()) stats.file_bytes += file.bytes.size();
   stats.json_bytes = json_bytes;
-  stats.animation_bytes_per_animation = animationAccessorBytes(root, &stats.animation_bytes);
-  stats.split = sizeSplitOf(root, stats.json_bytes, stats.file_bytes);
+  stats.animation_bytes_per_animation = animationAccessorBytes(out_root, &stats.animation_bytes);
+  stats.split = sizeSplitOf(out_root, stats.json_bytes, stats.file_bytes);
+  stats.compressed = compressed;
   stats.dead_animation_bytes = kept.dead_bytes;
   *out_stats = stats;
+  return files;
+}
+
+// saveOnce, and with compress never larger than the same save without it (that one
+// where it is not larger).
+Result<std::vector<OutputFile>> saveSmaller(const Document& document, const std::vector<SamplerEdit>& edits,
+                                            FileFormat format, const std::string& name, const std::string& generator,
+                                            bool compress, SaveStats* out_stats) {
+  SaveStats stats;
+  Result<std::vector<OutputFile>> files = saveOnce(document, edits, format, name, generator, compress, &stats);
+  if (!files.ok() || !compress) {
+    if (out_stats) *out_stats = stats;
+    return files;
+  }
+  SaveStats plain_stats;
+  Result<std::vector<OutputFile>> plain = saveOnce(document, edits, format, name, generator, false, &plain_stats);
+  if (!plain.ok()) return plain;
+  if (plain_stats.file_bytes <= stats.file_bytes) files = std::move(plain), stats = plain_stats;
+  if (out_stats) *out_stats = stats;
   return files;
 }
 
@@ -54,14 +96,15 @@ Result<std::vector<OutputFile>> saveOnce(const Document& document, const std::ve
 Result<std::vector<OutputFile>> saveMemory(const Document& document, const std::vector<SamplerEdit>& edits,
                                            FileFormat format, const std::string& name, const SaveOptions& options,
                                            SaveStats* out_stats) {
-  if (!options.never_larger) return saveOnce(document, edits, format, name, options.generator, out_stats);
+  const bool compress = options.compress;
+  if (!options.never_larger) return saveSmaller(document, edits, format, name, options.generator, compress, out_stats);
   SaveStats stats;
-  Result<std::vector<OutputFile>> files = saveOnce(document, edits, format, name, options.generator, &stats);
+  Result<std::vector<OutputFile>> files = saveSmaller(document, edits, format, name, options.generator, compress, &stats);
   if (!files.ok()) return files;
   if (stats.file_bytes >= document.fileBytes() && (!edits.empty() || !options.generator.empty())) {
-    // Nothing made it smaller: the input as it is (generator too).
+    // Nothing made it smaller: the input as it is (generator too; compressed where asked).
     const uint64_t dead_bytes = stats.dead_animation_bytes;  // of the output not written: the report says why
-    files = saveOnce(document, {}, format, name, std::string(), &stats);
+    files = saveSmaller(document, {}, format, name, std::string(), compress, &stats);
     if (!files.ok()) return files;
     stats.kept_input = true;
     stats.dead_animation_bytes = dead_bytes;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "gltf/json_refs.h"
+#include "gltf/meshopt_views.h"
 #include "gltf/json_util.h"
 #include "gltf/save_steps.h"
 
@@ -149,8 +150,29 @@ Status copyKeptViews(const Document::Impl& doc, const KeptElements& kept, uint64
 
 }  // namespace
 
-Status buildBuffer(const Document::Impl& doc, const KeptElements& kept, FileFormat format, SamplerPlan* plan,
-                   OutputBuffer* out) {
+namespace {
+
+// Which new view an accessor goes in: one for all without compress; with it, the
+// times, then values by element size and filter.
+struct ViewKey {
+  bool is_input = true;
+  uint64_t element_bytes = 0;
+  MeshoptFilter filter = MeshoptFilter::kNone;
+  bool operator==(const ViewKey& o) const {
+    return is_input == o.is_input && element_bytes == o.element_bytes && filter == o.filter;
+  }
+};
+
+ViewKey viewKeyOf(const NewAccessor& accessor, bool compress) {
+  if (!compress) return ViewKey{};
+  const uint64_t element = uint64_t(componentSize(accessor.component_code)) * componentCount(accessor.type);
+  return ViewKey{accessor.is_input, element, accessor.filter};
+}
+
+}  // namespace
+
+Status buildBuffer(const Document::Impl& doc, const KeptElements& kept, FileFormat format, bool compress,
+                   SamplerPlan* plan, OutputBuffer* out) {
   const size_t view_count = kept.view_kept.size();
   // Reserved beyond the old bytes: the new accessors (each 4-aligned) and, in a GLB,
   // room for what goes before the BIN chunk (header, JSON, chunk header), so that
@@ -165,22 +187,47 @@ Status buildBuffer(const Document::Impl& doc, const KeptElements& kept, FileForm
   out->view_offset.assign(view_count, 0);
   if (!kept.any_view_dropped && !doc.compact_buffers) ANIMOPT_RETURN_IF_ERROR(copyWholeBuffers(doc, room, out));
   else ANIMOPT_RETURN_IF_ERROR(copyKeptViews(doc, kept, room, out));
-  // Every new accessor in one bufferView (times first, then values; each 4-aligned):
-  // a view costs JSON bytes, and nothing gains from two.
+  // The new accessors' views (times first, then values; each accessor 4-aligned):
+  // without compress one, since a view costs JSON bytes and nothing gains from two.
+  std::vector<ViewKey> keys;
+  for (int part = 0; part < 2; ++part)
+    for (const NewAccessor& accessor : plan->new_accessors)
+      if (accessor.is_input == (part == 0)) {
+        const ViewKey key = viewKeyOf(accessor, compress);
+        if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+      }
   std::vector<uint8_t>& bin = out->bin;
   int next_view_index = 0;
   for (size_t v = 0; v < view_count; ++v) next_view_index = std::max(next_view_index, out->view_map[v] + 1);
-  for (int part = 0; part < 2; ++part) {
-    for (NewAccessor& accessor : plan->new_accessors) {
-      if (accessor.is_input != (part == 0)) continue;
-      bin.resize((bin.size() + 3) & ~size_t(3), 0);
-      if (out->new_view < 0) out->new_view_offset = bin.size(), out->new_view = next_view_index++;
-      accessor.byte_offset = bin.size() - out->new_view_offset;
-      bin.insert(bin.end(), accessor.bytes.begin(), accessor.bytes.end());
-      std::vector<uint8_t>().swap(accessor.bytes);  // in bin now
+  for (const ViewKey& key : keys) {
+    NewView view;
+    bool started = false;
+    view.index = next_view_index++;
+    view.filter = key.filter;
+    for (int part = 0; part < 2; ++part) {
+      for (NewAccessor& accessor : plan->new_accessors) {
+        if (accessor.is_input != (part == 0) || !(viewKeyOf(accessor, compress) == key)) continue;
+        bin.resize((bin.size() + 3) & ~size_t(3), 0);
+        if (!started) view.offset = bin.size(), started = true;
+        accessor.byte_offset = bin.size() - view.offset;
+        accessor.view = int(out->new_views.size());
+        bin.insert(bin.end(), accessor.bytes.begin(), accessor.bytes.end());
+        std::vector<uint8_t>().swap(accessor.bytes);  // in bin now
+        view.length = bin.size() - view.offset;
+        if (accessor.filter != MeshoptFilter::kNone) {
+          view.filter_stride = filteredStride(accessor.filter, uint32_t(key.element_bytes / 4));
+          view.codec.resize(size_t(accessor.byte_offset), 0);
+          view.codec.insert(view.codec.end(), accessor.codec.begin(), accessor.codec.end());
+          std::vector<uint8_t>().swap(accessor.codec);
+        }
+      }
     }
+    if (compress) {  // a whole number of 4-byte strides
+      bin.resize((bin.size() + 3) & ~size_t(3), 0);
+      view.length = bin.size() - view.offset;
+    }
+    out->new_views.push_back(std::move(view));
   }
-  if (out->new_view >= 0) out->new_view_length = bin.size() - out->new_view_offset;
   return Status();
 }
 

@@ -43,9 +43,8 @@ Json viewsOut(const Document::Impl& doc, const OutputBuffer& buffer) {
     if (buffer.view_offset[v] != 0 || view.contains("byteOffset")) view["byteOffset"] = buffer.view_offset[v];
     views_out.push_back(std::move(view));
   }
-  if (buffer.new_view >= 0)
-    views_out.push_back(
-        Json{{"buffer", 0}, {"byteOffset", buffer.new_view_offset}, {"byteLength", buffer.new_view_length}});
+  for (const NewView& view : buffer.new_views)
+    views_out.push_back(Json{{"buffer", 0}, {"byteOffset", view.offset}, {"byteLength", view.length}});
   return views_out;
 }
 
@@ -61,7 +60,7 @@ Json accessorsOut(const SamplerPlan& plan, const KeptElements& kept, const Outpu
   }
   for (const NewAccessor& accessor : plan.new_accessors) {
     Json a = Json::object();
-    a["bufferView"] = buffer.new_view;
+    a["bufferView"] = buffer.new_views[size_t(accessor.view)].index;
     if (accessor.byte_offset) a["byteOffset"] = accessor.byte_offset;
     a["componentType"] = accessor.component_code;
     if (accessor.normalized) a["normalized"] = true;
@@ -188,7 +187,8 @@ Status glbFile(const std::string& text, std::vector<uint8_t> bin, std::vector<ui
 }  // namespace
 
 Result<std::vector<OutputFile>> container(const Document::Impl& doc, Json& root, std::vector<uint8_t> bin,
-                                          FileFormat format, const std::string& name, uint64_t* out_json_bytes) {
+                                          FileFormat format, const std::string& name, uint64_t fallback_bytes,
+                                          uint64_t* out_json_bytes) {
   std::vector<OutputFile> files(1);
   files[0].name = name;
   const std::string bin_name = stemOf(name) + ".bin";
@@ -203,6 +203,9 @@ Result<std::vector<OutputFile>> container(const Document::Impl& doc, Json& root,
     else buffer["uri"] = uriEncode(bin_name);
     // Keep key order: uri before byteLength as glTF writers do, when it was absent.
     root["buffers"] = Json::array({std::move(buffer)});
+    if (fallback_bytes > 0)
+      root["buffers"].push_back(
+          Json{{"byteLength", fallback_bytes}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
   }
   const std::string text = root.dump();
   *out_json_bytes = text.size();

@@ -5,7 +5,9 @@
 #include <map>
 #include <unordered_map>
 
+#include "animopt/gltf/meshopt_encode.h"
 #include "gltf/json_refs.h"
+#include "gltf/meshopt_views.h"
 #include "gltf/json_util.h"
 #include "gltf/save_steps.h"
 
@@ -25,6 +27,9 @@ Status checkEdits(const Document::Impl& doc, const std::vector<SamplerEdit>& edi
       (*edit_of)[{edit.animation, edit.sampler}] = &edit;
       continue;
     }
+    const Interpolation played = edit.replace ? edit.replacement.interpolation : edit.interpolation;
+    if (Status filter = checkMeshoptFilter(edit.filter, edit.filter_bits, sampler.curve.path, played); !filter.ok())
+      return outputFailure("edit with a filter that does not fit its sampler: " + filter.message());
     if (edit.replace) {
       const Curve& r = edit.replacement;
       // glTF accessors hold finite numbers only (the loader refuses others).
@@ -210,13 +215,15 @@ class Planner {
   // Identical new accessors (component type, input or output, type and bytes) are
   // written once: found by a hash of their bytes, then compared (no copy of them).
   // The index of the new accessor with these fields and bytes, or -1.
+  // Filtered ones also by their filter and its output.
   int findAccessor(uint64_t hash, int component_code, bool is_input, const std::string& type,
-                   const std::vector<uint8_t>& bytes) const {
+                   const std::vector<uint8_t>& bytes, MeshoptFilter filter = MeshoptFilter::kNone,
+                   const std::vector<uint8_t>& codec = {}) const {
     const auto range = new_index_of_.equal_range(hash);
     for (auto it = range.first; it != range.second; ++it) {
       const NewAccessor& other = plan_.new_accessors[size_t(it->second)];
       if (other.component_code == component_code && other.is_input == is_input && other.type == type &&
-          other.bytes == bytes)
+          other.bytes == bytes && other.filter == filter && other.codec == codec)
         return it->second;
     }
     return -1;
@@ -224,7 +231,8 @@ class Planner {
 
   int addAccessor(NewAccessor accessor) {
     const uint64_t hash = hashOf(accessor.component_code, accessor.is_input, accessor.type, accessor.bytes);
-    const int found = findAccessor(hash, accessor.component_code, accessor.is_input, accessor.type, accessor.bytes);
+    const int found = findAccessor(hash, accessor.component_code, accessor.is_input, accessor.type, accessor.bytes,
+                                   accessor.filter, accessor.codec);
     if (found >= 0) return found;
     const int index = int(plan_.new_accessors.size());
     new_index_of_.emplace(hash, index);
@@ -252,11 +260,22 @@ class Planner {
     output.type = curve.path == Path::kRotation ? "VEC4" : curve.path == Path::kWeights ? "SCALAR" : "VEC3";
     const uint32_t per_element = curve.path == Path::kWeights ? 1 : curve.dimension;
     const bool cubic_out = keys.interpolation == Interpolation::kCubicSpline;
-    output.bytes.reserve(kept.size() * (cubic_out ? source.stride() : curve.dimension) * componentBytes(stored));
+    const size_t per_key = cubic_out ? source.stride() : curve.dimension;
+    std::vector<float> values;
+    values.reserve(kept.size() * per_key);
     for (uint32_t k : kept) {
       const float* p = cubic_out ? source.values.data() + size_t(k) * source.stride() : source.keyValue(k);
-      const size_t n = cubic_out ? source.stride() : curve.dimension;
-      for (size_t i = 0; i < n; ++i) encodeComponent(p[i], stored, &output.bytes);
+      values.insert(values.end(), p, p + per_key);
+    }
+    if (keys.filter != MeshoptFilter::kNone) {
+      FilteredBytes filtered =
+          filterMeshopt(values.data(), values.size(), meshoptComponents(curve.path), keys.filter, keys.filter_bits);
+      output.filter = keys.filter;
+      output.bytes = std::move(filtered.decoded);
+      output.codec = std::move(filtered.codec);
+    } else {
+      output.bytes.reserve(values.size() * componentBytes(stored));
+      for (float v : values) encodeComponent(v, stored, &output.bytes);
     }
     output.count = kept.size() * (curve.dimension / per_element) * (cubic_out ? 3 : 1);
     plan_.rewritten[a][s] = {addAccessor(std::move(input)), addAccessor(std::move(output))};

@@ -9,6 +9,8 @@
 //     then the new times and values.
 //  4. patchJson (save_json.cpp): the JSON with indices renumbered and the samplers
 //     pointing at their new accessors.
+//  4b. SaveOptions::compress only: compressViews (save_compress.cpp, see
+//     gltf/meshopt_views.h): the views re-encoded with EXT_meshopt_compression.
 //  5. container (save_json.cpp): the .gltf (+ .bin) or .glb files.
 #pragma once
 
@@ -39,6 +41,8 @@ struct EditedKeys {
   std::vector<uint32_t> kept;     // ascending key indices into *source
   Interpolation interpolation = Interpolation::kLinear;
   ComponentType stored = ComponentType::kFloat;
+  MeshoptFilter filter = MeshoptFilter::kNone;  // on the output values (SamplerEdit::filter)
+  int filter_bits = 0;
 };
 // For `edit` (not a drop), or with edit null every key of the sampler as it is.
 EditedKeys editedKeys(const Sampler& sampler, const SamplerEdit* edit);
@@ -52,7 +56,12 @@ struct NewAccessor {
   uint64_t count = 0;
   bool is_input = false;
   float min = 0, max = 0;
+  // With a filter: `bytes` are the values a decoder yields, `codec` the filter's
+  // output (what the vertex codec encodes), elements of filteredStride bytes.
+  MeshoptFilter filter = MeshoptFilter::kNone;
+  std::vector<uint8_t> codec;
   uint64_t byte_offset = 0;  // inside its bufferView (set by buildBuffer)
+  int view = -1;             // index into OutputBuffer::new_views (set by buildBuffer)
 };
 
 // Step 1's result.
@@ -80,19 +89,31 @@ struct KeptElements {
 // "accessors" becomes an array when it was absent or not one) and the plan.
 KeptElements keptElements(const Document::Impl& doc, const SamplerPlan& plan, Json& root);
 
+// A bufferView of new accessors.
+struct NewView {
+  int index = -1;  // in the output
+  uint64_t offset = 0, length = 0;
+  MeshoptFilter filter = MeshoptFilter::kNone;
+  uint32_t filter_stride = 0;  // with a filter: its byteStride
+  std::vector<uint8_t> codec;  // with a filter: the filter's output for the whole view
+};
+
 // Step 3's result: the one buffer and where each bufferView went.
 struct OutputBuffer {
   std::vector<uint8_t> bin;           // with room reserved for a GLB's head (see buildBuffer)
   std::vector<int> view_map;          // per old bufferView: its new index, -1 dropped
   std::vector<uint64_t> view_offset;  // per old bufferView kept: its byteOffset in bin
-  int new_view = -1;                  // the bufferView of the new accessors, -1 none
-  uint64_t new_view_offset = 0, new_view_length = 0;
+  std::vector<NewView> new_views;     // after the old ones
 };
 // Copies the kept views (whole buffers back to back where none is dropped) and the
-// new accessors' bytes (moved out of plan->new_accessors; byte_offset set).
-// kOutputFailure where a view exceeds its buffer or a file changed since loading.
-Status buildBuffer(const Document::Impl& doc, const KeptElements& kept, FileFormat format, SamplerPlan* plan,
-                   OutputBuffer* out);
+// new accessors' bytes (moved out of plan->new_accessors; byte_offset and view set).
+// Without `compress` every new accessor goes in one view (times, then values); with
+// it, one view per kind of element (times; then values by element size and filter,
+// in the order they first come), each a multiple of 4 bytes long, so that each has
+// one byteStride for the codec. kOutputFailure where a view exceeds its buffer or a
+// file changed since loading.
+Status buildBuffer(const Document::Impl& doc, const KeptElements& kept, FileFormat format, bool compress,
+                   SamplerPlan* plan, OutputBuffer* out);
 
 // Step 4: accessors, bufferViews and animations of `root` for the new layout.
 // kOutputFailure where an edit would remove every channel of an animation.
@@ -102,8 +123,11 @@ Status patchJson(const Document::Impl& doc, const SamplerPlan& plan, const KeptE
 // Step 5: the files (files[0] named `name`; a .gltf's bin as <stem>.bin) with
 // *out_json_bytes the JSON text's length; bin is consumed. kOutputFailure where a
 // GLB would exceed 4 GiB.
+// fallback_bytes > 0: buffer 1 is the EXT_meshopt_compression fallback buffer of
+// that byteLength (no uri).
 Result<std::vector<OutputFile>> container(const Document::Impl& doc, Json& root, std::vector<uint8_t> bin,
-                                          FileFormat format, const std::string& name, uint64_t* out_json_bytes);
+                                          FileFormat format, const std::string& name, uint64_t fallback_bytes,
+                                          uint64_t* out_json_bytes);
 
 // The file name of a path ("a/b.glb" -> "b.glb").
 std::string baseName(const std::string& path);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "animopt/gltf/meshopt_encode.h"
 #include "gltf/accessor.h"
 #include "gltf/save_steps.h"
 
@@ -95,6 +96,11 @@ EditedKeys editedKeys(const Sampler& sampler, const SamplerEdit* edit) {
   keys.stored = edit && edit->set_output_component ? edit->output_component
                 : sampler.repaired                  ? ComponentType::kFloat
                                                     : sampler.output_component;
+  if (edit && edit->filter != MeshoptFilter::kNone) {
+    keys.filter = edit->filter;
+    keys.filter_bits = edit->filter_bits;
+    keys.stored = edit->filter == MeshoptFilter::kQuaternion ? ComponentType::kShort : ComponentType::kFloat;
+  }
   return keys;
 }
 
@@ -108,7 +114,11 @@ Curve editedCurve(const Sampler& sampler, const SamplerEdit& edit) {
   }
   const EditedKeys keys = editedKeys(sampler, &edit);
   Curve out = selectKeys(*keys.source, keys.kept, keys.interpolation);
-  storedValues(out.values.data(), out.values.size(), keys.stored, out.values.data());
+  if (keys.filter != MeshoptFilter::kNone)  // the filter's round trip is the stored value
+    meshoptFilterValues(out.values.data(), out.values.size(), meshoptComponents(out.path), keys.filter,
+                        keys.filter_bits, out.values.data());
+  else
+    storedValues(out.values.data(), out.values.size(), keys.stored, out.values.data());
   return out;
 }
 

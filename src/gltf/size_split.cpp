@@ -7,6 +7,7 @@
 #include "gltf/document_impl.h"
 #include "gltf/json_refs.h"
 #include "gltf/json_util.h"
+#include "gltf/meshopt_views.h"
 
 namespace animopt::gltf {
 namespace {
@@ -85,11 +86,7 @@ uint64_t animationJsonBytes(const Json& root, const std::set<uint64_t>* unknown_
   auto mark = [](std::vector<uint8_t>& use, int index, uint8_t who) {
     if (index >= 0 && size_t(index) < use.size()) use[size_t(index)] |= who;
   };
-  for (const Json& animation : rootArray(root, "animations"))
-    for (const Json& sampler : rootArray(animation, "samplers"))
-      if (sampler.is_object())
-        for (const char* key : {"input", "output"})
-          if (auto it = sampler.find(key); it != sampler.end()) mark(accessor_use, asIndex(*it), kAnimation);
+  forEachSamplerAccessorRef(root, [&](const Json& index) { mark(accessor_use, asIndex(index), kAnimation); });
   forEachMeshAccessorRef(root, [&](const Json& index) { mark(accessor_use, asIndex(index), kOther); });
   forEachOtherBufferViewRef(root, [&](const Json& index) { mark(view_use, asIndex(index), kOther); });
   if (unknown_numbers)
@@ -113,6 +110,10 @@ uint64_t animationJsonBytes(const Json& root, const std::set<uint64_t>* unknown_
   for (size_t v = 0; v < views.size(); ++v)
     if (view_use[v] == kAnimation) total += text(views[v]);
   return total;
+}
+
+CompressedSplit Document::compressedSplit() const {
+  return impl_->meshopt_encoded.empty() ? CompressedSplit() : compressedSplitOf(impl_->json, impl_->meshopt_encoded);
 }
 
 SizeSplit Document::sizeSplit() const { return sizeSplitOf(impl_->json, impl_->json_bytes, impl_->file_bytes); }

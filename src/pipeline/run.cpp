@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,11 +52,42 @@ Status finishRun(const gltf::Document& doc, const OptimizeResult& optimized, con
                  const std::string& output, const RunOptions& options, RunResult* run) {
   applySaveStats(stats, output, &run->report);
   run->kept_input = stats.kept_input;
+  run->compressed = stats.compressed;
   if (stats.kept_input) reportKeptInput(&run->report);
   if (options.html_path.empty()) return Status();
   showStage(options, "the report page");
   const std::vector<gltf::SamplerEdit> none;
   return writeText(options.html_path, reportHtml(doc, stats.kept_input ? none : optimized.edits, run->report));
+}
+
+// --compress-rotation-bits: the QUATERNION filter on every rotation output that is
+// not CUBICSPLINE (a sampler without an edit gets one that keeps every key).
+void addRotationFilters(const gltf::Document& doc, int bits, std::vector<gltf::SamplerEdit>* edits) {
+  if (bits == 0) return;
+  std::map<std::pair<uint32_t, uint32_t>, size_t> edit_of;
+  for (size_t e = 0; e < edits->size(); ++e) edit_of[{(*edits)[e].animation, (*edits)[e].sampler}] = e;
+  const auto& animations = doc.animations();
+  for (uint32_t a = 0; a < animations.size(); ++a)
+    for (uint32_t s = 0; s < animations[a].samplers.size(); ++s) {
+      const gltf::Sampler& sampler = animations[a].samplers[s];
+      if (!sampler.simplifiable || sampler.curve.path != Path::kRotation) continue;
+      auto it = edit_of.find({a, s});
+      if (it == edit_of.end()) {
+        gltf::SamplerEdit edit;
+        edit.animation = a;
+        edit.sampler = s;
+        edit.interpolation = sampler.curve.interpolation;
+        edit.kept.resize(sampler.curve.keyCount());
+        for (size_t k = 0; k < edit.kept.size(); ++k) edit.kept[k] = uint32_t(k);
+        edits->push_back(std::move(edit));
+        it = edit_of.emplace(std::make_pair(a, s), edits->size() - 1).first;
+      }
+      gltf::SamplerEdit& edit = (*edits)[it->second];
+      const Interpolation played = edit.replace ? edit.replacement.interpolation : edit.interpolation;
+      if (edit.drop || played == Interpolation::kCubicSpline) continue;
+      edit.filter = gltf::MeshoptFilter::kQuaternion;
+      edit.filter_bits = bits;
+    }
 }
 
 }  // namespace
@@ -78,6 +110,7 @@ Result<RunResult> optimizeFile(const std::string& input, const std::string& outp
   showStage(options, "simplifying and verifying");
   malloc_trim(0);  // the load's scratch (as before writing, below)
   OptimizeResult optimized = optimizeDocument(doc.value(), options.optimize);
+  addRotationFilters(doc.value(), options.optimize.compress_rotation_bits, &optimized.edits);
   RunResult run;
   if (options.draco) {
     showStage(options, "Draco");
@@ -93,6 +126,7 @@ Result<RunResult> optimizeFile(const std::string& input, const std::string& outp
   gltf::SaveOptions save;
   save.generator = optimized.generator;
   save.never_larger = options.never_larger;
+  save.compress = options.optimize.compress;
   save.allow_overwrite_input = options.allow_overwrite_input;
   ANIMOPT_RETURN_IF_ERROR(gltf::saveFile(doc.value(), optimized.edits, output, save, &stats));
   run.report = std::move(optimized.report);
@@ -108,12 +142,14 @@ Result<RunResult> optimizeMemory(const gltf::Document& doc, gltf::FileFormat for
   if (options.draco) return usageError("Draco changes the document: optimizeFile applies it, optimizeMemory does not");
   showStage(options, "simplifying and verifying");
   OptimizeResult optimized = optimizeDocument(doc, options.optimize);
+  addRotationFilters(doc, options.optimize.compress_rotation_bits, &optimized.edits);
   showStage(options, "writing");
   const Clock::time_point start = Clock::now();
   gltf::SaveStats stats;
   gltf::SaveOptions save;
   save.generator = optimized.generator;
   save.never_larger = options.never_larger;
+  save.compress = options.optimize.compress;
   Result<std::vector<gltf::OutputFile>> files = gltf::saveMemory(doc, optimized.edits, format, name, save, &stats);
   if (!files.ok()) return files.status();
   RunResult run;
@@ -124,7 +160,8 @@ Result<RunResult> optimizeMemory(const gltf::Document& doc, gltf::FileFormat for
   return run;
 }
 
-Result<CopyResult> copyFile(const std::string& input, const std::string& output, const gltf::LoadOptions& options) {
+Result<CopyResult> copyFile(const std::string& input, const std::string& output, const gltf::LoadOptions& options,
+                            bool compress) {
   ANIMOPT_RETURN_IF_ERROR(checkOutput(input, output, false, ""));
   gltf::LoadOptions load = options;
   load.keep_curves = false;  // checked, then dropped: a copy does not read them
@@ -132,13 +169,17 @@ Result<CopyResult> copyFile(const std::string& input, const std::string& output,
   if (!doc.ok()) return doc.status();
   malloc_trim(0);  // the curves went after they were checked: not held while writing
   gltf::SaveStats stats;
-  ANIMOPT_RETURN_IF_ERROR(gltf::saveFile(doc.value(), {}, output, {}, &stats));
-  return CopyResult{doc->fileBytes(), stats.file_bytes};
+  gltf::SaveOptions save;
+  save.compress = compress;
+  ANIMOPT_RETURN_IF_ERROR(gltf::saveFile(doc.value(), {}, output, save, &stats));
+  return CopyResult{doc->fileBytes(), stats.file_bytes, stats.compressed};
 }
 
 Result<std::vector<gltf::OutputFile>> copyMemory(const gltf::Document& doc, gltf::FileFormat format,
-                                                 const std::string& name) {
-  return gltf::saveMemory(doc, {}, format, name);
+                                                 const std::string& name, bool compress) {
+  gltf::SaveOptions save;
+  save.compress = compress;
+  return gltf::saveMemory(doc, {}, format, name, save);
 }
 
 Status writeKeyposesFile(const gltf::Document& doc, const KeyposeOptions& options, const std::string& path) {

@@ -226,12 +226,7 @@ void checkValidator(const std::string& file, const fs::path& dir, bool draco = f
   const nlohmann::json after = validate(out.string());
   ASSERT_TRUE(before.is_object());
   ASSERT_TRUE(after.is_object());
-  EXPECT_EQ(after["animationErrors"].get<int>(), 0);
-  for (auto& [code, count] : after["errorCodes"].items()) {
-    const int had = before["errorCodes"].contains(code) ? before["errorCodes"][code].get<int>() : 0;
-    // A missing external image of the input is not copied, so IO_ERROR may come and go.
-    EXPECT_LE(count.get<int>(), had) << "new validator error " << code;
-  }
+  ANIMOPT_EXPECT_NO_NEW_VALIDATOR_ERRORS(before, after);
 }
 
 TEST(Validator, OutputsHaveNoNewErrors) {

@@ -30,4 +30,16 @@ inline nlohmann::json validate(const std::string& file) {
   return j;
 }
 
+// The gate on an output (FIELD-NOTES): no animation error, and no error code more
+// often than in its input (a missing external image of the input is not copied, so
+// IO_ERROR may come and go). Both summaries as validate gives them.
+#define ANIMOPT_EXPECT_NO_NEW_VALIDATOR_ERRORS(before, after)                                    \
+  do {                                                                                         \
+    EXPECT_EQ((after)["animationErrors"].get<int>(), 0);                                       \
+    for (auto& [code_, count_] : (after)["errorCodes"].items()) {                              \
+      const int had_ = (before)["errorCodes"].contains(code_) ? (before)["errorCodes"][code_].get<int>() : 0; \
+      EXPECT_LE(count_.get<int>(), had_) << "new validator error " << code_;                   \
+    }                                                                                          \
+  } while (0)
+
 }  // namespace animopt::testing

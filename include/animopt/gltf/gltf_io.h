@@ -91,6 +91,20 @@ struct SizeSplit {
   uint64_t other = 0;
 };
 
+// The bufferViews of a file by kind, with EXT_meshopt_compression: `encoded` the bytes
+// stored in the file (a compressed view's stream, else the view's bytes), `decoded`
+// the views' byteLength. Kinds: animation (views only animation samplers' accessors
+// read), mesh (primitives' accessors and Draco streams), images, other (skins, the
+// rest, unreferenced views). views_compressed counts the views that carry the
+// extension. All zero for a file without the extension.
+struct CompressedSplit {
+  uint64_t views_compressed = 0;
+  uint64_t animation_encoded = 0, animation_decoded = 0;
+  uint64_t mesh_encoded = 0, mesh_decoded = 0;
+  uint64_t images_encoded = 0, images_decoded = 0;
+  uint64_t other_encoded = 0, other_decoded = 0;
+};
+
 class Document {
  public:
   Document();
@@ -110,7 +124,8 @@ class Document {
   uint64_t animationJsonBytes() const;
   uint64_t animationCost() const;       // animationBytes() + animationJsonBytes(), in bytes
   std::string generator() const;        // asset.generator, or "" when absent
-  SizeSplit sizeSplit() const;          // of the input as loaded
+  SizeSplit sizeSplit() const;          // of the input as loaded (compressed views: as decoded)
+  CompressedSplit compressedSplit() const;  // of the input's EXT_meshopt_compression views
   double curveSeconds() const;          // of the load's time: decoding the animation curves
 
   const std::vector<Node>& nodes() const;
@@ -172,6 +187,14 @@ Result<Document> loadFile(const std::string& path, const LoadOptions& options = 
 Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir,
                             const std::string& name, const LoadOptions& options = {});
 
+// An EXT_meshopt_compression filter on a sampler's output values (the lossy part of
+// the compressed encoding; see animopt/gltf/meshopt_encode.h for the exact rules).
+enum class MeshoptFilter : uint8_t {
+  kNone,         // the values as stored (lossless)
+  kQuaternion,   // rotations: 4 x SHORT normalized, filter_bits 4..16
+  kExponential,  // translations, scales, weights: FLOAT, filter_bits = mantissa bits 1..24
+};
+
 // The reduced form of one sampler: which original keys to keep and how to play them.
 struct SamplerEdit {
   uint32_t animation = 0;
@@ -190,6 +213,13 @@ struct SamplerEdit {
   // the input's: each value becomes storedValue(value, output_component).
   bool set_output_component = false;
   ComponentType output_component = ComponentType::kFloat;
+  // The output values go through this filter (encoded, then decoded with
+  // meshoptimizer's own functions): what is written, compressed or not, and what
+  // editedCurve returns, is what a decoder yields. kQuaternion stores the output as
+  // SHORT normalized (output_component is then ignored; not for CUBICSPLINE);
+  // kExponential as FLOAT. filter_bits: see MeshoptFilter. kNone: no change.
+  MeshoptFilter filter = MeshoptFilter::kNone;
+  int filter_bits = 0;
 };
 
 // What a value reads back as once stored as `type` (normalized for the integer
@@ -207,6 +237,9 @@ struct SaveStats {
   uint64_t json_bytes = 0;
   SizeSplit split;
   bool kept_input = false;  // SaveOptions::never_larger wrote a faithful copy instead
+  // SaveOptions::compress: the bufferViews by kind, as stored and as decoded (zeros
+  // without compress, or where no view was worth compressing).
+  CompressedSplit compressed;
   // Bytes of bufferViews that only replaced animation data read, left in place
   // because an unknown extension holding numbers might name them (or a later view)
   // by index. With kept_input: those of the reduced output that was not written.
@@ -228,6 +261,11 @@ struct SaveOptions {
   // (Document::fileBytes) and there are edits or a generator, a faithful copy is
   // written instead (no edit, the input's generator) and SaveStats::kept_input says so.
   bool never_larger = false;
+  // Write every bufferView with EXT_meshopt_compression where that makes it smaller
+  // (docs/commands.md, "Compressed output"): lossless except where an edit asks for a
+  // filter; the file is never larger than the same save without compress (where it
+  // would be, that one is written). Deterministic bytes.
+  bool compress = false;
   // saveFile only (saveMemory writes no file): write over the input's own files
   // (also through a link) instead of refusing with kOutputFailure.
   bool allow_overwrite_input = false;
