@@ -88,6 +88,8 @@ struct OptimizeReport {
   uint64_t animation_bytes_before = 0, animation_bytes_after = 0;
   uint64_t keys_before = 0, keys_after = 0;
   gltf::SizeSplit split_before, split_after;  // where the bytes go, in and out
+  // EXT_meshopt_compression views as stored and decoded, in and out (zero: none).
+  gltf::CompressedSplit compressed_before, compressed_after;
   uint64_t channels_dropped = 0;
   PathErrorReport paths[4];  // indexed by Path
   bool world_bound = false;

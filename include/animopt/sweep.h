@@ -29,7 +29,7 @@ struct SweepOptions {
 struct SweepRow {
   double tolerance_percent = 0.0;  // the bound asked, % of the reference size
   uint64_t keys = 0;
-  uint64_t animation_bytes = 0;
+  uint64_t animation_bytes = 0;    // with optimize.compress: the animation views as stored
   uint64_t file_bytes = 0;
   double max_error = 0.0;          // reached, % of the reference size (worst animation)
   bool kept_input = false;         // nothing was smaller: the input as it was

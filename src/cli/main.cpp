@@ -75,6 +75,7 @@ struct SweepCli {
   std::string csv;
   int threads = 0;
   bool peers = false;
+  bool compress = false;
 };
 
 struct KeyposesCli {
@@ -380,6 +381,7 @@ int runSweep(const SweepCli& cli) {
   if (!status.ok()) return fail(status);
   options.steps = cli.steps;
   options.optimize.threads = cli.threads;
+  options.optimize.compress = cli.compress;
   if (options.from_percent > options.to_percent) return fail(animopt::usageError("sweep: --from is above --to"));
   auto doc = load(cli.input);
   if (!doc.ok()) return fail(doc.status());
@@ -690,6 +692,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--to", sweep.to, "Largest bound, % of the reference size")->capture_default_str();
   sweep_cmd->add_option("--steps", sweep.steps, "Bounds, log-spaced from --from to --to")
       ->check(CLI::Range(1, 100))->capture_default_str();
+  sweep_cmd->add_flag("--compress", sweep.compress,
+                      "Each row written with EXT_meshopt_compression (as optimize --compress): file and animation "
+                      "bytes as stored");
   sweep_cmd->add_flag("--json", sweep.json, "Print JSON (schema animopt-sweep, version 1) instead of the table");
   sweep_cmd->add_option("--svg", sweep.svg, "Write the plot (self-contained SVG)");
   sweep_cmd->add_option("--csv", sweep.csv, "Write the rows as CSV");

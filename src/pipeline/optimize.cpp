@@ -59,6 +59,7 @@ OptimizeReport startReport(const gltf::Document& doc, const OptimizeOptions& opt
   report.file_bytes_before = doc.fileBytes();
   report.animation_bytes_before = doc.animationBytes();
   report.split_before = doc.sizeSplit();
+  report.compressed_before = doc.compressedSplit();
   report.warnings = doc.warnings();
   report.world_bound = options.world_bound;
   for (int p = 0; p < 4; ++p)
@@ -398,6 +399,7 @@ void applySaveStats(const gltf::SaveStats& stats, const std::string& output, Opt
   report->file_bytes_after = stats.file_bytes;
   report->animation_bytes_after = stats.animation_bytes;
   report->split_after = stats.split;
+  report->compressed_after = stats.compressed;
   for (AnimationReport& a : report->animations)
     if (a.index < stats.animation_bytes_per_animation.size()) a.bytes_after = stats.animation_bytes_per_animation[a.index];
   if (stats.dead_animation_bytes > 0)

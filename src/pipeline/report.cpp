@@ -34,6 +34,16 @@ using detail::displayUnit;
 
 double percentOf(uint64_t after, uint64_t before) { return before ? 100.0 * double(after) / double(before) : 100.0; }
 
+// EXT_meshopt_compression's views as stored and decoded, by kind.
+Json compressedJson(const gltf::CompressedSplit& c) {
+  auto pair = [](uint64_t encoded, uint64_t decoded) { return Json{{"encoded", encoded}, {"decoded", decoded}}; };
+  return Json{{"views_compressed", c.views_compressed},
+              {"animation", pair(c.animation_encoded, c.animation_decoded)},
+              {"mesh", pair(c.mesh_encoded, c.mesh_decoded)},
+              {"images", pair(c.images_encoded, c.images_decoded)},
+              {"other", pair(c.other_encoded, c.other_decoded)}};
+}
+
 Json worldJson(const WorldErrorReport& w) {
   return {{"max_error", w.max_error}, {"rms_error", w.rms_error}, {"p99_error", w.p99_error},
           {"node", w.node}, {"node_name", w.node_name}, {"point", errorSiteName(w.axis)}, {"time", w.time}};
@@ -132,6 +142,11 @@ std::string reportTable(const OptimizeReport& r) {
            ", mesh " + bytesText(a.mesh) + " -> " + bytesText(b.mesh) + ", images " + bytesText(a.images) + " -> " +
            bytesText(b.images) + ", JSON " + bytesText(a.json) + " -> " + bytesText(b.json) + ", other " +
            bytesText(a.other) + " -> " + bytesText(b.other) + "\n";
+    if (const gltf::CompressedSplit& c = r.compressed_after; c.views_compressed > 0)
+      out += "  EXT_meshopt_compression, stored / decoded: animation " + bytesText(c.animation_encoded) + " / " +
+             bytesText(c.animation_decoded) + ", mesh " + bytesText(c.mesh_encoded) + " / " +
+             bytesText(c.mesh_decoded) + ", other " + bytesText(c.other_encoded) + " / " + bytesText(c.other_decoded) +
+             "\n";
   }
   if (r.options.compare_methods) {
     uint64_t split = 0, optimal = 0;
@@ -214,6 +229,8 @@ std::string reportJson(const OptimizeReport& r) {
                 {"images", x.images}, {"json", x.json}, {"other", x.other}};
   };
   j["sizes"] = {{"before", splitJson(r.split_before)}, {"after", splitJson(r.split_after)}};
+  if (r.compressed_before.views_compressed > 0 || r.compressed_after.views_compressed > 0)
+    j["meshopt"] = {{"before", compressedJson(r.compressed_before)}, {"after", compressedJson(r.compressed_after)}};
   j["warnings"] = r.warnings;
   j["seconds"] = r.seconds;
   // Per stage; load and write where the caller measured them (else null).
@@ -255,6 +272,12 @@ std::string inspectText(const gltf::Document& doc) {
   out += format("  animation bytes %s, animation cost %s (the bytes plus %s of JSON)\n",
                 bytesText(doc.animationBytes()).c_str(), bytesText(doc.animationBytes() + animation_json).c_str(),
                 bytesText(animation_json).c_str());
+  if (const gltf::CompressedSplit c = doc.compressedSplit(); c.views_compressed > 0)
+    out += format("  EXT_meshopt_compression: %" PRIu64 " views compressed; stored / decoded bytes: animation %" PRIu64
+                  " / %" PRIu64 ", mesh %" PRIu64 " / %" PRIu64 ", images %" PRIu64 " / %" PRIu64 ", other %" PRIu64
+                  " / %" PRIu64 "\n",
+                  c.views_compressed, c.animation_encoded, c.animation_decoded, c.mesh_encoded, c.mesh_decoded,
+                  c.images_encoded, c.images_decoded, c.other_encoded, c.other_decoded);
   for (size_t a = 0; a < doc.animations().size(); ++a) {
     const gltf::Animation& animation = doc.animations()[a];
     double start = 0, end = 0;
@@ -303,6 +326,8 @@ std::string inspectJson(const gltf::Document& doc) {
   j["nodes"] = doc.nodes().size();
   j["skins"] = doc.skins().size();
   j["reference"] = {{"size", doc.referenceSize()}, {"basis", doc.referenceBasis()}};
+  if (const gltf::CompressedSplit c = doc.compressedSplit(); c.views_compressed > 0)
+    j["meshopt"] = compressedJson(c);
   Json animations = Json::array();
   for (size_t a = 0; a < doc.animations().size(); ++a) {
     const gltf::Animation& animation = doc.animations()[a];

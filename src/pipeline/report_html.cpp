@@ -237,6 +237,18 @@ std::string pageTop(const OptimizeReport& r) {
     h += std::string("<tr><td>") + name + "</td><td>" + bytesText(sizes.first) + "</td><td>" + bytesText(sizes.second) +
          "</td><td>" + percentText(sizes.second, sizes.first) + "</td></tr>\n";
   h += "</table>\n";
+  // EXT_meshopt_compression: what the file stores against what a decoder yields.
+  if (const gltf::CompressedSplit& c = r.compressed_after; c.views_compressed > 0) {
+    h += "<table id=\"meshopt\"><tr><th>EXT_meshopt_compression (" + std::to_string(c.views_compressed) +
+         " views)</th><th>stored</th><th>decoded</th><th>stored / decoded</th></tr>\n";
+    const std::pair<const char*, std::pair<uint64_t, uint64_t>> kinds[] = {
+        {"animation", {c.animation_encoded, c.animation_decoded}}, {"meshes", {c.mesh_encoded, c.mesh_decoded}},
+        {"images", {c.images_encoded, c.images_decoded}}, {"other", {c.other_encoded, c.other_decoded}}};
+    for (const auto& [name, sizes] : kinds)
+      h += std::string("<tr><td>") + name + "</td><td>" + bytesText(sizes.first) + "</td><td>" +
+           bytesText(sizes.second) + "</td><td>" + percentText(sizes.first, sizes.second) + "</td></tr>\n";
+    h += "</table>\n";
+  }
   h += "<table><tr><th>keys</th><td>" + std::to_string(r.keys_before) + " &rarr; " + std::to_string(r.keys_after) + " (" +
        percentText(r.keys_after, r.keys_before) + ")</td></tr>\n";
   h += "<tr><th>channels</th><td>" + std::to_string(r.channels.size()) + " (" + std::to_string(r.channels_dropped) +

@@ -55,6 +55,8 @@ Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& opti
   } else {
     row.keys = run->report.keys_after;
     row.animation_bytes = run->report.animation_bytes_after;
+    // Compressed: the animation views as stored (their streams), not as decoded.
+    if (run->compressed.views_compressed > 0) row.animation_bytes = run->compressed.animation_encoded;
     row.file_bytes = run->report.file_bytes_after;
     row.max_error = 100.0 * run->report.world.max_error / reference;
   }
