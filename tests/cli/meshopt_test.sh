@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# meshopt_test.sh TOOL SOURCE_DIR WORK: `--compress` outputs through the CLI.
+# meshopt_test.sh TOOL SOURCE_DIR WORK: `--compress` outputs through the CLI (also with
+# --draco; the glTF-Validator finds no error where it is installed).
 #  - inspect shows the stored and decoded bytes (text and --json), compare measures them;
 #  - three.js's GLTFLoader with its MeshoptDecoder loads and plays them in headless
 #    Chromium (tools/browser/meshopt_check.mjs): no console error, the joints move, and
@@ -46,6 +47,15 @@ assert m["mesh"] == {"encoded": 36172, "decoded": 84912}, m
 PY
 "$tool" inspect --json "$work/p.glb" | grep -q '"meshopt"' && fail "inspect --json: meshopt in an uncompressed file"
 "$tool" compare "$walker" "$work/x.glb" > /dev/null || fail "compare: not within the bound"
+"$tool" optimize "$walker" -o "$work/d.glb" --draco --compress > "$work/d.out" || fail "optimize --draco --compress"
+grep -q '^meshopt: [1-9][0-9]* views compressed' "$work/d.out" || fail "--draco --compress: $(cat "$work/d.out")"
+"$tool" view "$walker" "$work/x.glb" -o "$work/xv" > /dev/null || fail "view of a compressed output"
+[[ -s "$work/xv/index.html" && -s "$work/xv/models.js" ]] || fail "view wrote no page"
+if [[ -d "$source/tools/validator/node_modules/gltf-validator" ]] && command -v node > /dev/null; then
+  for f in x c d; do
+    "$source/scripts/validate" "$work/$f.glb" | grep -q '"numErrors":0,' || fail "validator: $f.glb: $("$source/scripts/validate" "$work/$f.glb")"
+  done
+fi
 "$tool" compare "$work/p.glb" "$work/x.glb" --max-error 0 > "$work/cmp.txt" || fail "compare with the uncompressed output"
 grep -q "max 0 (0%)" "$work/cmp.txt" || fail "compressed and uncompressed outputs differ: $(cat "$work/cmp.txt")"
 
@@ -74,4 +84,5 @@ command -v node > /dev/null || { echo "skipped (browser): no node"; exit 77; }
 bound=$("$tool" inspect --json "$walker" | python3 -c 'import json,sys; print(json.load(sys.stdin)["reference"]["size"] * 0.001)')
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/x.glb" "$bound" "$work/x.png" || exit $?
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/c.glb" 0 "$work/c.png" || exit $?
+node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/d.glb" "$bound" "$work/d.png" || exit $?
 echo "PASS"

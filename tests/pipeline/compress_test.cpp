@@ -194,6 +194,36 @@ TEST(Compress, WalkerBytes) {
   EXPECT_EQ(l.mesh_encoded, o.mesh_encoded);
 }
 
+// A .gltf: the streams in its .bin (buffer 0), the fallback buffer without uri; loads
+// from disk with every curve as the GLB's.
+TEST(Compress, GltfWithBin) {
+  Result<Document> doc = loadFile(kWalker);
+  ASSERT_TRUE(doc.ok());
+  const std::vector<SamplerEdit> edits = optimizeDocument(doc.value(), {}).edits;
+  SaveOptions options;
+  options.compress = true;
+  Result<std::vector<OutputFile>> files = saveMemory(doc.value(), edits, FileFormat::kGltf, "out.gltf", options);
+  ASSERT_TRUE(files.ok());
+  const std::vector<OutputFile>& out = files.value();
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[1].name, "out.bin");
+  const nlohmann::json j = nlohmann::json::parse(out[0].bytes.begin(), out[0].bytes.end());
+  EXPECT_EQ(j["buffers"][0]["uri"], "out.bin");
+  EXPECT_EQ(j["buffers"][0]["byteLength"].get<uint64_t>(), out[1].bytes.size());
+  EXPECT_FALSE(j["buffers"][1].contains("uri"));
+  TempDir dir;
+  for (const OutputFile& file : files.value()) writeFile(dir.file(file.name), file.bytes);
+  Result<Document> loaded = loadFile(dir.file("out.gltf"));
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  const Pair pair = saveBoth(doc.value(), edits);
+  const Document glb = loadOutput(pair.compressed);
+  for (size_t a = 0; a < glb.animations().size(); ++a)
+    for (size_t s = 0; s < glb.animations()[a].samplers.size(); ++s) {
+      EXPECT_TRUE(sameBits(glb.animations()[a].samplers[s].curve.values, loaded->animations()[a].samplers[s].curve.values));
+      EXPECT_TRUE(sameBits(glb.animations()[a].samplers[s].curve.times, loaded->animations()[a].samplers[s].curve.times));
+    }
+}
+
 // Nothing worth compressing (a few bytes): the same bytes as without compress.
 TEST(Compress, NeverLargerWhereNothingShrinks) {
   GltfBuilder b = basicDocument();

@@ -30,9 +30,13 @@ const kPage = `<!doctype html><html><head><meta charset="utf-8">
 <body style="margin:0"><script type="module">
 import * as THREE from 'three';
 import { GLTFLoader } from '/three/examples/jsm/loaders/GLTFLoader.js';
+import { DRACOLoader } from '/three/examples/jsm/loaders/DRACOLoader.js';
 import { MeshoptDecoder } from '/three/examples/jsm/libs/meshopt_decoder.module.js';
+const draco = new DRACOLoader();
+draco.setDecoderPath('/three/examples/js/libs/draco/gltf/');
 const load = (url, meshopt) => {
   const loader = new GLTFLoader();
+  loader.setDRACOLoader(draco);  // --draco --compress: Draco meshes, meshopt for the rest
   if (meshopt) loader.setMeshoptDecoder(MeshoptDecoder);
   return loader.loadAsync(url);
 };
