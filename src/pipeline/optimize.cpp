@@ -61,6 +61,12 @@ OptimizeReport startReport(const gltf::Document& doc, const OptimizeOptions& opt
   report.split_before = doc.sizeSplit();
   report.compressed_before = doc.compressedSplit();
   report.warnings = doc.warnings();
+  // The load's note on a compressed input (gltf/meshopt.cpp) says the output is
+  // written uncompressed: with compress it is not.
+  if (options.compress)
+    for (std::string& warning : report.warnings)
+      if (warning.rfind("EXT_meshopt_compression data was decoded", 0) == 0)
+        warning = "EXT_meshopt_compression data was decoded, and is encoded again (--compress)";
   report.world_bound = options.world_bound;
   for (int p = 0; p < 4; ++p)
     report.paths[p].tolerance = options.world_bound ? 0.0 : pathTolerance(Path(p), options, doc.referenceSize());

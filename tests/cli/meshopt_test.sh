@@ -24,6 +24,11 @@ assert m["after"]["animation"]["encoded"] < m["after"]["animation"]["decoded"], 
 PY
 grep -q '<table id="meshopt"><tr><th>EXT_meshopt_compression ([0-9]* views)</th><th>stored</th><th>decoded</th>' "$work/x.html" ||
   fail "--html: no stored / decoded table"
+"$tool" optimize "$work/x.glb" -o "$work/xx.glb" --compress --reoptimize 2> "$work/xx.err" > /dev/null ||
+  fail "optimize --compress of a compressed file"
+grep -q "EXT_meshopt_compression data was decoded, and is encoded again (--compress)" "$work/xx.err" ||
+  fail "optimize --compress of a compressed file warned: $(cat "$work/xx.err")"
+[[ $(stat -c %s "$work/xx.glb") -le $(stat -c %s "$work/x.glb") ]] || fail "optimize --compress of a compressed file: larger"
 "$tool" sweep "$work/x.glb" --steps 2 --compress --json > "$work/sweep.json" || fail "sweep --compress of a compressed file"
 python3 - "$work/sweep.json" "$work/x.glb" <<'PY' || fail "sweep --compress: a row not smaller"
 import json, os, sys
@@ -49,10 +54,14 @@ PY
 "$tool" compare "$walker" "$work/x.glb" > /dev/null || fail "compare: not within the bound"
 "$tool" optimize "$walker" -o "$work/d.glb" --draco --compress > "$work/d.out" || fail "optimize --draco --compress"
 grep -q '^meshopt: [1-9][0-9]* views compressed' "$work/d.out" || fail "--draco --compress: $(cat "$work/d.out")"
+# The QUATERNION filter (not verified against the bound: an experiment), LINEAR rotations.
+"$tool" optimize "$walker" -o "$work/q.glb" --no-cubic --compress --compress-rotation-bits 12 -q ||
+  fail "optimize --compress-rotation-bits 12"
+grep -aq '"filter":"QUATERNION"' "$work/q.glb" || fail "--compress-rotation-bits 12: no QUATERNION view"
 "$tool" view "$walker" "$work/x.glb" -o "$work/xv" > /dev/null || fail "view of a compressed output"
 [[ -s "$work/xv/index.html" && -s "$work/xv/models.js" ]] || fail "view wrote no page"
 if [[ -d "$source/tools/validator/node_modules/gltf-validator" ]] && command -v node > /dev/null; then
-  for f in x c d; do
+  for f in x c d q; do
     "$source/scripts/validate" "$work/$f.glb" | grep -q '"numErrors":0,' || fail "validator: $f.glb: $("$source/scripts/validate" "$work/$f.glb")"
   done
 fi
@@ -85,4 +94,6 @@ bound=$("$tool" inspect --json "$walker" | python3 -c 'import json,sys; print(js
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/x.glb" "$bound" "$work/x.png" || exit $?
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/c.glb" 0 "$work/c.png" || exit $?
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/d.glb" "$bound" "$work/d.png" || exit $?
+# Filtered: the page's offset, 0.0014 on the walker, within 1% (the filter's error is not bounded yet).
+node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/q.glb" "$(python3 -c "print($bound * 10)")" "$work/q.png" || exit $?
 echo "PASS"
