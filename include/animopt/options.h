@@ -83,21 +83,16 @@ struct OptimizeOptions {
   // World bound: after the uniform split of the budget, channels just short of a
   // step in their key count trade budget with channels that do not need theirs.
   bool trade_budget = true;
-  // Plan for EXT_meshopt_compression: the planner's storage step (5c) prices each
-  // candidate by its encoded bytes (meshoptimizer's vertex codec, pipeline/
-  // encoded_bytes.h) and also offers the QUATERNION filter on rotations and the
-  // EXPONENTIAL filter on translations and scales, bits chosen per channel. The
-  // values written are those a decoder of the filtered data yields, and the bound is
-  // verified on them.
-  bool compress = false;
   // Threads for simplifying channels and verifying (0: one per core). The output is
   // the same for every count.
   int threads = 0;
-  // Write the output with EXT_meshopt_compression (gltf::SaveOptions::compress):
-  // lossless (each decoded bufferView is the bytes the output has without it), so
-  // the bound holds as verified; never larger than the output without it. Off by
-  // default. The keys and types are chosen as without it (the planner does not yet
-  // price encoded bytes).
+  // Write the output with EXT_meshopt_compression (gltf::SaveOptions::compress),
+  // and plan for it: the planner's storage step (5c) prices each candidate by its
+  // encoded bytes (pipeline/encoded_bytes.h) and also offers the QUATERNION filter on
+  // rotations and the EXPONENTIAL filter on translations and scales, bits chosen per
+  // channel; the bound is verified on the values a decoder yields. Everything else
+  // is lossless (each decoded bufferView is the bytes the output has without it).
+  // Never larger than the output without it. Off by default.
   bool compress = false;
   // With compress, an experiment: the QUATERNION filter at this many bits (4..16)
   // on every rotation output that is not CUBICSPLINE. Lossy beyond what was verified:

@@ -159,35 +159,49 @@ void meshoptFilterValues(const float* values, size_t value_count, uint32_t compo
 
 namespace {
 
-// The stream's size for `bytes` as a view of its own in ATTRIBUTES mode, or the plain
-// bytes where that is not smaller.
-uint64_t attributeBytes(std::vector<uint8_t> bytes, uint32_t element_bytes) {
+// The stream's size for `bytes` as a view of its own in ATTRIBUTES mode (share: less
+// the stream's fixed bytes), or the plain bytes where that is not smaller.
+uint64_t attributeBytes(std::vector<uint8_t> bytes, uint32_t element_bytes, bool share = false) {
   bytes.resize((bytes.size() + 3) & ~size_t(3), 0);
   const uint32_t stride = attributeStride(element_bytes, bytes.size());
   if (stride == 0) return bytes.size();
   const std::vector<uint8_t> stream =
       encodeMeshoptStream(bytes.data(), bytes.size() / stride, stride, MeshoptMode::kAttributes);
-  return stream.empty() ? bytes.size() : std::min<uint64_t>(stream.size(), bytes.size());
+  if (stream.empty()) return bytes.size();
+  const uint64_t fixed = share ? std::min<uint64_t>(stream.size(), meshoptStreamFixedBytes(stride)) : 0;
+  return std::min<uint64_t>(stream.size() - fixed, bytes.size());
+}
+
+std::vector<uint8_t> storedBytes(const float* values, size_t value_count, ComponentType stored) {
+  std::vector<uint8_t> bytes;
+  bytes.reserve(value_count * componentBytes(stored));
+  for (size_t i = 0; i < value_count; ++i) encodeComponent(values[i], stored, &bytes);
+  return bytes;
 }
 
 }  // namespace
 
-uint64_t meshoptTimesBytes(const float* times, size_t count) {
+uint64_t meshoptStreamFixedBytes(uint64_t stride) { return 1 + std::max<uint64_t>(stride, 32); }
+
+uint64_t meshoptTimesBytes(const float* times, size_t count, bool share) {
   std::vector<uint8_t> bytes(count * 4);
   std::memcpy(bytes.data(), times, bytes.size());
-  return attributeBytes(std::move(bytes), 4);
+  return attributeBytes(std::move(bytes), 4, share);
 }
 
 uint64_t meshoptValuesBytes(const float* values, size_t value_count, uint32_t components, ComponentType stored,
-                            MeshoptFilter filter, int bits) {
+                            MeshoptFilter filter, int bits, bool share) {
   if (filter != MeshoptFilter::kNone) {
     FilteredBytes filtered = filterMeshopt(values, value_count, components, filter, bits);
-    return attributeBytes(std::move(filtered.codec), filteredStride(filter, components));
+    return attributeBytes(std::move(filtered.codec), filteredStride(filter, components), share);
   }
-  std::vector<uint8_t> bytes;
-  bytes.reserve(value_count * componentBytes(stored));
-  for (size_t i = 0; i < value_count; ++i) encodeComponent(values[i], stored, &bytes);
-  return attributeBytes(std::move(bytes), components * componentBytes(stored));
+  return attributeBytes(storedBytes(values, value_count, stored), components * componentBytes(stored), share);
+}
+
+uint32_t meshoptValuesStride(uint32_t components, ComponentType stored, MeshoptFilter filter) {
+  if (filter != MeshoptFilter::kNone) return filteredStride(filter, components);
+  const uint64_t element = uint64_t(components) * componentBytes(stored);
+  return element % 4 == 0 && element <= 256 ? uint32_t(element) : 4;
 }
 
 }  // namespace animopt::gltf

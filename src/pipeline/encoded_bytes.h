@@ -4,9 +4,10 @@
 // writer lays it out, in the ATTRIBUTES mode (meshoptimizer's vertex codec, version
 // 0) with its filter, where its element size allows (a multiple of 4 bytes, at most
 // 256), else counted as it is. A sampler's share of a bufferView it shares with others
-// is its own encoding less the stream's fixed part (gltf::attributeStreamOverhead),
-// which the animation pays once a stream kind. Estimates in bytes, deterministic; the
-// written file's sizes are the writer's.
+// is its own encoding less the stream's fixed part (gltf::meshoptStreamFixedBytes),
+// which the animation pays once a stream kind (gltf/meshopt_encode.h, whose functions
+// the writer encodes with). Estimates in bytes, deterministic; the written file's
+// sizes are the writer's.
 #pragma once
 
 #include "animopt/simplify.h"
@@ -18,9 +19,9 @@
 namespace animopt::pipeline {
 
 // Encoded bytes of the values sampler `sampler` writes for result r stored as `choice`
-// (its kept keys; a replacement curve's values where r holds one), the stream's fixed
-// part left out. `element_size` (optional) receives the bytes of one element as
-// written (0 where the values cannot be encoded and are counted as they are).
+// (its kept keys; a replacement curve's values where r holds one, unfiltered), the
+// stream's fixed part left out, or the plain bytes where the stream is not smaller.
+// `element_size` (optional) receives the byteStride the writer encodes them with.
 uint64_t encodedValueBytes(const gltf::Sampler& sampler, const StorageChoice& choice, const SimplifyResult& r,
                            uint32_t* element_size = nullptr);
 

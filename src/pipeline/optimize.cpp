@@ -228,6 +228,16 @@ std::vector<size_t> appendEdits(const gltf::Document& doc, uint32_t a, Animation
     bool plain = choice.compact && simplified[s].curve.keyCount() == 0;
     for (size_t e = 0; plain && e < choice.exception_keys.size(); ++e)
       plain = !std::binary_search(kept.begin(), kept.end(), choice.exception_keys[e]);
+    // A meshopt filter (--compress): the writer filters the input's kept values with
+    // the functions the choice's curve was made with (gltf/meshopt_encode.h), so it
+    // writes the values verified. A replacement curve (a fitted or constant one) is
+    // written unfiltered, as stored.
+    const bool filtered = choice.filter != gltf::MeshoptFilter::kNone && simplified[s].curve.keyCount() == 0;
+    if (filtered && !edit.drop) {
+      plain = true;
+      edit.filter = choice.filter;
+      edit.filter_bits = choice.filter_bits;
+    }
     if (!edit.drop && !plain && (!choice.original || simplified[s].curve.keyCount() > 0)) {
       // The curve as verified: kept keys as stored (rounded), a fitted CUBICSPLINE,
       // or a constant's one key.

@@ -3,6 +3,7 @@
 #include "pipeline/storage.h"
 
 #include "animopt/error.h"
+#include "animopt/gltf/meshopt_encode.h"
 #include "animopt/sample.h"
 #include "animopt/rotation.h"
 
@@ -138,10 +139,7 @@ void addFilterChoices(const gltf::Sampler& sampler, const gltf::ComponentType ow
     choice.filter = filter;
     choice.filter_bits = bits;
     choice.curve = curve;
-    if (rotation)
-      gltf::quaternionFilter(curve.values.data(), n, bits, nullptr, choice.curve.values.data());
-    else
-      gltf::exponentialFilter(curve.values.data(), n, d, bits, nullptr, choice.curve.values.data());
+    gltf::meshoptFilterValues(curve.values.data(), curve.values.size(), d, filter, bits, choice.curve.values.data());
     double a[4], b[4];
     for (size_t k = 0; k < n; ++k) {
       for (uint32_t i = 0; i < d; ++i) {

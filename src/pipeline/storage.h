@@ -8,7 +8,6 @@
 
 #include "animopt/curve.h"
 #include "animopt/gltf/gltf_io.h"
-#include "animopt/gltf/meshopt_filters.h"
 #include "animopt/simplify.h"
 
 #include <cstddef>
@@ -53,8 +52,8 @@ struct StorageChoice {
   double error = 0.0;  // largest over the keys
   bool original = false;
   // EXT_meshopt_compression (OptimizeOptions::compress): the values go through this
-  // filter of `filter_bits` bits (gltf/meshopt_filters.h) and `curve` holds them as
-  // a decoder yields them (QUATERNION: type SHORT; EXPONENTIAL: FLOAT). Chosen only by
+  // filter of `filter_bits` bits (gltf/meshopt_encode.h) and `curve` holds them as a
+  // decoder yields them (QUATERNION: type SHORT; EXPONENTIAL: FLOAT). Chosen only by
   // the planner's storage step, never by pick.
   gltf::MeshoptFilter filter = gltf::MeshoptFilter::kNone;
   int filter_bits = 0;

@@ -1,6 +1,6 @@
 // Encoded bytes of a plan under --compress (pipeline/encoded_bytes.h) on hand-made
 // samplers: what the planner prices candidates by. Each figure is meshoptimizer's
-// vertex codec (gltf/meshopt_filters.h) on the data as the writer lays it out, the
+// vertex codec (gltf/meshopt_encode.h) on the data as the writer lays it out, the
 // stream's fixed part counted once an animation.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <vector>
 
-#include "animopt/gltf/meshopt_filters.h"
+#include "animopt/gltf/meshopt_encode.h"
 #include "pipeline/encoded_bytes.h"
 #include "pipeline/storage.h"
 
@@ -56,14 +56,14 @@ size_t choiceOf(const SamplerStorage& storage, gltf::MeshoptFilter filter, int b
 TEST(EncodedBytes, TimesAreTheCodecsBytesLessTheStreamsFixedPart) {
   const gltf::Sampler sampler = swinging(Path::kRotation, 41);
   const std::vector<float> times = sampler.curve.times.vector();
-  const size_t full = gltf::encodedAttributeBytes(times.data(), times.size(), 4);
-  EXPECT_EQ(gltf::attributeStreamOverhead(4), 33u);
-  EXPECT_EQ(gltf::attributeStreamOverhead(12), 33u);
-  EXPECT_EQ(gltf::attributeStreamOverhead(64), 65u);
-  EXPECT_EQ(encodedTimeBytes(times), full - 33);
-  // 41 float times at 30 Hz: 164 bytes as they are, 172 encoded (float times hardly
-  // compress: their low bytes change unevenly), 139 less the fixed part.
-  EXPECT_EQ(full, 172u);
+  EXPECT_EQ(gltf::meshoptStreamFixedBytes(4), 33u);
+  EXPECT_EQ(gltf::meshoptStreamFixedBytes(12), 33u);
+  EXPECT_EQ(gltf::meshoptStreamFixedBytes(64), 65u);
+  // 41 float times at 30 Hz: 164 bytes as they are; their own stream, 172 bytes, is
+  // not smaller (float times hardly compress: their low bytes change unevenly), so a
+  // view of their own stays plain; their share of a times view is 172 - 33.
+  EXPECT_EQ(gltf::meshoptTimesBytes(times.data(), times.size()), 164u);
+  EXPECT_EQ(encodedTimeBytes(times), 139u);
   EXPECT_EQ(encodedTimeBytes({}), 0u);
 }
 
@@ -83,10 +83,16 @@ TEST(EncodedBytes, FewerQuaternionBitsEncodeSmaller) {
   // 41 keys of 8 bytes (328 as they are): SHORT codes, then the filter's words.
   EXPECT_EQ(plain_short, 144u);
   EXPECT_EQ(filtered, (std::vector<uint64_t>{95, 64, 55}));
-  // The filter's words are what the codec encodes (not the decoded SHORT codes).
-  std::vector<int16_t> words(41 * 4);
-  gltf::quaternionFilter(sampler.curve.values.data(), 41, 12, words.data(), nullptr);
-  EXPECT_EQ(filtered[1], gltf::encodedAttributeBytes(words.data(), 41, 8) - 33);
+  // A share is the stream less its 33 fixed bytes; the filter's words are what the
+  // codec encodes (not the decoded SHORT codes, which compress no better than SHORT).
+  const std::vector<float>& q = sampler.curve.values;
+  EXPECT_EQ(filtered[1] + 33, gltf::meshoptValuesBytes(q.data(), q.size(), 4, gltf::ComponentType::kShort,
+                                                       gltf::MeshoptFilter::kQuaternion, 12));
+  std::vector<float> decoded(q.size());
+  gltf::meshoptFilterValues(q.data(), q.size(), 4, gltf::MeshoptFilter::kQuaternion, 12, decoded.data());
+  EXPECT_GT(gltf::meshoptValuesBytes(decoded.data(), decoded.size(), 4, gltf::ComponentType::kShort,
+                                     gltf::MeshoptFilter::kNone, 0, true),
+            filtered[1]);
   // Every other key: fewer bytes than every key, more than half.
   SimplifyResult half;
   for (uint32_t k = 0; k < 41; k += 2) half.kept.push_back(k);

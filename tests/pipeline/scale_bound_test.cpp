@@ -27,7 +27,9 @@ struct Written {
 Written optimizeToGlb(const gltf::Document& input, const OptimizeOptions& options) {
   Written w;
   OptimizeResult result = optimizeDocument(input, options);
-  auto files = gltf::saveMemory(input, result.edits, gltf::FileFormat::kGlb, "out.glb");
+  gltf::SaveOptions save;
+  save.compress = options.compress;  // EXT_meshopt_compression: tests/independent decodes it
+  auto files = gltf::saveMemory(input, result.edits, gltf::FileFormat::kGlb, "out.glb", save);
   EXPECT_TRUE(files.ok());
   w.bytes = files.value()[0].bytes;
   auto reloaded = gltf::loadMemory(w.bytes.data(), w.bytes.size(), "", "out.glb");
@@ -163,6 +165,10 @@ TEST(ScaleBound, SharedFilesHoldWhenRebuiltIndependently) {
         options.drop_rest_channels = drop;
         options.compress = compress;
         const Written w = optimizeToGlb(doc.value(), options);
+        if (compress) {
+          const independent::File written = independent::parse(w.bytes);
+          EXPECT_TRUE(written.json.contains("extensionsRequired")) << file << " at " << percent << "% compress";
+        }
         const std::vector<double> errors =
             independent::animationErrors(in, independent::parse(w.bytes), shellOf(doc.value()), 3);
         for (size_t a = 0; a < errors.size(); ++a)

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <vector>
 
+#include "animopt/gltf/meshopt_encode.h"
 #include "animopt/rotation.h"
 #include "pipeline/storage.h"
 
@@ -94,7 +95,7 @@ TEST(Storage, PickTakesByteWhenLooseShortWhenTightFloatBelowAQuarter) {
 
 // --compress (filters on): a LINEAR rotation also offers the QUATERNION filter at each
 // bit count of kQuaternionFilterBits, stored as SHORT, between the types and its own
-// FLOAT; each choice's curve is what meshopt's decoder yields (quaternionFilter) and
+// FLOAT; each choice's curve is what meshopt's decoder yields (gltf::meshoptFilterValues) and
 // its error the largest angle to the input. pick never takes one (only the planner's
 // storage step does).
 TEST(Storage, CompressedRotationsOfferTheQuaternionFilterThatPickNeverTakes) {
@@ -113,8 +114,8 @@ TEST(Storage, CompressedRotationsOfferTheQuaternionFilterThatPickNeverTakes) {
     EXPECT_EQ(c.filter_bits, kQuaternionFilterBits[i]);
     EXPECT_FALSE(c.compact);
     std::vector<float> decoded(sampler.curve.values.size());
-    gltf::quaternionFilter(sampler.curve.values.data(), sampler.curve.keyCount(), c.filter_bits, nullptr,
-                           decoded.data());
+    gltf::meshoptFilterValues(sampler.curve.values.data(), decoded.size(), 4, gltf::MeshoptFilter::kQuaternion,
+                              c.filter_bits, decoded.data());
     EXPECT_EQ(c.curve.values, decoded);
     EXPECT_DOUBLE_EQ(c.error, largestAngle(sampler, c));
     errors.push_back(c.error);

@@ -47,7 +47,10 @@ void meshoptFilterValues(const float* values, size_t value_count, uint32_t compo
 // is not smaller (the writer keeps such a view plain). In a view shared with other
 // accessors (the writer puts all times in one) the share differs by the stream's
 // fixed bytes and block edges: a few bytes, not a bound.
-uint64_t meshoptTimesBytes(const float* times, size_t count);
+// share: the accessor's share of a view it shares with others (the writer puts all
+// times in one, and all values of one element size and filter in one): the stream's
+// bytes less its fixed part (meshoptStreamFixedBytes), which the view pays once.
+uint64_t meshoptTimesBytes(const float* times, size_t count, bool share = false);
 
 // Encoded bytes of an output accessor of `value_count` floats in elements of
 // `components` floats, stored as `stored` (ignored with a filter: kQuaternion is
@@ -56,6 +59,12 @@ uint64_t meshoptTimesBytes(const float* times, size_t count);
 // 2-byte elements are packed 4 bytes a stride, the values padded to a multiple of
 // 4 bytes); like meshoptTimesBytes, the plain bytes where the stream is not smaller.
 uint64_t meshoptValuesBytes(const float* values, size_t value_count, uint32_t components, ComponentType stored,
-                            MeshoptFilter filter, int bits);
+                            MeshoptFilter filter, int bits, bool share = false);
+
+// The byteStride the writer encodes such values with (see meshoptValuesBytes), and
+// the fixed part of one ATTRIBUTES stream of that stride: its header byte and its
+// tail (the last element, padded to at least 32 bytes).
+uint32_t meshoptValuesStride(uint32_t components, ComponentType stored, MeshoptFilter filter);
+uint64_t meshoptStreamFixedBytes(uint64_t stride);
 
 }  // namespace animopt::gltf
