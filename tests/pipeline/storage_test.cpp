@@ -4,6 +4,7 @@
 // share of the tolerance: 0.1 for BYTE LINEAR rotations, 0.25 otherwise).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <vector>
@@ -123,7 +124,10 @@ TEST(Storage, CompressedRotationsOfferTheQuaternionFilterThatPickNeverTakes) {
   // Radians: 16 bits give SHORT's rounding here (the decoded int16 rounds again),
   // 12 bits 14 times it, 6 bits about BYTE's; fewer bits never less error.
   EXPECT_DOUBLE_EQ(errors.front(), storage.choices[1].error);
-  EXPECT_NEAR(errors[2], 3.8060509657575093e-4, 1e-15);
+  const size_t twelve = size_t(std::find(std::begin(kQuaternionFilterBits), std::end(kQuaternionFilterBits), 12) -
+                               std::begin(kQuaternionFilterBits));
+  ASSERT_LT(twelve, filters);
+  EXPECT_NEAR(errors[twelve], 3.8060509657575093e-4, 1e-15);
   EXPECT_NEAR(errors.back(), 1.6335937839704533e-2, 1e-15);
   for (size_t i = 1; i < errors.size(); ++i) EXPECT_GE(errors[i], errors[i - 1]) << kQuaternionFilterBits[i];
   for (double t : {0.0, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0}) {
