@@ -7,8 +7,8 @@
 
 #include "animopt/gltf/meshopt_encode.h"
 #include "gltf/json_refs.h"
-#include "gltf/meshopt_views.h"
 #include "gltf/json_util.h"
+#include "gltf/meshopt_views.h"
 #include "gltf/save_steps.h"
 
 namespace animopt::gltf {

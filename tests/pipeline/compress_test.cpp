@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -177,6 +178,18 @@ TEST(Compress, WalkerBytes) {
   EXPECT_EQ(c.mesh_encoded, 36172u);
   EXPECT_EQ(c.other_decoded, 1536u);
   EXPECT_EQ(c.other_encoded, 461u);
+  // Modes: the index view as INDICES (the triangle codec would rotate some of its
+  // triangles' vertices), every other one ATTRIBUTES at its element's stride.
+  std::map<std::pair<std::string, uint64_t>, int> modes;
+  const nlohmann::json copied_json = glbJson(copied.compressed[0].bytes);
+  for (const auto& view : copied_json["bufferViews"])
+    if (view.contains("extensions")) {
+      const auto& e = view["extensions"]["EXT_meshopt_compression"];
+      ++modes[{e["mode"].get<std::string>(), e["byteStride"].get<uint64_t>()}];
+    }
+  const std::map<std::pair<std::string, uint64_t>, int> expected = {
+      {{"ATTRIBUTES", 4}, 2}, {{"ATTRIBUTES", 12}, 7}, {{"ATTRIBUTES", 16}, 28}, {{"ATTRIBUTES", 64}, 1}, {{"INDICES", 2}, 1}};
+  EXPECT_EQ(modes, expected);
   const OptimizeResult optimized = optimizeDocument(doc.value(), {});
   const Pair pair = saveBoth(doc.value(), optimized.edits);
   const CompressedSplit& o = pair.compressed_stats.compressed;
