@@ -94,11 +94,6 @@ struct OptimizeOptions {
   // is lossless (each decoded bufferView is the bytes the output has without it).
   // Never larger than the output without it. Off by default.
   bool compress = false;
-  // With compress, an experiment: the QUATERNION filter at this many bits (4..16)
-  // on every rotation output that is not CUBICSPLINE. Lossy beyond what was verified:
-  // the world error of the result is not checked (measure it with compare). 0 (the
-  // default): no filter.
-  int compress_rotation_bits = 0;
 };
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"
@@ -154,7 +149,6 @@ struct OptimizeArguments {
   bool no_cubic = false;
   int threads = 0;
   bool compress = false;
-  int compress_rotation_bits = 0;
 };
 
 // The options the arguments ask for, checked (validateOptions). The rules: the

@@ -560,12 +560,10 @@ CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
                            "Draco: bits of other float attributes (weights); integers stay exact")
       ->check(CLI::Range(1, 30))->capture_default_str();
   optimize_cmd->add_flag("--compress", optimize->options.compress,
-                         "Write EXT_meshopt_compression (every bufferView it makes smaller; lossless: each decoded "
-                         "view holds the bytes written without it; never larger). Off by default");
-  optimize_cmd->add_option("--compress-rotation-bits", optimize->options.compress_rotation_bits,
-                           "With --compress, an experiment: the QUATERNION filter at K bits (4..16) on every rotation "
-                           "that is not CUBICSPLINE; lossy beyond the verified bound (measure with compare). 0: none")
-      ->check(CLI::Range(0, 16))->capture_default_str();
+                         "Write EXT_meshopt_compression (every bufferView it makes smaller; never larger), with the "
+                         "keys and storage chosen by their encoded bytes: rotations through the QUATERNION filter and "
+                         "translations and scales through the EXPONENTIAL filter where the verified bound allows, "
+                         "everything else lossless. Off by default");
   optimize_cmd->add_flag("--keep-layout", optimize->options.keep_layout,
                          "Each channel keeps exactly the keys its simplification chose (by default channels that "
                          "keep most of their shared key times keep all and share one times accessor)");

@@ -122,10 +122,6 @@ Status validateOptions(const OptimizeOptions& options) {
     ANIMOPT_RETURN_IF_ERROR(check(joint.max_error.value, "--joint-error"));
     if (joint.pattern.empty()) return usageError("--joint-error: the name pattern is empty");
   }
-  if (options.compress_rotation_bits != 0 && !options.compress)
-    return usageError("--compress-rotation-bits: needs --compress");
-  if (options.compress_rotation_bits != 0 && (options.compress_rotation_bits < 4 || options.compress_rotation_bits > 16))
-    return usageError("--compress-rotation-bits: must be 4..16 (0: no filter)");
   return Status();
 }
 

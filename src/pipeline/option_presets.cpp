@@ -133,7 +133,6 @@ Result<OptimizeOptions> resolveOptions(const OptimizeArguments& arguments) {
   options.cubic = !arguments.no_cubic;
   options.threads = arguments.threads;
   options.compress = arguments.compress;
-  options.compress_rotation_bits = arguments.compress_rotation_bits;
   Result<Tolerance> translation = parseTolerance(arguments.translation, "--translation-tolerance");
   if (!translation.ok()) return translation.status();
   options.translation = translation.value();

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -60,36 +59,6 @@ Status finishRun(const gltf::Document& doc, const OptimizeResult& optimized, con
   return writeText(options.html_path, reportHtml(doc, stats.kept_input ? none : optimized.edits, run->report));
 }
 
-// --compress-rotation-bits: the QUATERNION filter on every rotation output that is
-// not CUBICSPLINE (a sampler without an edit gets one that keeps every key).
-void addRotationFilters(const gltf::Document& doc, int bits, std::vector<gltf::SamplerEdit>* edits) {
-  if (bits == 0) return;
-  std::map<std::pair<uint32_t, uint32_t>, size_t> edit_of;
-  for (size_t e = 0; e < edits->size(); ++e) edit_of[{(*edits)[e].animation, (*edits)[e].sampler}] = e;
-  const auto& animations = doc.animations();
-  for (uint32_t a = 0; a < animations.size(); ++a)
-    for (uint32_t s = 0; s < animations[a].samplers.size(); ++s) {
-      const gltf::Sampler& sampler = animations[a].samplers[s];
-      if (!sampler.simplifiable || sampler.curve.path != Path::kRotation) continue;
-      auto it = edit_of.find({a, s});
-      if (it == edit_of.end()) {
-        gltf::SamplerEdit edit;
-        edit.animation = a;
-        edit.sampler = s;
-        edit.interpolation = sampler.curve.interpolation;
-        edit.kept.resize(sampler.curve.keyCount());
-        for (size_t k = 0; k < edit.kept.size(); ++k) edit.kept[k] = uint32_t(k);
-        edits->push_back(std::move(edit));
-        it = edit_of.emplace(std::make_pair(a, s), edits->size() - 1).first;
-      }
-      gltf::SamplerEdit& edit = (*edits)[it->second];
-      const Interpolation played = edit.replace ? edit.replacement.interpolation : edit.interpolation;
-      if (edit.drop || played == Interpolation::kCubicSpline) continue;
-      edit.filter = gltf::MeshoptFilter::kQuaternion;
-      edit.filter_bits = bits;
-    }
-}
-
 }  // namespace
 
 Result<gltf::Document> loadDocument(const std::string& path, const gltf::LoadOptions& options) {
@@ -110,7 +79,6 @@ Result<RunResult> optimizeFile(const std::string& input, const std::string& outp
   showStage(options, "simplifying and verifying");
   malloc_trim(0);  // the load's scratch (as before writing, below)
   OptimizeResult optimized = optimizeDocument(doc.value(), options.optimize);
-  addRotationFilters(doc.value(), options.optimize.compress_rotation_bits, &optimized.edits);
   RunResult run;
   if (options.draco) {
     showStage(options, "Draco");
@@ -142,7 +110,6 @@ Result<RunResult> optimizeMemory(const gltf::Document& doc, gltf::FileFormat for
   if (options.draco) return usageError("Draco changes the document: optimizeFile applies it, optimizeMemory does not");
   showStage(options, "simplifying and verifying");
   OptimizeResult optimized = optimizeDocument(doc, options.optimize);
-  addRotationFilters(doc, options.optimize.compress_rotation_bits, &optimized.edits);
   showStage(options, "writing");
   const Clock::time_point start = Clock::now();
   gltf::SaveStats stats;

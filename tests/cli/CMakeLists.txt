@@ -75,8 +75,6 @@ cli_test(optimize_html_bad_path 4 "^error: [^ ]*no/such/dir/r.html: cannot creat
 # --compress: inspect, compare, a corrupt stream refused, three.js's MeshoptDecoder in Chromium.
 add_test(NAME cli.meshopt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/meshopt_test.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
 set_tests_properties(cli.meshopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
-cli_test(compress_bits_without_compress 1 "^error: --compress-rotation-bits: needs --compress" --absent ${WORK}/cb1.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/cb1.glb --compress-rotation-bits 12)
-cli_test(compress_bits_range 1 "^error: --compress-rotation-bits: must be 4..16" --absent ${WORK}/cb2.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/cb2.glb --compress --compress-rotation-bits 3)
 add_test(NAME cli.report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK} ${ANIMOPT_SHARED_DATA_DIR})
 set_tests_properties(cli.report_browser PROPERTIES SKIP_RETURN_CODE 77)
 # Issue 6: fewer animation bytes than the best peer at the same world bound.

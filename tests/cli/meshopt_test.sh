@@ -5,7 +5,8 @@
 #  - three.js's GLTFLoader with its MeshoptDecoder loads and plays them in headless
 #    Chromium (tools/browser/meshopt_check.mjs): no console error, the joints move, and
 #    the joints' world offset from the original (measured on the page) is within the
-#    bound (0.1% of the reference size; the lossless copy: 0);
+#    bound (0.1% of the reference size, the planner's filters included; the lossless
+#    copy: 0);
 #  - a compressed file with a corrupt stream is refused (exit 2) and nothing is written.
 # The browser part exits 77 (skipped) without node, Chromium or the node modules.
 set -u
@@ -54,10 +55,11 @@ PY
 "$tool" compare "$walker" "$work/x.glb" > /dev/null || fail "compare: not within the bound"
 "$tool" optimize "$walker" -o "$work/d.glb" --draco --compress > "$work/d.out" || fail "optimize --draco --compress"
 grep -q '^meshopt: [1-9][0-9]* views compressed' "$work/d.out" || fail "--draco --compress: $(cat "$work/d.out")"
-# The QUATERNION filter (not verified against the bound: an experiment), LINEAR rotations.
-"$tool" optimize "$walker" -o "$work/q.glb" --no-cubic --compress --compress-rotation-bits 12 -q ||
-  fail "optimize --compress-rotation-bits 12"
-grep -aq '"filter":"QUATERNION"' "$work/q.glb" || fail "--compress-rotation-bits 12: no QUATERNION view"
+# The planner's filters (chosen by encoded bytes, verified): QUATERNION rotations, the
+# output within its bound.
+"$tool" optimize "$walker" -o "$work/q.glb" --compress -q || fail "optimize --compress"
+grep -aq '"filter":"QUATERNION"' "$work/q.glb" || fail "--compress: no QUATERNION view"
+"$tool" compare "$walker" "$work/q.glb" > /dev/null || fail "--compress: filtered output not within the bound"
 "$tool" view "$walker" "$work/x.glb" -o "$work/xv" > /dev/null || fail "view of a compressed output"
 [[ -s "$work/xv/index.html" && -s "$work/xv/models.js" ]] || fail "view wrote no page"
 if [[ -d "$source/tools/validator/node_modules/gltf-validator" ]] && command -v node > /dev/null; then
@@ -65,8 +67,9 @@ if [[ -d "$source/tools/validator/node_modules/gltf-validator" ]] && command -v 
     "$source/scripts/validate" "$work/$f.glb" | grep -q '"numErrors":0,' || fail "validator: $f.glb: $("$source/scripts/validate" "$work/$f.glb")"
   done
 fi
-"$tool" compare "$work/p.glb" "$work/x.glb" --max-error 0 > "$work/cmp.txt" || fail "compare with the uncompressed output"
-grep -q "max 0 (0%)" "$work/cmp.txt" || fail "compressed and uncompressed outputs differ: $(cat "$work/cmp.txt")"
+# The lossless copy plays exactly as the input.
+"$tool" compare "$walker" "$work/c.glb" --max-error 0 > "$work/cmp.txt" || fail "compare the compressed copy with the input"
+grep -q "max 0 (0%)" "$work/cmp.txt" || fail "the compressed copy differs from the input: $(cat "$work/cmp.txt")"
 
 # A corrupt stream: the first compressed view's header byte.
 python3 - "$work/x.glb" "$work/broken.glb" <<'PY' || fail "could not corrupt a stream"
@@ -94,6 +97,6 @@ bound=$("$tool" inspect --json "$walker" | python3 -c 'import json,sys; print(js
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/x.glb" "$bound" "$work/x.png" || exit $?
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/c.glb" 0 "$work/c.png" || exit $?
 node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/d.glb" "$bound" "$work/d.png" || exit $?
-# Filtered: the page's offset, 0.0014 on the walker, within 1% (the filter's error is not bounded yet).
-node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/q.glb" "$(python3 -c "print($bound * 10)")" "$work/q.png" || exit $?
+# Filtered by the planner: the page's offset within the bound, as a player decodes it.
+node "$source/tools/browser/meshopt_check.mjs" "$walker" "$work/q.glb" "$bound" "$work/q.png" || exit $?
 echo "PASS"
