@@ -85,6 +85,11 @@ set_tests_properties(cli.sweep_peers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 # of the issue are measured by the same script, --check-targets, and not asserted yet).
 add_test(NAME cli.equal_error COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/equal_error.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
 set_tests_properties(cli.equal_error PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# Issue 23: animopt optimize --compress at gltfpack -cc's own measured error (and at 0.1%) never
+# breaks that bound (scripts/compare-compressed --check --quick; the targets, --check-targets,
+# are measured and not asserted yet: docs/bytes.md, "Compressed, at gltfpack -cc's own error").
+add_test(NAME cli.compress_equal_error COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compress_equal_error.sh ${TOOL} ${PROJECT_SOURCE_DIR} ${WORK})
+set_tests_properties(cli.compress_equal_error PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Issue 22: a looser bound never writes more bytes. monotone_sweep.sh (scripts/check-monotone)
 # is registered as cli.monotone_sweep once it passes: on 2026-12-24 it found 48 pairs of bounds
 # on 8 of 8 files where the looser one writes more (docs/bytes.md, "At the peer's own error").
