@@ -101,6 +101,7 @@ FilteredBytes filterMeshopt(const float* values, size_t value_count, uint32_t co
   const size_t elements = components ? value_count / components : 0;
   const uint32_t stride = filteredStride(filter, components);
   out.codec.resize(elements * stride);
+  if (elements == 0) return out;
   if (filter == MeshoptFilter::kQuaternion) {
     meshopt_encodeFilterQuat(out.codec.data(), elements, stride, bits, values);
     out.decoded = out.codec;
@@ -146,6 +147,7 @@ Status checkMeshoptFilter(MeshoptFilter filter, int bits, Path path, Interpolati
 
 void meshoptFilterValues(const float* values, size_t value_count, uint32_t components, MeshoptFilter filter,
                          int bits, float* out) {
+  if (value_count == 0) return;
   if (filter == MeshoptFilter::kNone) {
     if (out != values) std::memmove(out, values, value_count * sizeof(float));
     return;
@@ -184,6 +186,7 @@ std::vector<uint8_t> storedBytes(const float* values, size_t value_count, Compon
 uint64_t meshoptStreamFixedBytes(uint64_t stride) { return 1 + std::max<uint64_t>(stride, 32); }
 
 uint64_t meshoptTimesBytes(const float* times, size_t count, bool share) {
+  if (count == 0) return 0;
   std::vector<uint8_t> bytes(count * 4);
   std::memcpy(bytes.data(), times, bytes.size());
   return attributeBytes(std::move(bytes), 4, share);
@@ -191,6 +194,7 @@ uint64_t meshoptTimesBytes(const float* times, size_t count, bool share) {
 
 uint64_t meshoptValuesBytes(const float* values, size_t value_count, uint32_t components, ComponentType stored,
                             MeshoptFilter filter, int bits, bool share) {
+  if (value_count == 0 || components == 0) return 0;
   if (filter != MeshoptFilter::kNone) {
     FilteredBytes filtered = filterMeshopt(values, value_count, components, filter, bits);
     return attributeBytes(std::move(filtered.codec), filteredStride(filter, components), share);

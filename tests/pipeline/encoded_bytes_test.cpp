@@ -64,7 +64,8 @@ TEST(EncodedBytes, TimesAreTheCodecsBytesLessTheStreamsFixedPart) {
   // view of their own stays plain; their share of a times view is 172 - 33.
   EXPECT_EQ(gltf::meshoptTimesBytes(times.data(), times.size()), 164u);
   EXPECT_EQ(encodedTimeBytes(times), 139u);
-  EXPECT_EQ(encodedTimeBytes({}), 0u);
+  EXPECT_EQ(encodedTimeBytes({}), 0u);  // (no null pointer reaches a memcpy: UBSan)
+  EXPECT_EQ(gltf::meshoptValuesBytes(nullptr, 0, 4, gltf::ComponentType::kShort, gltf::MeshoptFilter::kQuaternion, 12), 0u);
 }
 
 TEST(EncodedBytes, FewerQuaternionBitsEncodeSmaller) {
