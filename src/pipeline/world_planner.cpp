@@ -579,6 +579,7 @@ WorldPlan WorldPlanner::refine(WorldPlan* start) {
     chooseStorageByPrice();
   }
   if (options.share_key_times) shareKeyTimes();
+  if (found && options.compress) roundOneKeyValues();
   return finish();
 }
 

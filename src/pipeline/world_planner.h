@@ -13,7 +13,8 @@
 //   4. optimal spans and cubic fits at the tolerances found;
 //   then, on the winning plan only: 5a a budget balanced by cost, 5b trading budget
 //   for bytes channel by channel, 5c storage and keys chosen together by price
-//   (world_planner_storage.cpp), and 6 shared key times. Every change is verified.
+//   (world_planner_storage.cpp), and 6 shared key times; 7, compressed output only:
+//   one-key values rounded to few bits. Every change is verified.
 // Deterministic: the steps stop on counted work (sample times x points), never on
 // time, and the parallel reductions write one slot a sampler.
 #pragma once
@@ -98,6 +99,10 @@ constexpr double kRefineWork = 4e7;
 // The budget steps re-simplify every channel at several tolerances and verify many
 // times: skipped where one verification measures more than this.
 constexpr double kBudgetStepWork = 1e6;
+// Step 7 (compressed output): a one-key value's rounding moves it by at most this
+// share of the room its subtree has left; verifications at most.
+constexpr double kOneKeyRoomShare = 0.25;
+constexpr int kOneKeyRounds = 3;
 
 // The document's hierarchy and bounds for world-bound mode (model units).
 struct WorldBounds {
@@ -267,6 +272,7 @@ class WorldPlanner {
   uint64_t sharedPlanBytes(std::vector<SimplifyResult>* results, const std::vector<double>& tolerance,
                            const std::vector<int>& choice) const;
   void shareKeyTimes();           // 6
+  void roundOneKeyValues();       // 7, compressed (world_planner_storage.cpp)
   WorldPlan finish();
 };
 

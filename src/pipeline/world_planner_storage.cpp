@@ -16,6 +16,7 @@
 #include "animopt/parallel.h"
 #include "pipeline/encoded_bytes.h"
 #include "pipeline/layout_bytes.h"
+#include "pipeline/one_key_rounding.h"
 #include "pipeline/sampler_reduce.h"
 
 #include <algorithm>
@@ -109,12 +110,45 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
   OptimizeOptions linear = options;
   linear.cubic = false;
   // Compressed (options.compress): the encoded bytes of each distinct times set a
-  // dense or strided channel shares, per sharer.
+  // dense or strided channel shares (the input's, and its strides), made before the
+  // candidates are priced in parallel; per sharer. A set not made here is encoded
+  // where it is priced (the same bytes).
   std::map<std::vector<float>, double> shared_times;
+  if (options.compress) {
+    std::vector<std::vector<float>> sets;
+    for (size_t s : in_play) {
+      const Curve& curve = animation.samplers[s].curve;
+      sets.push_back(curve.times.vector());
+      if (curve.interpolation != Interpolation::kLinear) continue;
+      const size_t n = curve.keyCount();
+      for (int m : kStrides) {
+        if (n < size_t(2 * m)) continue;
+        std::vector<float> strided;
+        for (size_t k = 0; k < n; k += size_t(m)) strided.push_back(curve.times[k]);
+        if ((n - 1) % size_t(m) != 0) strided.push_back(curve.times[n - 1]);
+        sets.push_back(std::move(strided));
+      }
+    }
+    std::sort(sets.begin(), sets.end());
+    sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+    std::vector<double> set_bytes(sets.size());
+    detail::parallelFor(sets.size(), options.threads, [&](size_t i) { set_bytes[i] = double(encodedTimeBytes(sets[i])); });
+    for (size_t i = 0; i < sets.size(); ++i) shared_times.emplace(std::move(sets[i]), set_bytes[i]);
+  }
   auto sharedTimeBytes = [&](const std::vector<float>& times, double group) {
     auto it = shared_times.find(times);
-    if (it == shared_times.end()) it = shared_times.emplace(times, double(encodedTimeBytes(times))).first;
-    return it->second / group;
+    return (it != shared_times.end() ? it->second : double(encodedTimeBytes(times))) / group;
+  };
+  // Compressed: values and own times encoded; a channel that keeps every key, or a
+  // stride, reads times it shares with the channels of the same input times.
+  auto encodedBytes = [&](size_t s, const StorageCandidate& c, bool strided) {
+    const gltf::Sampler& sampler = animation.samplers[s];
+    const std::vector<float> times = keptTimes(sampler, c.result);
+    const bool shared = strided || c.result.kept.size() == sampler.curve.keyCount();
+    const double time_bytes = shared ? sharedTimeBytes(times, double(sharing.at(sampler.curve.times.vector())))
+                                     : double(encodedTimeBytes(times));
+    return double(encodedValueBytes(sampler, storage[s].choices[storage[s].index(c.tolerance, c.choice)], c.result)) +
+           time_bytes;
   };
   std::vector<StorageCandidate> made(trials.size());
   detail::parallelFor(trials.size(), options.threads, [&](size_t i) {
@@ -145,7 +179,10 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     }
     if (stride) c.tolerance = c.error;
     const uint64_t n = sampler.curve.keyCount(), k = c.result.kept.size();
-    if (options.compress) return;  // priced below, one thread (the shared times' memo)
+    if (options.compress) {
+      if (k >= 2) c.bytes = encodedBytes(trial.sampler, c, stride);
+      return;
+    }
     const uint64_t v = valueBytesPerKey(sampler, storage[trial.sampler], trial.tolerance, c.result, trial.choice);
     const double group = double(sharing.at(sampler.curve.times.vector()));
     double bytes = stride ? double(k * v) + 4.0 * double(k) / group : double(k * (4 + v));
@@ -153,20 +190,6 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
       bytes = std::min(bytes, double(v * n) + 4.0 * double(n) / group);
     c.bytes = bytes;
   });
-  // Compressed: values and own times encoded; a channel that keeps every key, or a
-  // stride, reads times it shares with the channels of the same input times.
-  auto encodedBytes = [&](size_t s, const StorageCandidate& c, bool strided) {
-    const gltf::Sampler& sampler = animation.samplers[s];
-    const std::vector<float> times = keptTimes(sampler, c.result);
-    const bool shared = strided || c.result.kept.size() == sampler.curve.keyCount();
-    const double time_bytes = shared ? sharedTimeBytes(times, double(sharing.at(sampler.curve.times.vector())))
-                                     : double(encodedTimeBytes(times));
-    return double(encodedValueBytes(sampler, storage[s].choices[storage[s].index(c.tolerance, c.choice)], c.result)) +
-           time_bytes;
-  };
-  if (options.compress)
-    for (size_t i = 0; i < trials.size(); ++i)
-      if (made[i].result.kept.size() >= 2) made[i].bytes = encodedBytes(trials[i].sampler, made[i], trials[i].stride > 0);
   std::vector<std::vector<StorageCandidate>> frontier(samplers);
   std::vector<std::vector<StorageCandidate>> all_of(samplers);
   for (size_t i = 0; i < trials.size(); ++i)
@@ -331,6 +354,55 @@ void WorldPlanner::chooseStorageByPrice() {
   best_choice = std::move(found_choice);
   best_results = std::move(found_results);
   best_error = std::move(found_error);
+}
+
+// 7. Compressed output: the one value of each constant translation, scale and
+// weights channel stored as FLOAT, rounded to a multiple of the largest power of two that keeps
+// it within its tolerance and move it by at most kOneKeyRoomShare of the room its
+// subtree has left (in its units: room / world_unit), one_key_rounding.h. Where the
+// plan then fails, the channels above the failing nodes take their exact values
+// again, at most kOneKeyRounds times; kept where the plan verifies. (Rotations stay:
+// a rounded quaternion is not of unit length, which the world error, normalizing,
+// would not see.)
+void WorldPlanner::roundOneKeyValues() {
+  std::vector<size_t> one_key;
+  for (size_t s = 0; s < samplers; ++s) {
+    const SimplifyResult& r = best_results[s];
+    const gltf::Sampler& sampler = animation.samplers[s];
+    if (base[s] < 0 || r.kept.size() != 1 || r.curve.keyCount() != 1 || !(best_tolerance[s] > 0) ||
+        !(world_unit[s] > 0) || sampler.curve.path == Path::kRotation)
+      continue;
+    const StorageChoice& choice = storage[s].choices[storage[s].index(best_tolerance[s], best_choice[s])];
+    const gltf::ComponentType type = choice.original ? sampler.output_component : choice.type;
+    if (type == gltf::ComponentType::kFloat && choice.filter == gltf::MeshoptFilter::kNone) one_key.push_back(s);
+  }
+  if (one_key.empty()) return;
+  const std::vector<double> room = subtreeRoom(best_error);
+  std::vector<SimplifyResult> trial = best_results;
+  std::vector<uint8_t> rounded(samplers, 0);
+  for (size_t s : one_key) {
+    Curve& curve = trial[s].curve;
+    const std::vector<float> value(curve.values.begin(), curve.values.begin() + curve.dimension);
+    const double max_move = kOneKeyRoomShare * room[s] / world_unit[s];
+    rounded[s] = roundOneKeyValue(animation.samplers[s].curve, value.data(), best_tolerance[s], max_move,
+                                  curve.values.data());
+  }
+  for (int round = 0; round < kOneKeyRounds; ++round) {
+    if (std::none_of(rounded.begin(), rounded.end(), [](uint8_t r) { return r != 0; })) return;
+    WorldError error = verify(trial, best_tolerance, &best_choice);
+    const std::vector<size_t> failing = failingNodes(error);
+    if (failing.empty()) {
+      best_results = std::move(trial);
+      best_error = std::move(error);
+      return;
+    }
+    const std::vector<uint8_t> above = ancestorsOf(skeleton, failing);
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.node >= 0 && size_t(channel.node) < nodes && above[size_t(channel.node)] && rounded[channel.sampler]) {
+        trial[channel.sampler].curve = best_results[channel.sampler].curve;
+        rounded[channel.sampler] = 0;
+      }
+  }
 }
 
 }  // namespace animopt::pipeline

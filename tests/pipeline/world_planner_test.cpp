@@ -3,7 +3,9 @@
 // refinement, each verified against the bound.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "../gltf/gltf_builder.h"
@@ -32,13 +34,13 @@ std::vector<float> swing(double amplitude) {
 
 // root (0) -> upper (1, 1 m along X) -> lower (2, 1 m along X); each turns about Z
 // (0.5, 0.8 and 1.0 rad amplitude), and lower also has a translation channel that
-// stays at its rest value (a static channel).
+// stays at its rest value (a static channel): `lower_rest`, by default (1, 0, 0).
 //   root ---1 m--- upper ---1 m--- lower
-Result<gltf::Document> chain() {
+Result<gltf::Document> chain(std::array<float, 3> lower_rest = {1.0f, 0.0f, 0.0f}) {
   GltfBuilder b;
   b.addNode({{"name", "root"}, {"children", {1}}});
   b.addNode({{"name", "upper"}, {"translation", {1, 0, 0}}, {"children", {2}}});
-  b.addNode({{"name", "lower"}, {"translation", {1, 0, 0}}});
+  b.addNode({{"name", "lower"}, {"translation", {lower_rest[0], lower_rest[1], lower_rest[2]}}});
   b.push("scenes", {{"nodes", {0}}});
   std::vector<float> times;
   for (int k = 0; k < 17; ++k) times.push_back(0.125f * float(k));
@@ -46,7 +48,7 @@ Result<gltf::Document> chain() {
   const double amplitude[3] = {0.5, 0.8, 1.0};
   for (int n = 0; n < 3; ++n) b.addChannel(b.addSampler(input, b.addFloats(swing(amplitude[n]), "VEC4")), n, "rotation");
   std::vector<float> rest;
-  for (int k = 0; k < 17; ++k) rest.insert(rest.end(), {1.0f, 0.0f, 0.0f});
+  for (int k = 0; k < 17; ++k) rest.insert(rest.end(), lower_rest.begin(), lower_rest.end());
   b.addChannel(b.addSampler(input, b.addFloats(rest, "VEC3")), 2, "translation");
   return gltf::testing::loadGlb(b);
 }
@@ -202,6 +204,40 @@ TEST_F(WorldPlannerChain, CompressedPlansAreChosenByTheirEncodedBytes) {
   EXPECT_EQ(bits, (std::vector<int>{10, 11, 7, 0}));
   EXPECT_EQ(refined.passes, 27);
   EXPECT_LT(refined_bytes, searched_bytes);
+}
+
+// --compress, step 7: a static translation's one value (the node's rest, 1.0123457 m
+// along X and a few micrometres off the axis) is rounded to a power-of-two step
+// within a quarter of the room its subtree has left, so that its floats' low bytes
+// are zero (the codec stores them in no bits); the plan verifies with it, once more.
+TEST(WorldPlannerCompressed, OneKeyValuesAreRoundedWithinTheRoomLeft) {
+  Result<gltf::Document> loaded = chain({1.0123457f, 3e-6f, -2e-6f});
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  const gltf::Document& doc = loaded.value();
+  const WorldBounds bounds = boundsOf(doc, 0.01, 0.1);
+  OptimizeOptions options = worldOptions();
+  std::vector<SamplerStorage> filtered;
+  for (const gltf::Sampler& sampler : doc.animations()[0].samplers) filtered.push_back(storageOf(sampler, true, true));
+  auto plan = [&](bool compress) {
+    options.compress = compress;
+    SimplifyCache cache;
+    WorldPlan searched = WorldPlanner(doc, 0, options, filtered, bounds, &cache).searchSplit();
+    return WorldPlanner(doc, 0, options, filtered, bounds, &cache).refine(&searched);
+  };
+  const WorldPlan plain = plan(false), compressed = plan(true);
+  ASSERT_TRUE(plain.found && compressed.found);
+  const Curve& exact = plain.simplified[3].curve;
+  const Curve& rounded = compressed.simplified[3].curve;
+  ASSERT_EQ(exact.keyCount(), 1u);
+  ASSERT_EQ(rounded.keyCount(), 1u);
+  EXPECT_EQ(exact.values, (std::vector<float>{1.0123457f, 3e-6f, -2e-6f}));
+  EXPECT_EQ(rounded.values, (std::vector<float>{1037.0f / 1024.0f, 0.0f, 0.0f}));  // 2^-10 steps
+  uint32_t x;
+  std::memcpy(&x, &rounded.values[0], 4);
+  EXPECT_EQ(x & 0x1fffu, 0u);  // 10 significand bits
+  for (double e : compressed.error.node_max_error) EXPECT_LE(e, 0.01);
+  EXPECT_EQ(plain.passes, 27);
+  EXPECT_EQ(compressed.passes, 28);  // step 7's verification
 }
 
 TEST_F(WorldPlannerChain, ATightBoundKeepsMoreKeysThanALooseOne) {
