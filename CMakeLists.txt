@@ -19,6 +19,13 @@ endif()
 option(ANIMOPT_BUILD_TESTS "Build the tests" ON)
 option(ANIMOPT_BUILD_SAMPLES "Build the sample generator" ON)
 option(ANIMOPT_BUILD_BENCH "Build the Google Benchmark suite in bench/ (when found)" ON)
+option(BUILD_SHARED_LIBS "The installed library libanimopt as a shared library (default: static)" OFF)
+
+# One version: the project's, which animopt::kVersion (include/animopt/version.h) repeats.
+file(STRINGS include/animopt/version.h version_line REGEX "kVersion = ")
+if(NOT version_line MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "include/animopt/version.h (${version_line}) differs from the project version ${PROJECT_VERSION}")
+endif()
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -173,10 +180,17 @@ target_sources(animopt_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/vi
 set_source_files_properties(src/pipeline/view.cpp PROPERTIES
   COMPILE_DEFINITIONS "ANIMOPT_THREE_DIR_DEFAULT=\"${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/node_modules/three\"")
 
-add_executable(animopt_cli src/cli/main.cpp)
+add_executable(animopt_cli src/cli/main.cpp src/cli/depfile.cpp)
 set_target_properties(animopt_cli PROPERTIES OUTPUT_NAME animopt)
 target_link_libraries(animopt_cli PRIVATE animopt::animopt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(animopt_cli PRIVATE ${ANIMOPT_WARNINGS})
+# Where an installed tool finds view's three.js: relative to its own folder.
+include(GNUInstallDirs)
+file(RELATIVE_PATH three_relative /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_DATADIR}/animopt/three)
+set_source_files_properties(src/cli/depfile.cpp PROPERTIES COMPILE_DEFINITIONS "ANIMOPT_THREE_RELATIVE=\"${three_relative}\"")
+
+# Install rules, the package config, pkg-config, the man page and the .deb.
+include(cmake/packaging.cmake)
 
 if(ANIMOPT_BUILD_SAMPLES)
   add_executable(make_samples samples/make_samples.cpp)

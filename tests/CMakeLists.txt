@@ -43,3 +43,5 @@ endif()
 add_subdirectory(malformed)
 # The layer rules (core -> gltf -> pipeline) fail a compile where broken.
 add_subdirectory(layers)
+# The install, its users, the .deb, depfiles and reproducible outputs.
+add_subdirectory(package)

@@ -27,6 +27,7 @@
 #include "animopt/version.h"
 #include "animopt/view.h"
 #include "animopt/views.h"
+#include "depfile.h"
 
 namespace {
 
@@ -46,6 +47,7 @@ struct OptimizeCli {
   animopt::gltf::DracoOptions draco_options;
   std::string report_path;
   std::string html_path;
+  std::string depfile;  // empty: none
   bool verbose = false;
   bool quiet = false;
   std::vector<CLI::Option*> per_channel_options;  // any given: per-channel tolerances
@@ -105,7 +107,7 @@ struct ViewCli {
   std::string original;
   std::string optimized;
   std::string out_dir;  // empty: beside the optimized file, its name with .view
-  std::string three;    // empty: ANIMOPT_THREE_DIR or the source tree's tools/viewer
+  std::string three;    // empty: animopt::cli::threeDir()
 };
 
 int fail(const Status& status) {
@@ -273,11 +275,9 @@ int runOptimizeFiles(const OptimizeCli& cli, const animopt::RunOptions& options)
     status = optimizeOne(cli, options, files[0].first, output, true, &progress, "", &report);
     progress.clear();
     if (!status.ok()) return fail(Status(status.code(), status.message()));
-    if (!cli.report_path.empty()) {
-      status = writeText(cli.report_path, animopt::reportJson(report));
-      if (!status.ok()) return fail(status);
-    }
-    return 0;
+    if (!cli.depfile.empty()) status = animopt::cli::writeDepfile(cli.depfile, {{output, files[0].first}});
+    if (status.ok() && !cli.report_path.empty()) status = writeText(cli.report_path, animopt::reportJson(report));
+    return status.ok() ? 0 : fail(status);
   }
   // Batch: each file to --out-dir (or over itself with --in-place), one summary.
   std::map<std::string, std::string> output_of;  // output -> input, to refuse collisions
@@ -309,10 +309,13 @@ int runOptimizeFiles(const OptimizeCli& cli, const animopt::RunOptions& options)
     if (failed && !cli.continue_on_error) break;
   }
   if (!cli.quiet) std::printf("%s", animopt::batchTable(rows, files.size()).c_str());
-  if (!cli.report_path.empty()) {
+  std::vector<std::pair<std::string, std::string>> written;
+  for (const animopt::BatchRow& row : rows)
+    if (row.status.ok()) written.emplace_back(row.output, row.input);
+  if (!cli.depfile.empty() && !written.empty()) status = animopt::cli::writeDepfile(cli.depfile, written);
+  if (status.ok() && !cli.report_path.empty())
     status = writeText(cli.report_path, animopt::batchReportJson(rows, files.size()));
-    if (!status.ok()) return fail(status);
-  }
+  if (!status.ok()) return fail(status);
   std::string names;
   int first_code = 0;
   for (const animopt::BatchRow& row : rows) {
@@ -474,7 +477,7 @@ int runInspect(const InspectCli& cli) {
 
 int runView(const ViewCli& cli) {
   animopt::ViewOptions options;
-  if (!cli.three.empty()) options.three_dir = cli.three;
+  options.three_dir = cli.three.empty() ? animopt::cli::threeDir() : cli.three;
   const std::string dir = cli.out_dir.empty() ? animopt::defaultViewDir(cli.optimized) : cli.out_dir;
   Status status = animopt::checkViewDir(dir);
   if (!status.ok()) return fail(status);
@@ -614,6 +617,9 @@ CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
   optimize_cmd->add_option("--html", optimize->html_path,
                            "Write the report page: one self-contained HTML file with the sizes, the world error over "
                            "time and every channel's curves before and after");
+  optimize_cmd->add_option("--depfile", optimize->depfile,
+                           "Write a Make/Ninja depfile: the output depends on every file the run read (the input, "
+                           "its .bin files, its images); written atomically, only when the output is");
   optimize_cmd->add_flag("-v,--verbose", optimize->verbose, "Print a table per animation and path");
   optimize_cmd->add_flag("-q,--quiet", optimize->quiet, "Print nothing but errors");
   return optimize_cmd;
@@ -719,8 +725,8 @@ int main(int argc, char** argv) {
   view_cmd->add_option("-o,--out-dir", view.out_dir,
                        "Folder of the page (created; default: beside OPTIMIZED, its name with .view)");
   view_cmd->add_option("--three", view.three,
-                       "The npm package three 0.147.0 (default: $ANIMOPT_THREE_DIR, else " + animopt::defaultThreeDir() +
-                           ")");
+                       "The npm package three 0.147.0 (default: $ANIMOPT_THREE_DIR, else ../share/animopt/three "
+                       "beside the executable, else the source tree's tools/viewer/node_modules/three)");
 
   std::string max_memory;
   for (CLI::App* command : {optimize_cmd, copy_cmd, inspect_cmd, compare_cmd, keyposes_cmd, view_cmd})

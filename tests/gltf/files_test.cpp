@@ -84,5 +84,42 @@ TEST_F(ImagePathTest, DataRemoteAndMissing) {
   EXPECT_EQ(resolveImagePath(dir_.path(), "sub").location, ImageLocation::kNotFound);  // a folder
 }
 
+// A .gltf naming two buffers (one a data URI, one twice), three images (one a data
+// URI, one missing) beside the files of ImagePathTest.
+TEST_F(ImagePathTest, ReferencedFilesListsBuffersThenImagesOnce) {
+  const std::string json =
+      R"({"asset":{"version":"2.0"},"buffers":[{"uri":"my%20data.bin","byteLength":1},)"
+      R"({"uri":"data:application/octet-stream;base64,AA==","byteLength":1},{"uri":"my%20data.bin","byteLength":1}],)"
+      R"("images":[{"uri":"sub/in%20x.png"},{"uri":"data:image/png;base64,AAAA"},{"uri":"missing.png"},)"
+      R"({"uri":"img.png"},{"uri":"link.png"}]})";
+  writeFile(dir_.file("a.gltf"), std::vector<uint8_t>(json.begin(), json.end()));
+  writeFile(dir_.file("my data.bin"), {0});
+  Result<std::vector<std::string>> files = referencedFiles(dir_.file("a.gltf"));
+  ASSERT_TRUE(files.ok()) << files.status().message();
+  EXPECT_EQ(files.value(), (std::vector<std::string>{dir_.file("my data.bin"), dir_.file("sub/in x.png"),
+                                                     dir_.file("img.png")}));
+  // A GLB names its files in its JSON chunk; a relative path gives relative names.
+  const uint32_t length = uint32_t(json.size());
+  std::vector<uint8_t> glb = {'g', 'l', 'T', 'F', 2, 0, 0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 4; ++i) glb.push_back(uint8_t(length >> (8 * i)));
+  glb.insert(glb.end(), {'J', 'S', 'O', 'N'});
+  glb.insert(glb.end(), json.begin(), json.end());
+  writeFile(dir_.file("a.glb"), glb);
+  ASSERT_EQ(::chdir(dir_.path().c_str()), 0);
+  files = referencedFiles("a.glb");
+  ASSERT_TRUE(files.ok()) << files.status().message();
+  EXPECT_EQ(files.value(), (std::vector<std::string>{"my data.bin", "sub/in x.png", "img.png"}));
+  ASSERT_EQ(::chdir("/"), 0);
+}
+
+TEST(ReferencedFiles, UnreadableAndNotJson) {
+  EXPECT_EQ(referencedFiles("/nonexistent/a.gltf").status().code(), StatusCode::kInvalidInput);
+  TempDir dir;
+  writeFile(dir.file("x.gltf"), {'[', ']'});
+  EXPECT_EQ(referencedFiles(dir.file("x.gltf")).status().code(), StatusCode::kInvalidInput);
+  writeFile(dir.file("t.glb"), {'g', 'l', 'T', 'F', 2, 0, 0, 0, 40, 0, 0, 0, 200, 0, 0, 0, 'J', 'S', 'O', 'N', '{'});
+  EXPECT_NE(referencedFiles(dir.file("t.glb")).status().message().find("truncated"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace animopt::gltf::testing

@@ -6,6 +6,9 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "animopt/status.h"
 
 namespace animopt::gltf {
 
@@ -47,5 +50,14 @@ struct ImagePath {
 // only a relative name without ".." parts that stays inside the canonical folder
 // (links followed) is kInside. Reads nothing; never throws.
 ImagePath resolveImagePath(const std::string& base_dir, const std::string& uri);
+
+// The files besides `path` itself that loading it reads or that its output carries
+// along: every buffer whose URI is a relative file name (percent-decoded) and every
+// image whose URI resolveImagePath finds kInside, each once, buffers first, in file
+// order. Each is named as `path`'s folder (as written in `path`, "" for none) joined
+// with the decoded name, so a relative `path` gives relative names (for the
+// depfiles of build systems). Only the GLB header and JSON chunk, or the .gltf text,
+// are read. Failures: kInvalidInput (unreadable, not a GLB or JSON object).
+Result<std::vector<std::string>> referencedFiles(const std::string& path);
 
 }  // namespace animopt::gltf
