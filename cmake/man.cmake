@@ -6,6 +6,7 @@
 # runs by name from TOOL_DIR, so the page shows "animopt", not a build path. The
 # date is help2man's: SOURCE_DATE_EPOCH when set (reproducible builds), else today.
 set(ENV{PATH} "${TOOL_DIR}:$ENV{PATH}")
+set(ENV{ASAN_OPTIONS} "detect_leaks=0")  # a sanitizer build's tool prints its help all the same
 execute_process(COMMAND animopt --help OUTPUT_VARIABLE help RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "animopt --help failed: ${rc}")
