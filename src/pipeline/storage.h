@@ -132,7 +132,7 @@ double byteCubicValues(const Curve& curve, Curve* stored);
 // EXPONENTIAL filter's mantissa bits for a LINEAR or STEP translation or scale, where
 // the output is compressed; on channels of at most kFilterKeys keys (each choice holds
 // a copy of the curve).
-constexpr int kQuaternionFilterBits[] = {16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6};
+constexpr int kQuaternionFilterBits[] = {16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4};
 constexpr int kExponentialFilterBits[] = {20, 16, 14, 12, 10, 8};
 constexpr size_t kFilterKeys = 4096;
 // The storage choices of one sampler (quantize false: the input's own type only).

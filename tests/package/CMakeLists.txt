@@ -28,3 +28,7 @@ add_test(NAME package.depfile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/depfile_test.s
 add_test(NAME package.reproducible
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproducible_test.sh ${TOOL} ${PROJECT_SOURCE_DIR}/samples ${WORK})
 set_tests_properties(package.depfile package.reproducible PROPERTIES LABELS package TIMEOUT 300)
+# Once (in a full -j2 run, next to package.deb) reproducible failed in 0.03 s with no
+# output kept; not seen again in 6 runs. Not next to the install steps, and the tool's
+# message is kept where an input cannot be made.
+set_tests_properties(package.depfile package.reproducible PROPERTIES RESOURCE_LOCK animopt_install)

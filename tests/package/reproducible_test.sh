@@ -10,7 +10,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/make_inputs.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$work"; mkdir -p "$work/one/place" "$work/another/deeper/place"
 for dir in "$work/one/place" "$work/another/deeper/place"; do
-  cp "$samples/walker.glb" "$dir/" && make_gltf_with_image "$tool" "$samples" "$dir/in" hero || fail "inputs in $dir"
+  cp "$samples/walker.glb" "$dir/" && make_gltf_with_image "$tool" "$samples" "$dir/in" hero 2> "$work/inputs.err" ||
+    fail "inputs in $dir: $(ls -l "$tool" 2>&1) $(cat "$work/inputs.err")"
 done
 run() {  # DIR: optimizes from DIR with relative paths
   (cd "$1" && mkdir -p out && "$tool" optimize walker.glb -o out/walker.glb -q --report out/walker.json &&

@@ -122,13 +122,19 @@ TEST(Storage, CompressedRotationsOfferTheQuaternionFilterThatPickNeverTakes) {
     errors.push_back(c.error);
   }
   // Radians: 16 bits give SHORT's rounding here (the decoded int16 rounds again),
-  // 12 bits 14 times it, 6 bits about BYTE's; fewer bits never less error.
+  // 12 bits 14 times it, 6 bits about BYTE's, 4 bits (the fewest) 5.3 degrees; fewer
+  // bits never less error.
   EXPECT_DOUBLE_EQ(errors.front(), storage.choices[1].error);
-  const size_t twelve = size_t(std::find(std::begin(kQuaternionFilterBits), std::end(kQuaternionFilterBits), 12) -
-                               std::begin(kQuaternionFilterBits));
-  ASSERT_LT(twelve, filters);
-  EXPECT_NEAR(errors[twelve], 3.8060509657575093e-4, 1e-15);
-  EXPECT_NEAR(errors.back(), 1.6335937839704533e-2, 1e-15);
+  auto at = [&](int bits) {
+    return size_t(std::find(std::begin(kQuaternionFilterBits), std::end(kQuaternionFilterBits), bits) -
+                  std::begin(kQuaternionFilterBits));
+  };
+  ASSERT_LT(at(12), filters);
+  ASSERT_LT(at(6), filters);
+  EXPECT_NEAR(errors[at(12)], 3.8060509657575093e-4, 1e-15);
+  EXPECT_NEAR(errors[at(6)], 1.6335937839704533e-2, 1e-15);
+  EXPECT_EQ(kQuaternionFilterBits[filters - 1], 4);
+  EXPECT_NEAR(errors.back(), 9.2184215445296092e-2, 1e-15);
   for (size_t i = 1; i < errors.size(); ++i) EXPECT_GE(errors[i], errors[i - 1]) << kQuaternionFilterBits[i];
   for (double t : {0.0, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0}) {
     const size_t picked = storage.pick(t);

@@ -195,14 +195,15 @@ TEST_F(WorldPlannerChain, CompressedPlansAreChosenByTheirEncodedBytes) {
     const StorageChoice& c = filtered[s].choices[filtered[s].index(refined.tolerance[s], refined.choice[s])];
     bits.push_back(c.filter == gltf::MeshoptFilter::kNone ? 0 : c.filter_bits);
   }
-  // 319 encoded bytes -> 268: every key of the two upper rotations through 10 and 11
-  // bits on the input's shared times, the lower one at 9 keys and 7 bits, the
-  // translation one key (unfiltered: a one-key channel is not in play).
+  // 319 encoded bytes -> 260: every key of the three rotations through 10, 11 and 10
+  // bits on the input's shared times, the translation one key (unfiltered: a one-key
+  // channel is not in play). (With 16 to 6 bits offered: 268, the lower rotation at 9
+  // keys and 7 bits.)
   EXPECT_EQ(searched_bytes, 319u);
-  EXPECT_EQ(refined_bytes, 268u);
-  EXPECT_EQ(keys, (std::vector<size_t>{17, 17, 9, 1}));
-  EXPECT_EQ(bits, (std::vector<int>{10, 11, 7, 0}));
-  EXPECT_EQ(refined.passes, 27);
+  EXPECT_EQ(refined_bytes, 260u);
+  EXPECT_EQ(keys, (std::vector<size_t>{17, 17, 17, 1}));
+  EXPECT_EQ(bits, (std::vector<int>{10, 11, 10, 0}));
+  EXPECT_EQ(refined.passes, 28);
   EXPECT_LT(refined_bytes, searched_bytes);
 }
 
@@ -231,13 +232,13 @@ TEST(WorldPlannerCompressed, OneKeyValuesAreRoundedWithinTheRoomLeft) {
   ASSERT_EQ(exact.keyCount(), 1u);
   ASSERT_EQ(rounded.keyCount(), 1u);
   EXPECT_EQ(exact.values, (std::vector<float>{1.0123457f, 3e-6f, -2e-6f}));
-  EXPECT_EQ(rounded.values, (std::vector<float>{1037.0f / 1024.0f, 0.0f, 0.0f}));  // 2^-10 steps
+  EXPECT_EQ(rounded.values, (std::vector<float>{259.0f / 256.0f, 0.0f, 0.0f}));  // 2^-8 steps
   uint32_t x;
   std::memcpy(&x, &rounded.values[0], 4);
-  EXPECT_EQ(x & 0x1fffu, 0u);  // 10 significand bits
+  EXPECT_EQ(x & 0x7fffu, 0u);  // 8 significand bits
   for (double e : compressed.error.node_max_error) EXPECT_LE(e, 0.01);
   EXPECT_EQ(plain.passes, 27);
-  EXPECT_EQ(compressed.passes, 28);  // step 7's verification
+  EXPECT_EQ(compressed.passes, 29);  // 5c priced by encoded bytes: one more; step 7's: one
 }
 
 TEST_F(WorldPlannerChain, ATightBoundKeepsMoreKeysThanALooseOne) {
