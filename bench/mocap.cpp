@@ -112,6 +112,46 @@ void axisAngle(const double* axis, double angle, double* q) {
 
 void put32(std::string* out, uint32_t v) { out->append(reinterpret_cast<const char*>(&v), 4); }
 
+// The GLB of `doc` with `bin` (padded here) as its BIN chunk.
+std::string glbOf(const Json& doc, std::string* bin) {
+  std::string json = doc.dump();
+  while (json.size() % 4) json += ' ';
+  while (bin->size() % 4) *bin += '\0';
+  std::string glb;
+  glb.reserve(12 + 8 + json.size() + 8 + bin->size());
+  put32(&glb, 0x46546C67);
+  put32(&glb, 2);
+  put32(&glb, uint32_t(12 + 8 + json.size() + 8 + bin->size()));
+  put32(&glb, uint32_t(json.size()));
+  put32(&glb, 0x4E4F534A);
+  glb += json;
+  put32(&glb, uint32_t(bin->size()));
+  put32(&glb, 0x004E4942);
+  glb += *bin;
+  return glb;
+}
+
+// The document's asset, scene, nodes (the joints), buffer and one bufferView of
+// bin_bytes, in this order; the caller adds accessors and animations.
+Json documentOf(const std::vector<Joint>& joints, const char* generator, size_t bin_bytes) {
+  Json doc = Json::object();
+  doc["asset"] = {{"version", "2.0"}, {"generator", generator}};
+  doc["scene"] = 0;
+  doc["scenes"] = Json::array({Json{{"nodes", Json::array({0})}}});
+  Json nodes = Json::array();
+  for (const Joint& joint : joints)
+    nodes.push_back(Json{{"name", joint.name}, {"translation", {joint.offset[0], joint.offset[1], joint.offset[2]}}});
+  for (size_t j = 1; j < joints.size(); ++j) nodes[size_t(joints[j].parent)]["children"].push_back(j);
+  doc["nodes"] = nodes;
+  doc["buffers"] = Json::array({Json{{"byteLength", bin_bytes}}});
+  doc["bufferViews"] = Json::array({Json{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", bin_bytes}}});
+  return doc;
+}
+
+void appendFloats(std::string* bin, const float* values, size_t count) {
+  bin->append(reinterpret_cast<const char*>(values), count * sizeof(float));
+}
+
 }  // namespace
 
 size_t mocapFrames(double rate, double seconds) { return size_t(std::llround(seconds * rate)) + 1; }
@@ -203,18 +243,8 @@ std::string makeMocapGlb(int joint_count, double rate, double seconds, uint32_t 
     }
   }
 
-  Json doc = Json::object();
-  doc["asset"] = {{"version", "2.0"}, {"generator", "animopt make_mocap"}};
-  doc["scene"] = 0;
-  doc["scenes"] = Json::array({Json{{"nodes", Json::array({0})}}});
-  Json nodes = Json::array();
-  for (size_t j = 0; j < n; ++j) nodes.push_back(Json{{"name", joints[j].name},
-                                                   {"translation", {joints[j].offset[0], joints[j].offset[1], joints[j].offset[2]}}});
-  for (size_t j = 1; j < n; ++j) nodes[size_t(joints[j].parent)]["children"].push_back(j);
-  doc["nodes"] = nodes;
-  doc["buffers"] = Json::array({Json{{"byteLength", bin.size()}}});
+  Json doc = documentOf(joints, "animopt make_mocap", bin.size());
   const double duration = double(frames - 1) / rate;
-  doc["bufferViews"] = Json::array({Json{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", bin.size()}}});
   Json accessors = Json::array();
   accessors.push_back(Json{{"bufferView", 0}, {"componentType", 5126}, {"count", frames}, {"type", "SCALAR"},
                            {"min", {0.0}}, {"max", {double(float(duration))}}});
@@ -233,20 +263,95 @@ std::string makeMocapGlb(int joint_count, double rate, double seconds, uint32_t 
   }
   doc["animations"] = Json::array({Json{{"name", "take"}, {"channels", channels}, {"samplers", samplers}}});
 
-  std::string json = doc.dump();
-  while (json.size() % 4) json += ' ';
-  while (bin.size() % 4) bin += '\0';
-  std::string glb;
-  glb.reserve(12 + 8 + json.size() + 8 + bin.size());
-  put32(&glb, 0x46546C67);
-  put32(&glb, 2);
-  put32(&glb, uint32_t(12 + 8 + json.size() + 8 + bin.size()));
-  put32(&glb, uint32_t(json.size()));
-  put32(&glb, 0x4E4F534A);
-  glb += json;
-  put32(&glb, uint32_t(bin.size()));
-  put32(&glb, 0x004E4942);
-  glb += bin;
+  const std::string glb = glbOf(doc, &bin);
   if (keys != nullptr) *keys = frames * (n + 1);
   return glb;
+}
+
+std::string makeClipsGlb(int clips, int keys, int joint_count, int moved, int variants, uint32_t seed,
+                         size_t* keys_out) {
+  constexpr double kRate = 30.0;
+  const std::vector<Joint> joints = humanoid(joint_count);
+  const size_t n = joints.size();
+  std::mt19937 rng(seed);
+  std::string bin;
+  Json accessors = Json::array();
+  // The one times accessor of every sampler.
+  for (int k = 0; k < keys; ++k) {
+    const float t = float(double(k) / kRate);
+    appendFloats(&bin, &t, 1);
+  }
+  accessors.push_back(Json{{"bufferView", 0}, {"componentType", 5126}, {"count", keys}, {"type", "SCALAR"},
+                           {"min", {0.0}}, {"max", {double(float(double(keys - 1) / kRate))}}});
+  // Pool accessor of (joint, variant), made on first use (joint 0: a root path).
+  std::vector<int> pool(n * size_t(variants), -1);
+  auto poolAccessor = [&](size_t joint, size_t variant) {
+    int& index = pool[joint * size_t(variants) + variant];
+    if (index >= 0) return index;
+    const size_t offset = bin.size();
+    const double phase = uniform(rng, 0, 2 * kPi), frequency = uniform(rng, 0.3, 1.5);
+    if (joint == 0) {
+      const double speed = uniform(rng, 0.5, 2.0), bob = uniform(rng, 0.01, 0.05);
+      for (int k = 0; k < keys; ++k) {
+        const double t = double(k) / kRate;
+        const float p[3] = {float(speed * t), float(1.0 + bob * std::sin(2 * kPi * frequency * t + phase)),
+                            float(0.0005 * normal(rng))};
+        appendFloats(&bin, p, 3);
+      }
+    } else {
+      Wave waves[2];
+      for (Wave& w : waves) {
+        w.amplitude = uniform(rng, 5.0, 30.0) * kDeg;
+        w.frequency = frequency * uniform(rng, 0.8, 1.25);
+        w.phase = phase + uniform(rng, -1, 1);
+        for (double& x : w.axis) x = uniform(rng, -1, 1);
+        normalize3(w.axis);
+      }
+      for (int k = 0; k < keys; ++k) {
+        const double t = double(k) / kRate;
+        double q[4] = {0, 0, 0, 1};
+        for (const Wave& w : waves) {
+          double r[4], out[4];
+          axisAngle(w.axis, w.amplitude * std::sin(2 * kPi * w.frequency * t + w.phase), r);
+          multiply(q, r, out);
+          std::memcpy(q, out, sizeof(q));
+        }
+        double noise_axis[3] = {normal(rng), normal(rng), normal(rng)}, r[4], noisy[4];
+        normalize3(noise_axis);
+        axisAngle(noise_axis, 0.05 * kDeg * normal(rng), r);
+        multiply(q, r, noisy);
+        const double length = std::sqrt(noisy[0] * noisy[0] + noisy[1] * noisy[1] + noisy[2] * noisy[2] + noisy[3] * noisy[3]);
+        const float stored[4] = {float(noisy[0] / length), float(noisy[1] / length), float(noisy[2] / length),
+                                 float(noisy[3] / length)};
+        appendFloats(&bin, stored, 4);
+      }
+    }
+    index = int(accessors.size());
+    accessors.push_back(Json{{"bufferView", 0}, {"byteOffset", offset}, {"componentType", 5126}, {"count", keys},
+                             {"type", joint == 0 ? "VEC3" : "VEC4"}});
+    return index;
+  };
+  Json animations = Json::array();
+  const size_t moved_count = std::min(size_t(moved), n - 1);
+  std::vector<size_t> order(n - 1);
+  for (int c = 0; c < clips; ++c) {
+    // `moved` distinct joints other than the root (a partial Fisher-Yates shuffle), in index order.
+    for (size_t j = 0; j + 1 < n; ++j) order[j] = j + 1;
+    for (size_t j = 0; j < moved_count; ++j) std::swap(order[j], order[j + size_t(uniform(rng, 0, double(n - 1 - j) - 1e-9))]);
+    std::sort(order.begin(), order.begin() + ptrdiff_t(moved_count));
+    Json channels = Json::array(), samplers = Json::array();
+    samplers.push_back(Json{{"input", 0}, {"output", poolAccessor(0, size_t(rng() % uint32_t(variants)))}});
+    channels.push_back(Json{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}});
+    for (size_t j = 0; j < moved_count; ++j) {
+      samplers.push_back(Json{{"input", 0}, {"output", poolAccessor(order[j], size_t(rng() % uint32_t(variants)))}});
+      channels.push_back(Json{{"sampler", 1 + j}, {"target", {{"node", order[j]}, {"path", "rotation"}}}});
+    }
+    animations.push_back(Json{{"name", "clip" + std::to_string(c + 1)}, {"channels", channels}, {"samplers", samplers}});
+  }
+
+  Json doc = documentOf(joints, "animopt make_mocap --clips", bin.size());
+  doc["accessors"] = accessors;
+  doc["animations"] = animations;
+  if (keys_out != nullptr) *keys_out = size_t(clips) * size_t(keys) * (moved_count + 1);
+  return glbOf(doc, &bin);
 }

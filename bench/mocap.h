@@ -25,3 +25,15 @@ size_t mocapFrames(double rate, double seconds);
 // seeded with `seed`. keys (optional) receives the keys over all channels,
 // mocapFrames(rate, seconds) * (joints + 1). The callers check the ranges.
 std::string makeMocapGlb(int joints, double rate, double seconds, uint32_t seed, size_t* keys = nullptr);
+
+// The many-animations input of issue 24: one GLB with `clips` short animations (>= 1)
+// of `keys` keys each (>= 2) at 30 Hz on the humanoid of `joints` joints (>= 2), all
+// sharing one times accessor. Each clip moves the root (a translation channel) and
+// `moved` (>= 1, at most joints - 1) other joints chosen at random (rotation
+// channels, LINEAR), each channel's values read from a pool of accessors shared by
+// the clips: `variants` motions per joint (a smooth sum of two sines about fixed
+// axes, 5 to 30 degrees, 0.3 to 1.5 Hz, with 0.05 degrees of noise), and as many
+// root paths. Only the accessors some clip uses are written. keys_out (optional):
+// the keys over all channels. Deterministic (std::mt19937 with `seed`, raw output).
+std::string makeClipsGlb(int clips, int keys, int joints, int moved, int variants, uint32_t seed,
+                         size_t* keys_out = nullptr);

@@ -46,6 +46,9 @@ struct AnimationPlan {
   std::vector<SimplifyResult> simplified;
   std::vector<SamplerStorage> storage;
   std::vector<int> choice;  // storage choice per sampler; -1: picked by tolerance (SamplerStorage::index)
+  // The plan's timing (seconds: simplify and verify_cpu thread time, verify wall),
+  // added to the report's in animation order.
+  double simplify_seconds = 0, verify_seconds = 0, verify_cpu_seconds = 0;
 };
 
 // The report's fields known before any plan, and whether the input was optimized
@@ -149,16 +152,16 @@ WorldPlan planWorld(const gltf::Document& doc, uint32_t a, const OptimizeOptions
 
 // World-bound mode: the plan of animation a, its results measured.
 void planWorldBound(const gltf::Document& doc, uint32_t a, const OptimizeOptions& options, const WorldBounds& bounds,
-                    AnimationPlan* animation_plan, AnimationReport* animation_report, OptimizeReport* report) {
+                    AnimationPlan* animation_plan, AnimationReport* animation_report) {
   const gltf::Animation& animation = doc.animations()[a];
   std::vector<double>& tolerance = animation_plan->tolerance;
   std::vector<SimplifyResult>& simplified = animation_plan->simplified;
   const std::vector<SamplerStorage>& storage = animation_plan->storage;
   SimplifyCache cache;
   WorldPlan plan = planWorld(doc, a, options, storage, bounds, &cache);
-  report->simplify_seconds += cache.simplify_seconds;
-  report->verify_seconds += cache.verify_seconds;
-  report->verify_cpu_seconds += cache.verify_cpu_seconds;
+  animation_plan->simplify_seconds = cache.simplify_seconds;
+  animation_plan->verify_seconds = cache.verify_seconds;
+  animation_plan->verify_cpu_seconds = cache.verify_cpu_seconds;
   tolerance = std::move(plan.tolerance);
   simplified = std::move(plan.simplified);
   animation_plan->choice = std::move(plan.choice);
@@ -329,38 +332,57 @@ void addChannelRows(const gltf::Document& doc, uint32_t a, const OptimizeOptions
   }
 }
 
-// Animation a: its storage choices, plan, edits and report rows.
-void optimizeAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOptions& options, const WorldBounds& bounds,
-                       OptimizeResult* result) {
-  OptimizeReport& report = result->report;
-  const gltf::Animation& animation = doc.animations()[a];
+// One animation's work before its edits: the plan and the report's part of it.
+struct AnimationWork {
   AnimationPlan plan;
+  AnimationReport report;
+};
+
+// Animation a: its storage choices and plan, the never-larger check. Reads only the
+// document, the options and the bounds (animations plan side by side); options.threads
+// threads.
+void planAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOptions& options, const WorldBounds& bounds,
+                   bool already_optimized, AnimationWork* work) {
+  const gltf::Animation& animation = doc.animations()[a];
+  AnimationPlan& plan = work->plan;
+  AnimationReport& animation_report = work->report;
   plan.tolerance.assign(animation.samplers.size(), -1.0);
   plan.simplified.resize(animation.samplers.size());
   plan.storage.resize(animation.samplers.size());
   plan.choice.assign(animation.samplers.size(), -1);
   std::vector<SamplerStorage>& storage = plan.storage;
   detail::parallelFor(animation.samplers.size(), options.threads, [&](size_t s) {
-    storage[s] = storageOf(animation.samplers[s], options.quantize && !report.already_optimized, options.compress);
+    storage[s] = storageOf(animation.samplers[s], options.quantize && !already_optimized, options.compress);
   });
-  AnimationReport animation_report;
-  report.bone_samples += boneSamples(doc, a);
-  if (report.already_optimized) {
+  if (already_optimized) {
     keepEverything(animation, options, &plan, &animation_report);
   } else if (options.world_bound) {
-    planWorldBound(doc, a, options, bounds, &plan, &animation_report, &report);
+    planWorldBound(doc, a, options, bounds, &plan, &animation_report);
   } else {
     planPerPath(doc, a, options, &plan);
   }
   // Never larger: where the new layout would not take fewer bytes than the input's,
   // the animation keeps the input's.
-  if (!report.already_optimized &&
+  if (!already_optimized &&
       a < doc.animationBytesPerAnimation().size() &&
       estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified, &plan.choice) >=
           doc.animationBytesPerAnimation()[a]) {
     keepEverything(animation, options, &plan, &animation_report);
     animation_report.kept_layout = true;
   }
+}
+
+// Animation a's planned work into the result, in animation order: its edits and
+// report rows (work is used up).
+void finishAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOptions& options, AnimationWork* work,
+                     OptimizeResult* result) {
+  OptimizeReport& report = result->report;
+  AnimationPlan& plan = work->plan;
+  AnimationReport& animation_report = work->report;
+  report.simplify_seconds += plan.simplify_seconds;
+  report.verify_seconds += plan.verify_seconds;
+  report.verify_cpu_seconds += plan.verify_cpu_seconds;
+  report.bone_samples += boneSamples(doc, a);
   if (options.world_bound && (!report.world.present || animation_report.world.max_error > report.world.max_error))
     report.world = animation_report.world;
   std::vector<gltf::ComponentType> stored;
@@ -369,6 +391,22 @@ void optimizeAnimation(const gltf::Document& doc, uint32_t a, const OptimizeOpti
   report.keys_before += animation_report.keys_before;
   report.keys_after += animation_report.keys_after;
   report.animations.push_back(std::move(animation_report));
+}
+
+// An animation of at most this many keys (over its samplers) plans on one thread,
+// side by side with other such animations: its verifications measure one chunk of
+// sample times (WorldMeasure's 512) or a few, and its samplers are few, so threads
+// within it would mostly start and wait. Larger ones plan one at a time with every
+// thread. Either way the plan is the same (it does not depend on the thread count).
+constexpr size_t kSmallAnimationKeys = 20000;
+// Small animations plan in batches of at most this many keys in all (the plans of a
+// batch are held until their edits are made, in order).
+constexpr size_t kBatchKeys = size_t(1) << 20;
+
+size_t animationKeys(const gltf::Animation& animation) {
+  size_t keys = 0;
+  for (const gltf::Sampler& sampler : animation.samplers) keys += sampler.curve.keyCount();
+  return keys;
 }
 
 }  // namespace
@@ -380,7 +418,33 @@ OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions
   OptimizeReport& report = result.report;
   WorldBounds bounds;
   if (options.world_bound) bounds = worldBoundsOf(doc, options, &report);
-  for (uint32_t a = 0; a < doc.animations().size(); ++a) optimizeAnimation(doc, a, options, bounds, &result);
+  const auto& animations = doc.animations();
+  const int threads = detail::threadCount(options.threads);
+  OptimizeOptions one_thread = options;
+  one_thread.threads = 1;
+  std::vector<AnimationWork> batch;
+  for (uint32_t a = 0; a < animations.size();) {
+    // A run of small animations (with at least one other): a thread each, side by side.
+    uint32_t end = a;
+    size_t keys = 0;
+    while (threads > 1 && end < animations.size() && animationKeys(animations[end]) <= kSmallAnimationKeys &&
+           (end == a || keys + animationKeys(animations[end]) <= kBatchKeys))
+      keys += animationKeys(animations[end++]);
+    if (threads > 1 && end - a >= 2) {
+      batch.assign(end - a, AnimationWork());
+      detail::parallelFor(batch.size(), threads, [&](size_t i) {
+        planAnimation(doc, a + uint32_t(i), one_thread, bounds, report.already_optimized, &batch[i]);
+      });
+      for (uint32_t i = a; i < end; ++i) finishAnimation(doc, i, options, &batch[i - a], &result);
+      batch.clear();
+      a = end;
+      continue;
+    }
+    AnimationWork work;
+    planAnimation(doc, a, options, bounds, report.already_optimized, &work);
+    finishAnimation(doc, a, options, &work, &result);
+    ++a;
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // An output optimized again keeps its name (nothing changed).
   result.generator = report.already_optimized

@@ -71,6 +71,9 @@ WorldPlanner::WorldPlanner(const gltf::Document& doc, uint32_t a, const Optimize
   world_options.threads = options.threads;
   reduced.resize(samplers);
   stored_values.resize(samplers);
+  size_t keys = 0;
+  for (const gltf::Sampler& sampler : animation.samplers) keys += sampler.curve.keyCount();
+  release_memory = keys > kReleaseMemoryKeys;
 }
 
 // Animated (non-weights) channels on the path from the root to each node, and the
@@ -123,7 +126,7 @@ std::vector<double> WorldPlanner::baseTolerances(const std::vector<uint8_t>& liv
 
 WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
                                 const std::vector<int>* choice_of) {
-  releaseFreeMemory();
+  if (release_memory) releaseFreeMemory();
   std::vector<const Curve*> curve_of(samplers, nullptr);
   std::vector<KeyView> view_of(samplers);
   for (size_t s = 0; s < samplers; ++s) {

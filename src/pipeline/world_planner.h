@@ -98,6 +98,10 @@ constexpr double kRefineWork = 4e7;
 // The budget steps re-simplify every channel at several tolerances and verify many
 // times: skipped where one verification measures more than this.
 constexpr double kBudgetStepWork = 1e6;
+// Free heap pages go back to the system before each verification (releaseFreeMemory)
+// only for animations of more than this many keys (over their samplers): below it
+// the reductions' scratch is small, and giving it back costs page faults each time.
+constexpr size_t kReleaseMemoryKeys = size_t(1) << 18;
 
 // The document's hierarchy and bounds for world-bound mode (model units).
 struct WorldBounds {
@@ -182,6 +186,7 @@ class WorldPlanner {
   // kept whole) made in `reduced`.
   std::vector<Curve> reduced;
   std::vector<StoredKeyValues> stored_values;
+  bool release_memory = false;  // see kReleaseMemoryKeys
 
   // The search's state.
   bool quick = false;  // quick verifications (see kFullRounds) measure the key times only
