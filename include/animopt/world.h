@@ -97,6 +97,37 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
                              const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
                              const WorldErrorOptions& options);
 
+// The first version's side of measureWorldError made once, for measuring one
+// animation against many versions of it (the planner's verifications): its key
+// times, sample times, measured nodes, shell offsets and the world position of
+// every measured point at every sample time. Made by makeWorldReference; `usable`
+// is false where it would take more than its byte limit, or the animation has
+// weights channels (measured without it then).
+struct WorldReference {
+  bool usable = false;
+  int subsamples = 0;           // the options it was made with
+  double shell_distance = 0.0;
+  std::vector<double> keys;     // the first version's key times, ascending, unique
+  std::vector<double> times;    // the sample times
+  std::vector<size_t> measured; // the measured nodes
+  std::vector<double> offsets;  // shellOffsets, 3 a node
+  std::vector<double> points;   // per sample time, per measured node, per point (origin, then X, Y, Z): 3
+};
+
+// The reference of animation `a` on `sa` (node_map and options as measureWorldError
+// will get them), holding at most max_bytes of points (else not usable).
+WorldReference makeWorldReference(const Skeleton& sa, const std::vector<ChannelRef>& a, const std::vector<int>& node_map,
+                                  const WorldErrorOptions& options, size_t max_bytes);
+
+// measureWorldError, with the first version's side read from `reference` (made by
+// makeWorldReference from the same sa, a and node_map) where it is usable, matches
+// options, and every key time of `b` is a key time of `a` (the sample times are
+// then the same); else measured as without it. The same result either way, bit for
+// bit.
+WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                             const WorldErrorOptions& options, const WorldReference* reference);
+
 // Forward kinematics building blocks. A pose is 10 doubles a node: translation (3),
 // rotation x y z w (4), scale (3), local to the parent.
 std::vector<double> restPose(const Skeleton& skeleton);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <optional>
 
 #include "animopt/parallel.h"
 #include "animopt/rotation.h"
@@ -408,34 +409,59 @@ std::vector<size_t> weightedNodes(size_t n, const std::vector<ChannelRef>& a, co
   return weighted;
 }
 
-// The sample times: the union of the key times of both versions, and `subsamples`
-// evenly spaced times between each two. The union is kept sorted: a reduction's times
-// are among the original's, so most arrays are already in it (std::includes, linear)
-// and the rest merge in; no sort of every time of every channel.
-std::vector<double> sampleTimes(const std::vector<ChannelRef>& a, const std::vector<ChannelRef>& b, int subsamples) {
+// The key times of `channels` merged into `keys` (sorted; may hold repeats), with
+// scratch vectors. A reduction's times are among the original's, so most arrays
+// are already in it (std::includes, linear) and the rest merge in; no sort of every
+// time of every channel. `added`: the distinct time arrays seen (channels often
+// share one).
+struct KeyMerge {
   std::vector<double> keys, incoming, merged;
-  std::vector<const std::vector<float>*> added;  // distinct time arrays (channels often share one)
-  for (const auto* channels : {&a, &b})
-    for (const ChannelRef& c : *channels) {
-      if (!c.curve) continue;
-      const std::vector<float>& times = c.curve->times;
-      if (c.view.kept != nullptr) {
-        incoming.resize(c.view.kept->size());
-        for (size_t j = 0; j < incoming.size(); ++j) incoming[j] = times[(*c.view.kept)[j]];
-      } else {
-        if (std::any_of(added.begin(), added.end(), [&](const std::vector<float>* other) { return *other == times; }))
-          continue;
-        added.push_back(&times);
-        incoming.assign(times.begin(), times.end());
-      }
-      if (!std::is_sorted(incoming.begin(), incoming.end())) std::sort(incoming.begin(), incoming.end());
+  std::vector<const std::vector<float>*> added;
+
+  // The key times of channel c as doubles, ascending, into `incoming`; false where
+  // its time array was merged before.
+  bool read(const ChannelRef& c) {
+    const std::vector<float>& times = c.curve->times;
+    if (c.view.kept != nullptr) {
+      incoming.resize(c.view.kept->size());
+      for (size_t j = 0; j < incoming.size(); ++j) incoming[j] = times[(*c.view.kept)[j]];
+    } else {
+      if (std::any_of(added.begin(), added.end(), [&](const std::vector<float>* other) { return *other == times; }))
+        return false;
+      added.push_back(&times);
+      incoming.assign(times.begin(), times.end());
+    }
+    if (!std::is_sorted(incoming.begin(), incoming.end())) std::sort(incoming.begin(), incoming.end());
+    return true;
+  }
+
+  void add(const std::vector<ChannelRef>& channels) {
+    for (const ChannelRef& c : channels) {
+      if (!c.curve || !read(c)) continue;
       if (std::includes(keys.begin(), keys.end(), incoming.begin(), incoming.end())) continue;
       merged.clear();
       std::set_union(keys.begin(), keys.end(), incoming.begin(), incoming.end(), std::back_inserter(merged));
       keys.swap(merged);
     }
+  }
+
+  // Whether every key time of `channels` is in the sorted `among`.
+  bool within(const std::vector<ChannelRef>& channels, const std::vector<double>& among) {
+    for (const ChannelRef& c : channels)
+      if (c.curve && read(c) && !std::includes(among.begin(), among.end(), incoming.begin(), incoming.end())) return false;
+    return true;
+  }
+};
+
+// Merged keys made unique (0 where there are none).
+std::vector<double> uniqueKeys(std::vector<double> keys) {
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.empty()) keys.push_back(0.0);
+  return keys;
+}
+
+// The sample times: the keys, and `subsamples` evenly spaced times between each two.
+std::vector<double> spreadTimes(const std::vector<double>& keys, int subsamples) {
   std::vector<double> times;
   times.reserve(keys.size() * size_t(1 + std::max(0, subsamples)));
   for (size_t k = 0; k < keys.size(); ++k) {
@@ -445,6 +471,24 @@ std::vector<double> sampleTimes(const std::vector<ChannelRef>& a, const std::vec
       times.push_back(keys[k] + (keys[k + 1] - keys[k]) * double(s) / double(subsamples + 1));
   }
   return times;
+}
+
+// The sample times: the union of the key times of both versions, spread.
+std::vector<double> sampleTimes(const std::vector<ChannelRef>& a, const std::vector<ChannelRef>& b, int subsamples) {
+  KeyMerge merge;
+  merge.add(a);
+  merge.add(b);
+  return spreadTimes(uniqueKeys(std::move(merge.keys)), subsamples);
+}
+
+// Whether `reference` stands for the first version under these options and b.
+bool referenceApplies(const WorldReference* reference, const std::vector<ChannelRef>& b,
+                      const WorldErrorOptions& options) {
+  if (reference == nullptr || !reference->usable || reference->subsamples != options.subsamples ||
+      reference->shell_distance != options.shell_distance)
+    return false;
+  KeyMerge merge;
+  return merge.within(b, reference->keys);
 }
 
 // What one chunk of sample times measured (squared errors).
@@ -469,15 +513,18 @@ class WorldMeasure {
   // a fraction of a percent of its rank.
   static constexpr size_t kPercentileValues = size_t(1) << 18;
 
+  // reference: the first version's side, or null (see referenceApplies).
   WorldMeasure(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
                const std::vector<ChannelRef>& b, const std::vector<int>& node_map, const WorldErrorOptions& options,
-               WorldError& result)
+               WorldError& result, const WorldReference* reference = nullptr)
       : sa_(sa), a_(a), sb_(sb), b_(b), node_map_(node_map), options_(options), result_(result),
-        n_(sa.nodeCount()), measured_(measuredNodes(sa, a, node_map)),
+        n_(sa.nodeCount()), reference_(reference),
+        measured_(reference ? reference->measured : measuredNodes(sa, a, node_map)),
         // Shell points are points of each node's local space (virtual vertices), the
         // same in both versions: at the shell distance along each axis in `sa`'s rest pose.
-        offsets_(shellOffsets(sa, options.shell_distance)), weighted_(weightedNodes(n_, a, node_map)),
-        times_(sampleTimes(a, b, options.subsamples)) {
+        offsets_(reference ? reference->offsets : shellOffsets(sa, options.shell_distance)),
+        weighted_(weightedNodes(n_, a, node_map)),
+        times_(reference ? reference->times : sampleTimes(a, b, options.subsamples)) {
     chunks_ = (times_.size() + kChunk - 1) / kChunk;
     per_time_ = measured_.size() * (options_.shell_distance > 0 ? 4 : 1) + weighted_.size();
     const size_t total = times_.size() * per_time_;
@@ -498,25 +545,52 @@ class WorldMeasure {
     combine();
   }
 
+  // The first version's points at every sample time, into reference->points (per
+  // time, per measured node, per point: 3 doubles), posed as measureChunk poses them.
+  void poseReference(WorldReference* reference) const {
+    const size_t per_node = options_.shell_distance > 0 ? 4 : 1;
+    reference->points.resize(times_.size() * measured_.size() * per_node * 3);
+    detail::parallelFor(chunks_, options_.threads, [&](size_t c) {
+      Poser pa(sa_, a_);
+      pa.seek(times_[c * kChunk]);
+      const size_t end = std::min(times_.size(), (c + 1) * kChunk);
+      for (size_t ti = c * kChunk; ti < end; ++ti) {
+        pa.pose(times_[ti]);
+        double* out = &reference->points[ti * measured_.size() * per_node * 3];
+        for (size_t i : measured_)
+          for (int axis = -1; axis + 1 < int(per_node); ++axis, out += 3)
+            pa.point(i, axis, axis < 0 ? 0.0 : offsets_[i * 3 + size_t(axis)], out);
+      }
+    });
+  }
+
  private:
   void measureChunk(size_t c) {
     const double cpu_start = threadCpuSeconds();
     WorldPart& part = parts_[c];
     part.node_max.assign(n_, 0.0);
-    Poser pa(sa_, a_), pb(sb_, b_);
-    pa.seek(times_[c * kChunk]);
+    // With a reference, the first version is read from it and not posed.
+    std::optional<Poser> pa;
+    Poser pb(sb_, b_);
+    if (!reference_) pa.emplace(sa_, a_), pa->seek(times_[c * kChunk]);
     pb.seek(times_[c * kChunk]);
+    const size_t per_node = options_.shell_distance > 0 ? 4 : 1;
     size_t index = 0;         // of the value: time index * per_time + point
     size_t next_sampled = 0;  // the next index that stride divides (no division per value)
+    size_t slot = 0;          // next_sampled / stride
     size_t current = 0;       // the time index being measured
+    // The part's sum and count, held here (in registers) and stored at the end: the
+    // same additions in the same order.
+    double sum_squares = part.sum_squares;
+    size_t count = part.count;
     // Errors are kept squared (max, percentile and the mean square do not need the
     // root; it is taken once at the end).
     auto record = [&](size_t node, int axis, double t, double squared) {
       squared = detail::notNan(squared);  // a NaN pose fails every bound
-      part.sum_squares += squared;
-      ++part.count;
+      sum_squares += squared;
+      ++count;
       if (index == next_sampled) {
-        all_[index / stride_] = float(squared);
+        all_[slot++] = float(squared);
         next_sampled += stride_;
       }
       ++index;
@@ -532,23 +606,27 @@ class WorldMeasure {
       const double t = times_[ti];
       current = ti;
       index = ti * per_time_;
-      next_sampled = (index + stride_ - 1) / stride_ * stride_;
-      pa.pose(t);
+      slot = (index + stride_ - 1) / stride_;
+      next_sampled = slot * stride_;
+      if (pa) pa->pose(t);
       pb.pose(t);
+      const double* known = reference_ ? &reference_->points[ti * measured_.size() * per_node * 3] : nullptr;
       for (size_t i : measured_) {
         const size_t j = size_t(node_map_[i]);
         for (int axis = -1; axis < 3; ++axis) {
           if (axis >= 0 && options_.shell_distance <= 0) break;
-          double p[3], q[3];
+          double computed[3], q[3];
           const double offset = axis < 0 ? 0.0 : offsets_[i * 3 + size_t(axis)];
-          pa.point(i, axis, offset, p);
+          const double* p = computed;
+          if (known) p = known, known += 3;
+          else pa->point(i, axis, offset, computed);
           pb.point(j, axis, offset, q);
           const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
           record(i, axis, t, dx * dx + dy * dy + dz * dz);
         }
       }
       for (size_t i : weighted_) {
-        const std::vector<double>& wa = pa.weights(i);
+        const std::vector<double>& wa = pa->weights(i);
         const std::vector<double>& wb = pb.weights(size_t(node_map_[i]));
         const std::vector<double>& d = sa_.morph_displacement.size() > i ? sa_.morph_displacement[i] : std::vector<double>();
         double error = 0;
@@ -557,7 +635,39 @@ class WorldMeasure {
         record(i, 3, t, error * error);
       }
     }
+    part.sum_squares = sum_squares;
+    part.count = count;
     part.cpu_seconds = threadCpuSeconds() - cpu_start;
+  }
+
+  // The value all_ would hold at `rank` sorted ascending (std::nth_element's), for
+  // a rank near the top: the values at or above a threshold taken from every 16th
+  // value (a rank a little lower among those) hold the all_.size() - rank largest
+  // where they are at least that many, and the value is selected among them (a few
+  // percent of the values); else among all.
+  float valueAtRank(size_t rank) {
+    const size_t top = all_.size() - rank;
+    constexpr size_t kStep = 16;
+    if (all_.size() >= 64 * kStep) {
+      std::vector<float> sample;
+      sample.reserve(all_.size() / kStep + 1);
+      for (size_t i = 0; i < all_.size(); i += kStep) sample.push_back(all_[i]);
+      // Three times as many values above the threshold as needed, on the sample's count.
+      const size_t above = std::min(sample.size() - 1, 3 * (top / kStep + 1));
+      const size_t at = sample.size() - 1 - above;
+      std::nth_element(sample.begin(), sample.begin() + ptrdiff_t(at), sample.end());
+      const float threshold = sample[at];
+      std::vector<float> high;
+      for (float v : all_)
+        if (v >= threshold) high.push_back(v);
+      if (high.size() >= top) {
+        const size_t index = high.size() - top;
+        std::nth_element(high.begin(), high.begin() + ptrdiff_t(index), high.end());
+        return high[index];
+      }
+    }
+    std::nth_element(all_.begin(), all_.begin() + ptrdiff_t(rank), all_.end());
+    return all_[rank];
   }
 
   // The parts summed in chunk order, the roots taken, the 99th percentile.
@@ -581,8 +691,7 @@ class WorldMeasure {
     result.rms_error = count ? std::sqrt(sum_squares / double(count)) : 0.0;
     if (!all_.empty()) {
       const size_t rank = std::min(all_.size() - 1, size_t(std::ceil(0.99 * double(all_.size()))) - 1);
-      std::nth_element(all_.begin(), all_.begin() + ptrdiff_t(rank), all_.end());
-      result.p99_error = std::min(std::sqrt(double(all_[rank])), result.max_error);  // stored as float
+      result.p99_error = std::min(std::sqrt(double(valueAtRank(rank))), result.max_error);  // stored as float
     }
   }
 
@@ -594,6 +703,7 @@ class WorldMeasure {
   const WorldErrorOptions& options_;
   WorldError& result_;
   const size_t n_;
+  const WorldReference* const reference_;
   const std::vector<size_t> measured_;
   const std::vector<double> offsets_;  // shellOffsets, 3 a node
   const std::vector<size_t> weighted_;
@@ -604,6 +714,38 @@ class WorldMeasure {
 };
 
 }  // namespace
+
+WorldReference makeWorldReference(const Skeleton& sa, const std::vector<ChannelRef>& a, const std::vector<int>& node_map,
+                                  const WorldErrorOptions& options, size_t max_bytes) {
+  WorldReference reference;
+  reference.subsamples = options.subsamples;
+  reference.shell_distance = options.shell_distance;
+  if (!weightedNodes(sa.nodeCount(), a, node_map).empty()) return reference;
+  KeyMerge merge;
+  merge.add(a);
+  reference.keys = uniqueKeys(std::move(merge.keys));
+  reference.times = spreadTimes(reference.keys, options.subsamples);
+  reference.measured = measuredNodes(sa, a, node_map);
+  const size_t per_node = options.shell_distance > 0 ? 4 : 1;
+  if (double(reference.times.size()) * double(reference.measured.size() * per_node * 3 * sizeof(double)) >
+      double(max_bytes))
+    return reference;
+  reference.offsets = shellOffsets(sa, options.shell_distance);
+  WorldError unused;
+  WorldMeasure(sa, a, sa, a, node_map, options, unused, &reference).poseReference(&reference);
+  reference.usable = true;
+  return reference;
+}
+
+WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                             const WorldErrorOptions& options, const WorldReference* reference) {
+  if (!referenceApplies(reference, b, options)) return measureWorldError(sa, a, sb, b, node_map, options);
+  WorldError result;
+  result.node_max_error.assign(sa.nodeCount(), 0.0);
+  WorldMeasure(sa, a, sb, b, node_map, options, result, reference).run();
+  return result;
+}
 
 WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
                              const std::vector<ChannelRef>& b, const std::vector<int>& node_map,

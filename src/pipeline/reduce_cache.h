@@ -7,6 +7,7 @@
 
 #include "animopt/optimize.h"
 #include "animopt/simplify.h"
+#include "animopt/world.h"
 
 #include <chrono>
 #include <cstdint>
@@ -53,6 +54,9 @@ class SimplifyCache {
   double verify_cpu_seconds = 0.0;
   // Sample times x points measured by every verification so far (see kRefineWork).
   double verified_work = 0.0;
+  // The original animation's side of its verifications, by subsamples (made on
+  // first use by the planner; see makeWorldReference).
+  std::map<int, WorldReference> world_references;
 
  private:
   static constexpr size_t kMaxKeys = size_t(1) << 24;
@@ -67,8 +71,9 @@ class SimplifyCache {
 // Hands the heap's free pages back to the system (glibc's malloc_trim, which walks
 // every thread's arena too). The tool keeps what it frees on its heap (see main's
 // mallopt), so a search's phases would each add their own scratch to the peak: before
-// each verification, what the reductions before it let go is given back. Costs a
-// walk of the free lists.
+// each verification of a large animation (kReleaseMemoryKeys), what the reductions
+// before it let go is given back. Costs a walk of the free lists, and the pages given
+// back fault in again when used.
 void releaseFreeMemory();
 
 // Seconds from `start` to now (steady clock).

@@ -160,7 +160,12 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
   const auto start = std::chrono::steady_clock::now();
   WorldErrorOptions with = world_options;
   if (quick) with.subsamples = 0;
-  WorldError error = measureWorldError(skeleton, original, skeleton, candidate, identity, with);
+  auto reference = cache->world_references.find(with.subsamples);
+  if (reference == cache->world_references.end())
+    reference = cache->world_references
+                    .emplace(with.subsamples, makeWorldReference(skeleton, original, identity, with, kWorldReferenceBytes))
+                    .first;
+  WorldError error = measureWorldError(skeleton, original, skeleton, candidate, identity, with, &reference->second);
   for (Curve& curve : reduced) curve = Curve();  // not held while the next plan is simplified
   cache->verify_seconds += secondsSince(start);
   cache->verify_cpu_seconds += error.cpu_seconds;

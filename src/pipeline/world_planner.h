@@ -102,6 +102,9 @@ constexpr double kBudgetStepWork = 1e6;
 // only for animations of more than this many keys (over their samplers): below it
 // the reductions' scratch is small, and giving it back costs page faults each time.
 constexpr size_t kReleaseMemoryKeys = size_t(1) << 18;
+// The original's world points, posed once an animation for all its verifications
+// (makeWorldReference), where they take at most this many bytes.
+constexpr size_t kWorldReferenceBytes = size_t(16) << 20;
 
 // The document's hierarchy and bounds for world-bound mode (model units).
 struct WorldBounds {

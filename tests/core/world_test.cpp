@@ -151,6 +151,19 @@ TEST(World, TheSameResultOnEveryThreadCount) {
   }
 }
 
+// Two measures that must agree bit for bit.
+void expectSameError(const WorldError& error, const WorldError& expected) {
+  EXPECT_EQ(error.max_error, expected.max_error);
+  EXPECT_EQ(error.rms_error, expected.rms_error);
+  EXPECT_EQ(error.p99_error, expected.p99_error);
+  EXPECT_EQ(error.node_max_error, expected.node_max_error);
+  EXPECT_EQ(error.worst.node, expected.worst.node);
+  EXPECT_EQ(error.worst.axis, expected.worst.axis);
+  EXPECT_EQ(error.worst.time, expected.worst.time);
+  EXPECT_EQ(error.sample_count, expected.sample_count);
+  EXPECT_EQ(error.time_max_error, expected.time_max_error);
+}
+
 // Values of a view's keys: the curve's own, rounded to steps of 1/1000 (as a stored
 // type would be).
 void roundedKeyValues(const void* context, size_t key, float* out) {
@@ -210,17 +223,54 @@ TEST(World, KeyViewsMeasureAsTheCurvesTheyStandFor) {
         const WorldError expected = measureWorldError(s, original, s, curves, identity, options);
         const WorldError error = measureWorldError(s, original, s, views, identity, options);
         EXPECT_GT(expected.max_error, 0.0);
-        EXPECT_EQ(error.max_error, expected.max_error);
-        EXPECT_EQ(error.rms_error, expected.rms_error);
-        EXPECT_EQ(error.p99_error, expected.p99_error);
-        EXPECT_EQ(error.node_max_error, expected.node_max_error);
-        EXPECT_EQ(error.worst.node, expected.worst.node);
-        EXPECT_EQ(error.worst.time, expected.worst.time);
-        EXPECT_EQ(error.sample_count, expected.sample_count);
-        EXPECT_EQ(error.time_max_error, expected.time_max_error);
+        expectSameError(error, expected);
       }
     }
   }
+}
+
+// The first version posed once (makeWorldReference) measures as posing it each time,
+// bit for bit: key times only and with points between, every thread count; a
+// second version with a key time the first lacks is measured without the reference,
+// and a reference over its byte limit is not used.
+TEST(World, AReferenceMeasuresAsTheOriginalPosedEachTime) {
+  const Skeleton s = smallChain();
+  std::vector<float> times, angles, wobble;
+  for (int k = 0; k < 1500; ++k) {
+    times.push_back(float(k) / 120.0f);
+    angles.push_back(float(std::sin(k * 0.013) + 0.002 * std::sin(k * 0.71)));
+    wobble.push_back(float(0.3 * std::cos(k * 0.05)));
+  }
+  const Curve turn = rotationCurve(times, angles), leaf = rotationCurve(times, wobble);
+  std::vector<uint32_t> kept;
+  for (uint32_t k = 0; k < 1500; k += 1 + (k * 7) % 13) kept.push_back(k);
+  kept.push_back(1499);
+  KeyView view;
+  view.kept = &kept;
+  const Curve thinned = selectKeys(leaf, kept, Interpolation::kLinear);
+  Curve shifted = thinned;  // a key time the original does not have
+  shifted.times[1] += 0.001f;
+  const std::vector<ChannelRef> original = {{0, Path::kRotation, &turn}, {2, Path::kRotation, &leaf}};
+  const std::vector<int> identity = {0, 1, 2};
+  for (int subsamples : {0, 3})
+    for (int threads : {1, 2}) {
+      WorldErrorOptions options;
+      options.shell_distance = 0.1;
+      options.subsamples = subsamples;
+      options.threads = threads;
+      const WorldReference reference = makeWorldReference(s, original, identity, options, size_t(64) << 20);
+      ASSERT_TRUE(reference.usable);
+      EXPECT_EQ(reference.times.size(), subsamples == 0 ? 1500u : 1499u * 4 + 1);
+      for (const std::vector<ChannelRef>& other :
+           {std::vector<ChannelRef>{{0, Path::kRotation, &turn, view}, {2, Path::kRotation, &thinned}},
+            std::vector<ChannelRef>{{2, Path::kRotation, &shifted}}}) {
+        const WorldError expected = measureWorldError(s, original, s, other, identity, options);
+        const WorldError error = measureWorldError(s, original, s, other, identity, options, &reference);
+        EXPECT_GT(expected.max_error, 0.0);
+        expectSameError(error, expected);
+      }
+      EXPECT_FALSE(makeWorldReference(s, original, identity, options, 1000).usable);
+    }
 }
 
 TEST(World, ShellPointsSeeALeafTurn) {
