@@ -8,6 +8,11 @@
 // pipeline a second, output_bytes and (optimize) kept_keys of all channels. The input is generated once, outside the timed loop; the pipeline
 // itself allocates.
 //
+// PipelineOptimizeClips/C/T: the many-animations input of issue 24 (makeClipsGlb: C clips
+// of 30 keys, the defaults of make_mocap --clips) optimized the same way on T threads;
+// items_per_second = animations a second. scripts/bench-clips times the 2,000-clip file
+// with the CLI, side by side with gltfpack.
+//
 //   build/bench/animopt_bench --benchmark_filter=Pipeline
 #include <benchmark/benchmark.h>
 
@@ -82,6 +87,39 @@ void PipelineOptimize(benchmark::State& state) { runPipeline(state, true); }
 void PipelineCopy(benchmark::State& state) { runPipeline(state, false); }
 
 BENCHMARK(PipelineOptimize)->Arg(10)->Arg(60)->Unit(benchmark::kMillisecond);
+
+void PipelineOptimizeClips(benchmark::State& state) {
+  const int clips = int(state.range(0));
+  static std::map<int, std::string> cache;
+  auto it = cache.find(clips);
+  if (it == cache.end()) it = cache.emplace(clips, makeClipsGlb(clips, 30, 24, 6, 40, 1)).first;
+  const std::string& glb = it->second;
+  const auto* data = reinterpret_cast<const uint8_t*>(glb.data());
+  animopt::RunOptions options;
+  options.optimize.world_bound = true;
+  options.optimize.max_error = animopt::Tolerance{0.1, true};  // --max-error 0.1%
+  options.optimize.threads = int(state.range(1));
+  uint64_t output_bytes = 0;
+  for (auto _ : state) {
+    auto doc = animopt::gltf::loadMemory(data, glb.size(), "", "clips.glb");
+    if (!doc.ok()) {
+      state.SkipWithError(doc.status().message().c_str());
+      return;
+    }
+    auto run = animopt::optimizeMemory(doc.value(), animopt::gltf::FileFormat::kGlb, "out.glb", options);
+    if (!run.ok()) {
+      state.SkipWithError(run.status().message().c_str());
+      return;
+    }
+    output_bytes = run->files.at(0).bytes.size();
+    benchmark::DoNotOptimize(output_bytes);
+  }
+  state.counters["input_bytes"] = double(glb.size());
+  state.counters["output_bytes"] = double(output_bytes);
+  state.SetItemsProcessed(int64_t(state.iterations()) * clips);
+}
+
+BENCHMARK(PipelineOptimizeClips)->Args({200, 1})->Args({200, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(PipelineCopy)->Arg(10)->Arg(60)->Unit(benchmark::kMillisecond);
 
 }  // namespace

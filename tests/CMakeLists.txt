@@ -26,10 +26,11 @@ if(ANIMOPT_GLTF_TESTS)
 endif()
 
 file(GLOB ANIMOPT_PIPELINE_TESTS CONFIGURE_DEPENDS pipeline/*_test.cpp)
-add_executable(animopt_pipeline_tests ${ANIMOPT_PIPELINE_TESTS})
+# bench/mocap.cpp: the generated inputs of the benchmarks (many_animations_test makes the clips).
+add_executable(animopt_pipeline_tests ${ANIMOPT_PIPELINE_TESTS} ${PROJECT_SOURCE_DIR}/bench/mocap.cpp)
 target_link_libraries(animopt_pipeline_tests PRIVATE animopt::animopt GTest::gtest_main nlohmann_json::nlohmann_json
                       meshoptimizer::meshoptimizer)
-target_include_directories(animopt_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(animopt_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/bench)
 target_compile_options(animopt_pipeline_tests PRIVATE ${ANIMOPT_WARNINGS})
 target_compile_definitions(animopt_pipeline_tests PRIVATE
   ANIMOPT_SHARED_DATA_DIR="${ANIMOPT_SHARED_DATA_DIR}"
