@@ -71,6 +71,9 @@ WorldPlanner::WorldPlanner(const gltf::Document& doc, uint32_t a, const Optimize
   world_options.threads = options.threads;
   reduced.resize(samplers);
   stored_values.resize(samplers);
+  size_t keys = 0;
+  for (const gltf::Sampler& sampler : animation.samplers) keys += sampler.curve.keyCount();
+  release_memory = keys > kReleaseMemoryKeys;
 }
 
 // Animated (non-weights) channels on the path from the root to each node, and the
@@ -123,7 +126,7 @@ std::vector<double> WorldPlanner::baseTolerances(const std::vector<uint8_t>& liv
 
 WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
                                 const std::vector<int>* choice_of) {
-  releaseFreeMemory();
+  if (release_memory) releaseFreeMemory();
   std::vector<const Curve*> curve_of(samplers, nullptr);
   std::vector<KeyView> view_of(samplers);
   for (size_t s = 0; s < samplers; ++s) {
@@ -157,7 +160,12 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
   const auto start = std::chrono::steady_clock::now();
   WorldErrorOptions with = world_options;
   if (quick) with.subsamples = 0;
-  WorldError error = measureWorldError(skeleton, original, skeleton, candidate, identity, with);
+  auto reference = cache->world_references.find(with.subsamples);
+  if (reference == cache->world_references.end())
+    reference = cache->world_references
+                    .emplace(with.subsamples, makeWorldReference(skeleton, original, identity, with, kWorldReferenceBytes))
+                    .first;
+  WorldError error = measureWorldError(skeleton, original, skeleton, candidate, identity, with, &reference->second);
   for (Curve& curve : reduced) curve = Curve();  // not held while the next plan is simplified
   cache->verify_seconds += secondsSince(start);
   cache->verify_cpu_seconds += error.cpu_seconds;

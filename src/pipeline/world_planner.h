@@ -103,6 +103,13 @@ constexpr double kBudgetStepWork = 1e6;
 // share of the room its subtree has left; verifications at most.
 constexpr double kOneKeyRoomShare = 0.25;
 constexpr int kOneKeyRounds = 3;
+// Free heap pages go back to the system before each verification (releaseFreeMemory)
+// only for animations of more than this many keys (over their samplers): below it
+// the reductions' scratch is small, and giving it back costs page faults each time.
+constexpr size_t kReleaseMemoryKeys = size_t(1) << 18;
+// The original's world points, posed once an animation for all its verifications
+// (makeWorldReference), where they take at most this many bytes.
+constexpr size_t kWorldReferenceBytes = size_t(16) << 20;
 
 // The document's hierarchy and bounds for world-bound mode (model units).
 struct WorldBounds {
@@ -187,6 +194,7 @@ class WorldPlanner {
   // kept whole) made in `reduced`.
   std::vector<Curve> reduced;
   std::vector<StoredKeyValues> stored_values;
+  bool release_memory = false;  // see kReleaseMemoryKeys
 
   // The search's state.
   bool quick = false;  // quick verifications (see kFullRounds) measure the key times only
