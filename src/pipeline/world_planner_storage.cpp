@@ -47,6 +47,14 @@ constexpr int kStorageRounds = 3;
 // The strides of the input's keys tried as shared key sets.
 constexpr int kStrides[] = {2, 3, 4};
 
+// Every m-th of n keys, and the last.
+std::vector<uint32_t> stridedKeys(uint32_t n, uint32_t m) {
+  std::vector<uint32_t> kept;
+  for (uint32_t k = 0; k < n; k += m) kept.push_back(k);
+  if (kept.back() != n - 1) kept.push_back(n - 1);
+  return kept;
+}
+
 }  // namespace
 
 // The plan's bytes as it would be written after step 6: its dense channels sharing
@@ -124,8 +132,7 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
       for (int m : kStrides) {
         if (n < size_t(2 * m)) continue;
         std::vector<float> strided;
-        for (size_t k = 0; k < n; k += size_t(m)) strided.push_back(curve.times[k]);
-        if ((n - 1) % size_t(m) != 0) strided.push_back(curve.times[n - 1]);
+        for (uint32_t k : stridedKeys(uint32_t(n), uint32_t(m))) strided.push_back(curve.times[k]);
         sets.push_back(std::move(strided));
       }
     }
@@ -159,9 +166,7 @@ std::vector<std::vector<WorldPlanner::StorageCandidate>> WorldPlanner::storageCa
     const gltf::Sampler& sampler = animation.samplers[trial.sampler];
     const bool stride = trial.stride > 0;
     if (stride) {
-      const uint32_t m = uint32_t(trial.stride), n = uint32_t(sampler.curve.keyCount());
-      for (uint32_t k = 0; k < n; k += m) c.result.kept.push_back(k);
-      if (c.result.kept.back() != n - 1) c.result.kept.push_back(n - 1);
+      c.result.kept = stridedKeys(uint32_t(sampler.curve.keyCount()), uint32_t(trial.stride));
       c.result.interpolation = Interpolation::kLinear;
       c.result.split_keys = uint32_t(c.result.kept.size());
     } else {
@@ -357,9 +362,9 @@ void WorldPlanner::chooseStorageByPrice() {
 }
 
 // 7. Compressed output: the one value of each constant translation, scale and
-// weights channel stored as FLOAT, rounded to a multiple of the largest power of two that keeps
-// it within its tolerance and move it by at most kOneKeyRoomShare of the room its
-// subtree has left (in its units: room / world_unit), one_key_rounding.h. Where the
+// weights channel stored as FLOAT, rounded to a multiple of the largest power of two
+// that keeps it within its tolerance and moves it by at most kOneKeyRoomShare of the
+// room its subtree has left (in its units: room / world_unit), one_key_rounding.h. Where the
 // plan then fails, the channels above the failing nodes take their exact values
 // again, at most kOneKeyRounds times; kept where the plan verifies. (Rotations stay:
 // a rounded quaternion is not of unit length, which the world error, normalizing,
