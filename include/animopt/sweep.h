@@ -33,6 +33,11 @@ struct SweepRow {
   uint64_t file_bytes = 0;
   double max_error = 0.0;          // reached, % of the reference size (worst animation)
   bool kept_input = false;         // nothing was smaller: the input as it was
+  // The bound this row's output was made at, % of the reference size: tolerance_percent,
+  // or a tighter row's where optimize at tolerance_percent alone takes more animation
+  // bytes. `animopt optimize --max-error <plan_percent>%` writes exactly this row.
+  double plan_percent = 0.0;
+  uint64_t own_animation_bytes = 0;  // what optimize writes at tolerance_percent alone
 };
 
 struct SweepReport {
@@ -51,8 +56,9 @@ struct SweepReport {
     double max_error = 0.0;
     uint64_t animation_bytes = 0;
     // animopt optimize at exactly the peer's error (where measured), as a sweep row
-    // at that bound. The peer's point lies on or above animopt's curve where
-    // animopt.animation_bytes <= animation_bytes.
+    // at that bound: the smaller of that and the sweep's rows at bounds at most the
+    // peer's error (plan_percent says which). The peer's point lies on or above
+    // animopt's curve where animopt.animation_bytes <= animation_bytes.
     bool animopt_measured = false;
     SweepRow animopt;
   };
@@ -63,12 +69,20 @@ struct SweepReport {
 std::vector<double> sweepBounds(const SweepOptions& options);
 
 // Optimizes doc at every bound (in memory; nothing is written), each output sized as
-// it would be written under the input's name and format. kUsage for bad options.
+// it would be written under the input's name and format; then each row takes a
+// tighter row's output where that has fewer animation bytes (lowestEnvelope). kUsage
+// for bad options.
 Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
+
+// Rows by increasing tolerance, each as optimize wrote it at its own bound
+// (plan_percent == tolerance_percent): each row becomes the row of fewest animation
+// bytes among itself and the tighter ones (its own on ties), keeping its
+// tolerance_percent and own_animation_bytes. Afterwards animation_bytes never rises.
+void lowestEnvelope(std::vector<SweepRow>* rows);
 
 // One row: what `animopt optimize` writes of doc with `optimize` (world bound forced
 // on) at `bound` (% of the reference size, or model units), sized as sweepDocument
-// sizes its rows.
+// sizes its rows (plan_percent: the bound itself).
 Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound);
 
 // sweep --peers: gltfpack and gltf-transform resample, where they are on PATH, run on
@@ -84,8 +98,9 @@ std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::str
                                        const SweepOptions* options = nullptr);
 
 // A table, one row a bound; JSON (schema animopt-sweep, version 1: {"rows": [{tolerance,
-// keys, animation_bytes, file_bytes, max_error}, ...]} with tolerance and max_error in
-// % of the reference size); CSV with a header line; a self-contained SVG plot of
+// keys, animation_bytes, file_bytes, max_error, kept_input, plan_bound,
+// own_animation_bytes}, ...]} with tolerance, max_error and plan_bound in % of the
+// reference size); CSV with a header line; a self-contained SVG plot of
 // animation bytes (% of the input's) against the bound (log axis), the default
 // bound marked, peers as labelled points. Deterministic.
 std::string sweepText(const SweepReport& report);

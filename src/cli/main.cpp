@@ -78,6 +78,7 @@ struct SweepCli {
   int threads = 0;
   bool peers = false;
   bool compress = false;
+  bool drop_rest = false;
 };
 
 struct KeyposesCli {
@@ -385,6 +386,7 @@ int runSweep(const SweepCli& cli) {
   options.steps = cli.steps;
   options.optimize.threads = cli.threads;
   options.optimize.compress = cli.compress;
+  options.optimize.drop_rest_channels = cli.drop_rest;
   if (options.from_percent > options.to_percent) return fail(animopt::usageError("sweep: --from is above --to"));
   auto doc = load(cli.input);
   if (!doc.ok()) return fail(doc.status());
@@ -690,7 +692,7 @@ int main(int argc, char** argv) {
 
   SweepCli sweep;
   CLI::App* sweep_cmd = app.add_subcommand(
-      "sweep", "Size against error: optimize at log-spaced world bounds (nothing is written but the reports)");
+      "sweep", "Size against error: optimize at log-spaced world bounds, each row the smallest output within its bound (nothing is written but the reports)");
   sweep_cmd->add_option("input", sweep.input, "Input .gltf or .glb")->required();
   sweep_cmd->add_option("--from", sweep.from, "Smallest bound, % of the reference size")->capture_default_str();
   sweep_cmd->add_option("--to", sweep.to, "Largest bound, % of the reference size")->capture_default_str();
@@ -699,6 +701,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--compress", sweep.compress,
                       "Each row written with EXT_meshopt_compression (as optimize --compress): file and animation "
                       "bytes as stored");
+  sweep_cmd->add_flag("--drop-rest-channels", sweep.drop_rest,
+                      "Each row as optimize --drop-rest-channels writes it (the peers drop such channels)");
   sweep_cmd->add_flag("--json", sweep.json, "Print JSON (schema animopt-sweep, version 1) instead of the table");
   sweep_cmd->add_option("--svg", sweep.svg, "Write the plot (self-contained SVG)");
   sweep_cmd->add_option("--csv", sweep.csv, "Write the rows as CSV");

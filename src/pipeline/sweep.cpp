@@ -45,6 +45,7 @@ Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& opti
   const double reference = std::max(doc.referenceSize(), 1e-300);
   SweepRow row;
   row.tolerance_percent = bound.percent ? bound.value : 100.0 * bound.value / reference;
+  row.plan_percent = row.tolerance_percent;
   // As optimize writes it: the input as it was where nothing is smaller.
   if (run->kept_input) {
     row.kept_input = true;
@@ -60,7 +61,23 @@ Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& opti
     row.file_bytes = run->report.file_bytes_after;
     row.max_error = 100.0 * run->report.world.max_error / reference;
   }
+  row.own_animation_bytes = row.animation_bytes;
   return row;
+}
+
+void lowestEnvelope(std::vector<SweepRow>* rows) {
+  size_t best = 0;  // the row of fewest animation bytes so far (its own output)
+  std::vector<SweepRow> own = *rows;
+  for (size_t i = 0; i < rows->size(); ++i) {
+    if (own[i].animation_bytes <= own[best].animation_bytes) best = i;
+    if (best == i) continue;
+    SweepRow& row = (*rows)[i];
+    const double tolerance = row.tolerance_percent;
+    const uint64_t own_bytes = row.own_animation_bytes;
+    row = own[best];
+    row.tolerance_percent = tolerance;
+    row.own_animation_bytes = own_bytes;
+  }
 }
 
 Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options) {
@@ -81,6 +98,7 @@ Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions&
     if (!row.ok()) return row.status();
     report.rows.push_back(row.value());
   }
+  lowestEnvelope(&report.rows);
   return report;
 }
 
@@ -97,7 +115,11 @@ std::string sweepText(const SweepReport& r) {
     out += format(" %5.1f%%     ", percentOf(row.keys, r.keys_before));
     out += format("%10.0f (%5.1f%%)  ", double(row.animation_bytes), percentOf(row.animation_bytes, r.animation_bytes_before));
     out += format("%10.0f (%5.1f%%)  ", double(row.file_bytes), percentOf(row.file_bytes, r.file_bytes_before));
-    out += format("%.4g%%", row.max_error) + (row.kept_input ? "  (input kept: nothing smaller)" : "") + "\n";
+    out += format("%.4g%%", row.max_error) + (row.kept_input ? "  (input kept: nothing smaller)" : "");
+    if (row.plan_percent != row.tolerance_percent)
+      out += format("  (the output at %.4g%%; at this bound alone %.0f animation bytes)", row.plan_percent,
+                    double(row.own_animation_bytes));
+    out += "\n";
   }
   for (const SweepReport::Peer& peer : r.peers) {
     out += "  " + peer.tool + ": " +
@@ -108,6 +130,10 @@ std::string sweepText(const SweepReport& r) {
       out += format("; animopt at that error: %.0f animation bytes (%.2f of the peer's), error %.4g%%: ",
                     double(animopt_bytes), double(animopt_bytes) / std::max(1.0, double(peer.animation_bytes)),
                     peer.animopt.max_error) +
+             (peer.animopt.plan_percent != peer.animopt.tolerance_percent
+                  ? format("(the output at %.4g%%; at that error alone %.0f animation bytes) ", peer.animopt.plan_percent,
+                           double(peer.animopt.own_animation_bytes))
+                  : std::string()) +
              (animopt_bytes <= peer.animation_bytes ? "on or above animopt's curve" : "below animopt's curve");
     out += "\n";
   }
@@ -131,12 +157,17 @@ std::string sweepJson(const SweepReport& r) {
                              {"animation_bytes", row.animation_bytes},
                              {"file_bytes", row.file_bytes},
                              {"max_error", row.max_error},
-                             {"kept_input", row.kept_input}});
+                             {"kept_input", row.kept_input},
+                             {"plan_bound", row.plan_percent},
+                             {"own_animation_bytes", row.own_animation_bytes}});
   j["peers"] = Json::array();
   for (const SweepReport::Peer& peer : r.peers) {
     Json p = {{"tool", peer.tool}, {"max_error", peer.max_error}, {"animation_bytes", peer.animation_bytes}};
     if (peer.animopt_measured) {
-      p["animopt_at_its_error"] = Json{{"animation_bytes", peer.animopt.animation_bytes}, {"max_error", peer.animopt.max_error}};
+      p["animopt_at_its_error"] = Json{{"animation_bytes", peer.animopt.animation_bytes},
+                                       {"max_error", peer.animopt.max_error},
+                                       {"plan_bound", peer.animopt.plan_percent},
+                                       {"own_animation_bytes", peer.animopt.own_animation_bytes}};
       p["on_or_above_animopt"] = peer.animopt.animation_bytes <= peer.animation_bytes;
     }
     j["peers"].push_back(p);
@@ -146,12 +177,13 @@ std::string sweepJson(const SweepReport& r) {
 
 std::string sweepCsv(const SweepReport& r) {
   std::string out = "tolerance_percent,keys,keys_percent,animation_bytes,animation_percent,file_bytes,file_percent,"
-                    "max_error_percent\n";
+                    "max_error_percent,plan_percent,own_animation_bytes\n";
   for (const SweepRow& row : r.rows) {
     out += format("%.6g,%.0f,%.3f,", row.tolerance_percent, double(row.keys), percentOf(row.keys, r.keys_before));
     out += format("%.0f,%.3f,", double(row.animation_bytes), percentOf(row.animation_bytes, r.animation_bytes_before));
-    out += format("%.0f,%.3f,%.6g\n", double(row.file_bytes), percentOf(row.file_bytes, r.file_bytes_before),
+    out += format("%.0f,%.3f,%.6g,", double(row.file_bytes), percentOf(row.file_bytes, r.file_bytes_before),
                   row.max_error);
+    out += format("%.6g,%.0f\n", row.plan_percent, double(row.own_animation_bytes));
   }
   return out;
 }

@@ -95,6 +95,78 @@ TEST(Sweep, EachRowIsWhatOptimizeWritesAndHoldsItsBound) {
   EXPECT_EQ(count(text, "\n"), 2u + 3u);
 }
 
+// Issue 22: the curve is monotone by construction. Each row takes the output of fewest
+// animation bytes among its own and the tighter rows' (its own on ties).
+TEST(Sweep, TheEnvelopeTakesTheSmallestTighterOutput) {
+  const uint64_t own[] = {100, 120, 90, 95, 90, 200};
+  std::vector<SweepRow> rows;
+  for (size_t i = 0; i < 6; ++i) {
+    SweepRow row;
+    row.tolerance_percent = row.plan_percent = 0.01 * double(i + 1);
+    row.animation_bytes = row.own_animation_bytes = own[i];
+    row.keys = 10 * own[i];
+    row.file_bytes = 1000 + own[i];
+    row.max_error = 0.005 * double(i + 1);
+    rows.push_back(row);
+  }
+  lowestEnvelope(&rows);
+  const uint64_t bytes[] = {100, 100, 90, 90, 90, 90};
+  const size_t plan[] = {0, 0, 2, 2, 4, 4};  // row 4 ties row 2: its own
+  for (size_t i = 0; i < 6; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_DOUBLE_EQ(rows[i].tolerance_percent, 0.01 * double(i + 1));
+    EXPECT_EQ(rows[i].own_animation_bytes, own[i]);
+    EXPECT_EQ(rows[i].animation_bytes, bytes[i]);
+    EXPECT_DOUBLE_EQ(rows[i].plan_percent, 0.01 * double(plan[i] + 1));
+    EXPECT_EQ(rows[i].keys, 10 * bytes[i]);            // the plan's row, whole
+    EXPECT_EQ(rows[i].file_bytes, 1000 + bytes[i]);
+    EXPECT_DOUBLE_EQ(rows[i].max_error, 0.005 * double(plan[i] + 1));
+  }
+}
+
+// On the walker, optimize alone writes more at 0.0251% than at 0.0200% (the search's
+// path: docs/bytes.md); the sweep's row at 0.0251% is the 0.0200% output, which
+// optimize at that bound writes, and which holds the looser bound.
+TEST(Sweep, ALooserRowIsNeverLargerOnTheWalker) {
+  auto doc = gltf::loadFile(std::string(ANIMOPT_SAMPLES_DIR) + "/walker.glb");
+  ASSERT_TRUE(doc.ok()) << doc.status().message();
+  SweepOptions check_monotone;  // scripts/check-monotone's bounds 13 and 14 of 34
+  check_monotone.steps = 34;
+  const std::vector<double> bounds = sweepBounds(check_monotone);
+  SweepOptions options;
+  options.from_percent = bounds[13];
+  options.to_percent = bounds[14];
+  options.steps = 2;
+  auto swept = sweepDocument(doc.value(), options);
+  ASSERT_TRUE(swept.ok()) << swept.status().message();
+  const std::vector<SweepRow>& rows = swept->rows;
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[0].plan_percent, bounds[13]);
+  EXPECT_EQ(rows[0].own_animation_bytes, 26020u);
+  EXPECT_EQ(rows[0].animation_bytes, 26020u);
+  EXPECT_DOUBLE_EQ(rows[1].tolerance_percent, bounds[14]);
+  EXPECT_EQ(rows[1].own_animation_bytes, 27202u);  // optimize alone at 0.0251%
+  EXPECT_DOUBLE_EQ(rows[1].plan_percent, bounds[13]);
+  EXPECT_EQ(rows[1].animation_bytes, 26020u);
+  EXPECT_EQ(rows[1].file_bytes, rows[0].file_bytes);
+  EXPECT_LE(rows[1].max_error, bounds[13] * (1 + 1e-9));
+  // What optimize writes at the plan's bound, measured against the looser one.
+  OptimizeOptions optimize;
+  optimize.world_bound = true;
+  optimize.max_error = Tolerance{rows[1].plan_percent, true};
+  const OptimizeResult result = optimizeDocument(doc.value(), optimize);
+  gltf::SaveStats stats;
+  ASSERT_TRUE(gltf::saveMemory(doc.value(), result.edits, doc->format(), "walker.glb", {optimizeGenerator(optimize)}, &stats).ok());
+  EXPECT_EQ(stats.animation_bytes, rows[1].animation_bytes);
+  EXPECT_EQ(stats.file_bytes, rows[1].file_bytes);
+  EXPECT_LE(result.report.world.max_error, rows[1].tolerance_percent / 100.0 * doc->referenceSize());
+  const std::string text = sweepText(swept.value());
+  EXPECT_NE(text.find("(the output at 0.01997%; at this bound alone 27202 animation bytes)"), std::string::npos) << text;
+  const nlohmann::json json = nlohmann::json::parse(sweepJson(swept.value()));
+  EXPECT_EQ(json["rows"][1]["plan_bound"].get<double>(), bounds[13]);
+  EXPECT_EQ(json["rows"][1]["own_animation_bytes"].get<uint64_t>(), 27202u);
+}
+
 TEST(Sweep, BadOptionsAreUsageErrors) {
   auto doc = gltf::loadFile(std::string(ANIMOPT_SAMPLES_DIR) + "/rigid.gltf");
   ASSERT_TRUE(doc.ok());
