@@ -93,6 +93,13 @@ struct WorldError {
 // Sample times: every key time of every channel of `a` and `b`, plus
 // options.subsamples points between consecutive ones. A node whose channel a
 // version lacks stays at its rest value there. Lossless for identical inputs (0).
+// Each point's error is the larger of two distances: with every rotation normalized
+// (a player that normalizes), and with each quaternion as the file stores it (a
+// player that does not: three.js, glm::mat4_cast; a rotation of squared length l2
+// becomes I + l2 (R - I), so normalized SHORT and BYTE keys, |q|^2 - 1 up to about
+// 6e-5 and 1.6e-2, scale each node a little around its axis). As stored: keys as
+// they are, three.js's Quaternion.slerpFlat between LINEAR keys, CUBICSPLINE values
+// normalized from the first key to before the last (three.js's interpolants).
 WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
                              const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
                              const WorldErrorOptions& options);
@@ -112,6 +119,7 @@ struct WorldReference {
   std::vector<size_t> measured; // the measured nodes
   std::vector<double> offsets;  // shellOffsets, 3 a node
   std::vector<double> points;   // per sample time, per measured node, per point (origin, then X, Y, Z): 3
+                                // doubles with rotations normalized, 3 as stored (see measureWorldError)
 };
 
 // The reference of animation `a` on `sa` (node_map and options as measureWorldError

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <optional>
 
 #include "animopt/parallel.h"
@@ -30,14 +31,17 @@ void multiplyAffine(const double* a, const double* b, double* out) {
 // parent * TRS into out (parent null: the TRS matrix itself), column-major, in double
 // precision (the rotation normalized: products of two components divided by |q|^2
 // once, no square root), with multiplyAffine's products and sums but without the
-// local matrix in between.
-inline void composeWorld(const double* parent, const double* t, const double* q, const double* s, double* out) {
+// local matrix in between. as_stored: q as it is, not normalized (what three.js and
+// glm::mat4_cast build: for |q|^2 = l2 the rotation part is I + l2 (R - I), R the
+// normalized q's matrix).
+inline void composeWorld(const double* parent, const double* t, const double* q, const double* s, double* out,
+                         bool as_stored = false) {
   const double x = q[0], y = q[1], z = q[2], w = q[3];
   const double n2 = x * x + y * y + z * z + w * w;
   double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   if (std::isnan(n2)) std::fill(r, r + 9, n2);  // not a rotation: measured as infinitely far, not as none
   if (n2 > 0) {
-    const double k = 2.0 / n2;
+    const double k = as_stored ? 2.0 : 2.0 / n2;
     r[0] = 1 - k * (y * y + z * z), r[1] = k * (x * y + z * w), r[2] = k * (x * z - y * w);
     r[3] = k * (x * y - z * w), r[4] = 1 - k * (x * x + z * z), r[5] = k * (y * z + x * w);
     r[6] = k * (x * z + y * w), r[7] = k * (y * z - x * w), r[8] = 1 - k * (x * x + y * y);
@@ -62,8 +66,10 @@ inline void composeWorld(const double* parent, const double* t, const double* q,
 }
 
 // World matrix of node i (its parent's made already): its rest matrix where it has
-// one and is not animated (animated null: none is), else its TRS in `pose`.
-inline void nodeWorld(const Skeleton& skeleton, size_t i, const double* pose, const uint8_t* animated, double* world) {
+// one and is not animated (animated null: none is), else its TRS in `pose`; with
+// stored (4 a node), that rotation as it is instead (composeWorld's as_stored).
+inline void nodeWorld(const Skeleton& skeleton, size_t i, const double* pose, const uint8_t* animated, double* world,
+                      const double* stored = nullptr) {
   const int parent = skeleton.parent[i];
   const double* parent_world = parent < 0 ? nullptr : world + size_t(parent) * 16;
   if (skeleton.has_matrix[i] && !(animated && animated[i])) {
@@ -73,8 +79,11 @@ inline void nodeWorld(const Skeleton& skeleton, size_t i, const double* pose, co
     return;
   }
   const double* p = pose + i * 10;
-  composeWorld(parent_world, p, p + 3, p + 7, world + i * 16);
+  if (stored) composeWorld(parent_world, p, stored + i * 4, p + 7, world + i * 16, true);
+  else composeWorld(parent_world, p, p + 3, p + 7, world + i * 16);
 }
+
+inline double squaredLength4(const double* q) { return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]; }
 
 std::vector<double> restWorld(const Skeleton& skeleton) {
   std::vector<double> world(skeleton.nodeCount() * 16, 0.0);
@@ -95,14 +104,26 @@ double distance3(const double* a, const double* b) {
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-// One version of an animation on its skeleton, posed at increasing times.
+// One version of an animation on its skeleton, posed at increasing times, in two
+// world matrices a node: as a player that normalizes rotations shows it (world_),
+// and as one that uses each quaternion as it is (world_stored_: three.js, or
+// glm::mat4_cast without normalize). Normalized integer rotations (SHORT, BYTE) are
+// not of unit length; such a player then scales the node's rotation part by about
+// |q|^2 - 1 around its axis. The rotation it uses (stored_q_): at a key, and outside
+// the keys, the key as it is; between two LINEAR keys three.js's slerp of the keys
+// as they are (Quaternion.slerpFlat: the angle from their dot product, the result
+// not normalized unless the keys are so close that it lerps); from the first
+// CUBICSPLINE key to before the last the normalized value (the spec, and three.js,
+// normalize there).
 class Poser {
  public:
   Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels)
       : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0), slerp_(channels.size()),
-        slerp_key_(channels.size(), SIZE_MAX), trs_(restPose(skeleton)), world_(skeleton.nodeCount() * 16),
-        weights_(skeleton.nodeCount()) {
+        slerp_key_(channels.size(), SIZE_MAX), flat_(channels.size()), trs_(restPose(skeleton)),
+        world_(skeleton.nodeCount() * 16), world_stored_(skeleton.nodeCount() * 16),
+        stored_q_(skeleton.nodeCount() * 4), weights_(skeleton.nodeCount()) {
     const size_t n = skeleton.nodeCount();
+    for (size_t i = 0; i < n; ++i) std::copy_n(&trs_[i * 10 + 3], 4, &stored_q_[i * 4]);
     animated_.assign(n, 0);
     for (const ChannelRef& c : channels)
       if (animated(c)) animated_[size_t(c.node)] = 1;
@@ -118,6 +139,8 @@ class Poser {
     // Nodes neither animated nor below an animated one keep their rest world matrix:
     // computed once; each pose recomputes the others only (parents first).
     poseToWorld(skeleton_, trs_.data(), animated_.data(), world_.data());
+    for (int node : skeleton_.order)
+      nodeWorld(skeleton_, size_t(node), trs_.data(), animated_.data(), world_stored_.data(), stored_q_.data());
     std::vector<uint8_t> moving(n, 0);
     for (int node : skeleton.order) {
       const size_t i = size_t(node);
@@ -166,20 +189,28 @@ class Poser {
       switch (channel.path) {
         // (Element by element: a few doubles, not worth a memmove call.)
         case Path::kTranslation: for (int i = 0; i < 3; ++i) p[i] = value_[size_t(i)]; break;
-        case Path::kRotation: for (int i = 0; i < 4; ++i) p[3 + i] = value_[size_t(i)]; break;
+        case Path::kRotation:
+          for (int i = 0; i < 4; ++i) p[3 + i] = value_[size_t(i)];
+          std::copy_n(stored_value_, 4, &stored_q_[size_t(channel.node) * 4]);
+          break;
         case Path::kScale: for (int i = 0; i < 3; ++i) p[7 + i] = value_[size_t(i)]; break;
         case Path::kWeights:
           weights_[size_t(channel.node)].assign(value_.begin(), value_.begin() + curve.dimension);
           break;
       }
     }
-    // poseToWorld's arithmetic, on the moving nodes only.
+    // poseToWorld's arithmetic, on the moving nodes only; then as stored.
     for (size_t i : moving_order_) nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_.data());
+    for (size_t i : moving_order_)
+      nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_stored_.data(), stored_q_.data());
   }
 
   // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z at local `offset`,
-  // from shellOffsets) of node i, world space.
+  // from shellOffsets) of node i, world space: rotations normalized, and as stored.
   void point(size_t i, int axis, double offset, double* out) const { worldPoint(&world_[i * 16], axis, offset, out); }
+  void storedPoint(size_t i, int axis, double offset, double* out) const {
+    worldPoint(&world_stored_[i * 16], axis, offset, out);
+  }
 
   const std::vector<double>& weights(size_t i) const { return weights_[i]; }
 
@@ -191,15 +222,52 @@ class Poser {
     return c.node >= 0 && size_t(c.node) < skeleton_.nodeCount() && c.curve && keyCount(c) > 0;
   }
 
-  // Slerp from a to b (channel c's keys k and k + 1) at u; the pair's part is made
-  // once while k stays.
+  // three.js's Quaternion.slerpFlat of two keys as they are, the pair's part made once.
+  struct FlatSlerp {
+    double a[4], b[4];  // b on a's side (dir applied)
+    bool same = false, lerp = false;
+    double angle = 0, inv_sin = 0;
+    void set(const float* qa, const float* qb) {
+      same = qa[0] == qb[0] && qa[1] == qb[1] && qa[2] == qb[2] && qa[3] == qb[3];
+      double cos = 0;
+      for (int i = 0; i < 4; ++i) a[i] = qa[i], b[i] = qb[i], cos += a[i] * b[i];
+      const double dir = cos >= 0 ? 1.0 : -1.0;
+      for (double& x : b) x *= dir;
+      const double sqr_sin = 1 - cos * cos;
+      lerp = !(sqr_sin > std::numeric_limits<double>::epsilon());
+      if (!lerp) {
+        const double sin = std::sqrt(sqr_sin);
+        angle = std::atan2(sin, cos * dir);
+        inv_sin = 1.0 / sin;
+      }
+    }
+    void at(double u, double* out) const {
+      if (same) {
+        std::copy_n(a, 4, out);
+        return;
+      }
+      const double s = lerp ? 1 - u : std::sin((1 - u) * angle) * inv_sin;
+      const double t = lerp ? u : std::sin(u * angle) * inv_sin;
+      for (int i = 0; i < 4; ++i) out[i] = a[i] * s + b[i] * t;
+      if (lerp) {
+        const double f = 1 / std::sqrt(squaredLength4(out));
+        for (int i = 0; i < 4; ++i) out[i] *= f;
+      }
+    }
+  };
+
+  // Slerp from a to b (channel c's keys k and k + 1) at u, normalized (out) and as a
+  // player that does not normalize computes it (stored_value_); the pair's parts are
+  // made once while k stays.
   void slerpPair(size_t c, size_t k, const float* a, const float* b, double u, double* out) {
     if (slerp_key_[c] != k) {
       const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
       slerp_[c] = Slerp(da, db);
+      flat_[c].set(a, b);
       slerp_key_[c] = k;
     }
     slerp_[c].at(u, out);
+    flat_[c].at(u, stored_value_);
   }
 
   // The value of channel c's curve at t (into value_).
@@ -215,6 +283,18 @@ class Poser {
                 detail::intervalFraction(curve.times[k], curve.times[k + 1], t), value_.data());
     } else {
       evaluateCurveInInterval(curve, k, t, value_.data());
+      if (path == Path::kRotation) {
+        std::copy_n(value_.data(), 4, stored_value_);  // a key as it is
+        // CUBICSPLINE from the first key to before the last: normalized, keys too (three.js
+        // interpolates there, at alpha 0 on a key, and normalizes); before and from the
+        // last key on, the key as it is.
+        if (curve.interpolation == Interpolation::kCubicSpline && t >= double(curve.times.front()) &&
+            t < double(curve.times.back())) {
+          const double length = std::sqrt(squaredLength4(stored_value_));
+          if (length > 0)
+            for (double& x : stored_value_) x /= length;
+        }
+      }
     }
   }
 
@@ -250,6 +330,7 @@ class Poser {
     double* out = value_.data();
     auto copyKey = [&](const float* v) {
       for (uint32_t i = 0; i < dim; ++i) out[i] = v[i];
+      if (channel.path == Path::kRotation) std::copy_n(out, 4, stored_value_);
     };
     if (k + 1 >= n) {
       copyKey(a);  // one key
@@ -276,8 +357,12 @@ class Poser {
   std::vector<size_t> cursor_;
   std::vector<Slerp> slerp_;       // per channel, of the key pair slerp_key_ (rotations)
   std::vector<size_t> slerp_key_;
+  std::vector<FlatSlerp> flat_;    // per channel, the same pair as three.js slerps it
   std::vector<double> trs_;    // 10 per node: t, q, s (at rest where no channel writes)
   std::vector<double> world_;  // 16 per node
+  std::vector<double> world_stored_;  // 16 per node: rotations as stored (see the class)
+  std::vector<double> stored_q_;      // 4 per node: the rotation as a player that does not normalize uses it
+  double stored_value_[4] = {0, 0, 0, 1};  // that of the rotation value just made (value_)
   std::vector<size_t> moving_order_;  // animated nodes and their descendants, parents first
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
@@ -546,20 +631,24 @@ class WorldMeasure {
   }
 
   // The first version's points at every sample time, into reference->points (per
-  // time, per measured node, per point: 3 doubles), posed as measureChunk poses them.
+  // time, per measured node, per point: 3 doubles normalized, 3 as stored), posed as
+  // measureChunk poses them.
   void poseReference(WorldReference* reference) const {
     const size_t per_node = options_.shell_distance > 0 ? 4 : 1;
-    reference->points.resize(times_.size() * measured_.size() * per_node * 3);
+    reference->points.resize(times_.size() * measured_.size() * per_node * 6);
     detail::parallelFor(chunks_, options_.threads, [&](size_t c) {
       Poser pa(sa_, a_);
       pa.seek(times_[c * kChunk]);
       const size_t end = std::min(times_.size(), (c + 1) * kChunk);
       for (size_t ti = c * kChunk; ti < end; ++ti) {
         pa.pose(times_[ti]);
-        double* out = &reference->points[ti * measured_.size() * per_node * 3];
+        double* out = &reference->points[ti * measured_.size() * per_node * 6];
         for (size_t i : measured_)
-          for (int axis = -1; axis + 1 < int(per_node); ++axis, out += 3)
-            pa.point(i, axis, axis < 0 ? 0.0 : offsets_[i * 3 + size_t(axis)], out);
+          for (int axis = -1; axis + 1 < int(per_node); ++axis, out += 6) {
+            const double offset = axis < 0 ? 0.0 : offsets_[i * 3 + size_t(axis)];
+            pa.point(i, axis, offset, out);
+            pa.storedPoint(i, axis, offset, out + 3);
+          }
       }
     });
   }
@@ -610,19 +699,26 @@ class WorldMeasure {
       next_sampled = slot * stride_;
       if (pa) pa->pose(t);
       pb.pose(t);
-      const double* known = reference_ ? &reference_->points[ti * measured_.size() * per_node * 3] : nullptr;
+      const double* known = reference_ ? &reference_->points[ti * measured_.size() * per_node * 6] : nullptr;
       for (size_t i : measured_) {
         const size_t j = size_t(node_map_[i]);
         for (int axis = -1; axis < 3; ++axis) {
           if (axis >= 0 && options_.shell_distance <= 0) break;
-          double computed[3], q[3];
+          // The point as both kinds of player show both versions: the larger distance.
+          double computed[6], q[6];
           const double offset = axis < 0 ? 0.0 : offsets_[i * 3 + size_t(axis)];
           const double* p = computed;
-          if (known) p = known, known += 3;
-          else pa->point(i, axis, offset, computed);
+          if (known) {
+            p = known, known += 6;
+          } else {
+            pa->point(i, axis, offset, computed);
+            pa->storedPoint(i, axis, offset, computed + 3);
+          }
           pb.point(j, axis, offset, q);
+          pb.storedPoint(j, axis, offset, q + 3);
           const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-          record(i, axis, t, dx * dx + dy * dy + dz * dz);
+          const double sx = p[3] - q[3], sy = p[4] - q[4], sz = p[5] - q[5];
+          record(i, axis, t, std::max(dx * dx + dy * dy + dz * dz, sx * sx + sy * sy + sz * sz));
         }
       }
       for (size_t i : weighted_) {
@@ -727,7 +823,7 @@ WorldReference makeWorldReference(const Skeleton& sa, const std::vector<ChannelR
   reference.times = spreadTimes(reference.keys, options.subsamples);
   reference.measured = measuredNodes(sa, a, node_map);
   const size_t per_node = options.shell_distance > 0 ? 4 : 1;
-  if (double(reference.times.size()) * double(reference.measured.size() * per_node * 3 * sizeof(double)) >
+  if (double(reference.times.size()) * double(reference.measured.size() * per_node * 6 * sizeof(double)) >
       double(max_bytes))
     return reference;
   reference.offsets = shellOffsets(sa, options.shell_distance);

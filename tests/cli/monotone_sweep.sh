@@ -7,7 +7,7 @@
 # output is not what `animopt optimize` writes at that bound (its animation bytes, by `inspect`)
 # or breaks the row's own bound (`animopt compare --max-error`). At those 12 bounds optimize
 # alone is monotone on the 8 files (2026-12-24), so the walker is swept again at 34 bounds,
-# where optimize alone writes 27,202 bytes at 0.0251% and 26,020 at 0.0200%: the sweep must
+# where optimize alone writes 27,202 bytes at 0.0251% and 26,536 at 0.0200%: the sweep must
 # show the tighter output there, re-made and within (at least one such row, or the path is
 # not exercised and this test says so). Exits 77 (skipped) without node.
 set -u

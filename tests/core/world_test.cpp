@@ -70,6 +70,57 @@ TEST(World, RootRotationErrorMovesTheTipByLeverTimesAngle) {
   EXPECT_EQ(measureWorldError(s, {{0, Path::kRotation, &a}}, s, {{0, Path::kRotation, &a}}, identity, options).max_error, 0.0);
 }
 
+// A rotation key that is not of unit length (a normalized SHORT key is off by up to
+// ~6e-5 in |q|^2): a player that uses it as it is (three.js) builds I + l2 (R - I),
+// which moves a point p of the child by (l2 - 1) (R - I) p. Root turned 90 degrees
+// about z in both versions, one of them stored with |q|^2 = 1 - 1e-3: the tip (5
+// units out along x) moves by 1e-3 * |(R - I) (5, 0, 0)| = 1e-3 * 5 * sqrt(2), the
+// node a (2 out) by 1e-3 * 2 * sqrt(2); with both versions unit length, 0. Between
+// the keys three.js's slerpFlat of the values as they are: for two equal keys the
+// key itself.
+TEST(World, AKeyOffUnitLengthCountsAsAPlayerThatDoesNotNormalizeShowsIt) {
+  const Skeleton s = smallChain();
+  const float half = float(M_PI / 4), scale = float(std::sqrt(1 - 1e-3));
+  Curve unit = rotationCurve({0, 1}, {float(M_PI / 2), float(M_PI / 2)});
+  Curve stored = unit;
+  for (float& v : stored.values) v *= scale;
+  ASSERT_NEAR(std::sin(half) * std::sin(half) + std::cos(half) * std::cos(half), 1.0, 1e-7);
+  const std::vector<int> identity = {0, 1, 2};
+  WorldErrorOptions options;
+  const WorldError error =
+      measureWorldError(s, {{0, Path::kRotation, &unit}}, s, {{0, Path::kRotation, &stored}}, identity, options);
+  const double l2 = double(scale) * double(scale);
+  EXPECT_NEAR(error.max_error, (1 - l2) * 5 * std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(error.node_max_error[1], (1 - l2) * 2 * std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(error.max_error, 1e-3 * 5 * std::sqrt(2.0), 2e-7);
+  EXPECT_EQ(error.worst.node, 2);
+  // Normalized, the two are the same rotation: a player that normalizes sees nothing,
+  // and two unit versions measure 0.
+  EXPECT_EQ(measureWorldError(s, {{0, Path::kRotation, &unit}}, s, {{0, Path::kRotation, &unit}}, identity, options).max_error,
+            0.0);
+  // Between two different keys, three.js's slerp of the keys as they are: the angle
+  // from their raw dot product (1 - 1e-3 times the unit one), not normalized. At u =
+  // 1/2 between 0 and 90 degrees both stored at |q|^2 = 1 - 1e-3, its weights are
+  // sin(L / 2) / sin(L) with cos(L) = (1 - 1e-3) cos(45 degrees).
+  Curve turn = rotationCurve({0, 1}, {0, float(M_PI / 2)});
+  Curve turn_stored = turn;
+  for (float& v : turn_stored.values) v *= scale;
+  WorldErrorOptions one_between;
+  one_between.subsamples = 1;
+  const WorldError mid = measureWorldError(s, {{0, Path::kRotation, &turn}}, s, {{0, Path::kRotation, &turn_stored}},
+                                           identity, one_between);
+  const double c = l2 * std::cos(M_PI / 4), L = std::acos(c), w = std::sin(L / 2) / std::sin(L);
+  // The value at u = 1/2: w (a + b) with a, b the stored keys; its squared length and direction.
+  const double qz = w * scale * (std::sin(0.0) + std::sin(M_PI / 4)), qw = w * scale * (1 + std::cos(M_PI / 4));
+  const double m2 = qz * qz + qw * qw;  // three.js's |q|^2 there, about 1 - 1e-3 + (1 - c^2)...
+  const double at_keys = (1 - l2) * 5 * std::sqrt(2.0);  // t = 1 (the 90-degree key)
+  // Mid-interval the direction is that of the unit slerp (45 degrees), the length m2:
+  // the tip moves by |m2 - 1| |(R45 - I) (5, 0, 0)| = |m2 - 1| * 5 * 2 sin(22.5 degrees).
+  const double at_mid = std::fabs(m2 - 1) * 5 * 2 * std::sin(M_PI / 8);
+  EXPECT_NEAR(mid.max_error, std::max(at_keys, at_mid), 1e-6);
+  EXPECT_LT(std::fabs(m2 - 1), 1e-3);  // three.js's slerp lengthens a short pair mid-way
+}
+
 // Many sample times (more than one chunk of 512) on several threads: every field the
 // same as on one.
 // A long clip (1.2 million values, more than the 262,144 the percentile keeps): the

@@ -4,10 +4,18 @@
 // EXT_meshopt_compression, meshoptimizer's own decoders.
 //
 // It reads a .glb or a .gltf with external buffers, evaluates every animation
-// channel as the glTF 2.0 specification (and three.js) plays it: STEP, LINEAR (slerp
-// on the short path for rotations), CUBICSPLINE (Hermite, tangents times the key
-// interval, rotations normalized), clamped outside the key range, normalized integer
-// outputs decoded; then world matrices (parent * T * R * S, or the node's matrix).
+// channel as the glTF 2.0 specification plays it: STEP, LINEAR (slerp on the short
+// path for rotations), CUBICSPLINE (Hermite, tangents times the key interval,
+// rotations normalized), clamped outside the key range, normalized integer outputs
+// decoded; then world matrices (parent * T * R * S, or the node's matrix). Rotations
+// two ways, as two kinds of player show them: normalized (keys normalized, slerp,
+// result normalized), and as stored, which is what three.js r147 does: keys as they
+// are, Quaternion.slerpFlat between LINEAR keys (the angle from the raw dot product,
+// no normalization unless it lerps, the keys at alpha 0 and 1 returned as they are),
+// CUBICSPLINE normalized from the first key to before the last, and the matrix of the
+// quaternion as it is (Matrix4.compose, glm::mat4_cast: no normalization). A
+// normalized SHORT key is |q|^2 - 1 ~ 3e-5 off unit length, which a player of the
+// second kind shows as a small scale of the node around its rotation axis.
 //
 // The points a viewer sees, per node, in model units:
 //  - its origin;
@@ -17,7 +25,8 @@
 //  - morph weights: sum over targets of |weight difference| * the target's largest
 //    POSITION displacement.
 // errorBetween() returns the largest distance between the two files' points at the
-// given sample times.
+// given sample times, over both ways of playing rotations (each file played the same
+// way in a comparison).
 #pragma once
 
 #include <algorithm>
@@ -183,8 +192,8 @@ inline std::vector<Channel> channels(const File& file, size_t animation) {
   return out;
 }
 
-// The channel's value at t, as a player computes it.
-inline std::vector<double> evaluate(const Channel& c, double t) {
+// The channel's value at t, as a player computes it (rotations: see the top).
+inline std::vector<double> evaluate(const Channel& c, double t, bool as_stored = false) {
   const size_t n = c.times.size(), w = c.width;
   const bool cubic = c.interpolation == "CUBICSPLINE";
   auto value = [&](size_t k, size_t part) {  // part: 0 in-tangent, 1 value, 2 out-tangent
@@ -194,15 +203,23 @@ inline std::vector<double> evaluate(const Channel& c, double t) {
     return v;
   };
   std::vector<double> out;
-  if (t <= c.times[0]) out = value(0, 1);
-  else if (t >= c.times[n - 1]) out = value(n - 1, 1);
-  else {
+  bool normalize = false;  // a rotation value to normalize at the end
+  const bool rotation = c.path == "rotation";
+  if (t <= c.times[0]) {
+    out = value(0, 1);
+    // three.js interpolates from the first key on (alpha 0 there): cubic values normalized
+    normalize = rotation && (!as_stored || (cubic && t == double(c.times[0]) && n > 1));
+  } else if (t >= c.times[n - 1]) {
+    out = value(n - 1, 1);
+    normalize = rotation && !as_stored;
+  } else {
     size_t k = size_t(std::upper_bound(c.times.begin(), c.times.end(), float(t)) - c.times.begin()) - 1;
     while (k + 1 < n && double(c.times[k + 1]) <= t) ++k;
     while (k > 0 && double(c.times[k]) > t) --k;
     const double t0 = c.times[k], t1 = c.times[k + 1], dt = t1 - t0, u = (t - t0) / dt;
     if (c.interpolation == "STEP") {
       out = value(k, 1);
+      normalize = rotation && !as_stored;
     } else if (cubic) {
       const std::vector<double> p0 = value(k, 1), m0 = value(k, 2), p1 = value(k + 1, 1), m1 = value(k + 1, 0);
       const double u2 = u * u, u3 = u2 * u;
@@ -210,8 +227,31 @@ inline std::vector<double> evaluate(const Channel& c, double t) {
       for (size_t i = 0; i < w; ++i)
         out[i] = (2 * u3 - 3 * u2 + 1) * p0[i] + (u3 - 2 * u2 + u) * dt * m0[i] + (-2 * u3 + 3 * u2) * p1[i] +
                  (u3 - u2) * dt * m1[i];
-    } else if (c.path == "rotation") {
+      normalize = rotation;
+    } else if (rotation && as_stored) {
+      // three.js r147 Quaternion.slerpFlat, step by step.
+      const std::vector<double> a = value(k, 1), b = value(k + 1, 1);
+      out = a;
+      if (u == 1) {
+        out = b;
+      } else if (u != 0 && a != b) {
+        double s = 1 - u, v = u;
+        const double cos = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+        const double dir = cos >= 0 ? 1 : -1, sqr_sin = 1 - cos * cos;
+        if (sqr_sin > 2.220446049250313e-16) {  // Number.EPSILON
+          const double sin = std::sqrt(sqr_sin), len = std::atan2(sin, cos * dir);
+          s = std::sin(s * len) / sin;
+          v = std::sin(v * len) / sin;
+        }
+        for (size_t i = 0; i < 4; ++i) out[i] = a[i] * s + b[i] * v * dir;
+        normalize = s == 1 - v;  // "in case we just did a lerp"
+      }
+    } else if (rotation) {
+      // Normalized keys, slerp on the short path, normalized.
       std::vector<double> a = value(k, 1), b = value(k + 1, 1);
+      const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
+      const double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]);
+      for (size_t i = 0; i < 4; ++i) a[i] /= la, b[i] /= lb;
       double dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
       if (dot < 0) {
         for (double& x : b) x = -x;
@@ -225,13 +265,14 @@ inline std::vector<double> evaluate(const Channel& c, double t) {
       }
       out.resize(4);
       for (size_t i = 0; i < 4; ++i) out[i] = wa * a[i] + wb * b[i];
+      normalize = true;
     } else {
       const std::vector<double> a = value(k, 1), b = value(k + 1, 1);
       out.resize(w);
       for (size_t i = 0; i < w; ++i) out[i] = a[i] + (b[i] - a[i]) * u;
     }
   }
-  if (c.path == "rotation") {
+  if (normalize) {
     const double len = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
     if (len > 0)
       for (double& x : out) x /= len;
@@ -304,7 +345,7 @@ class Viewer {
           NodeState unit = rest_[n];
           unit.s = glm::dvec3(1.0);
           const glm::dmat4 parent = parent_[n] < 0 ? glm::dmat4(1.0) : world[size_t(parent_[n])];
-          length = glm::length(glm::dvec3((parent * local(unit))[axis]));
+          length = glm::length(glm::dvec3((parent * local(unit, false))[axis]));
           if (!(length > 0)) length = 1;
         }
         offsets_[n][axis] = shell / length;
@@ -314,19 +355,20 @@ class Viewer {
   size_t nodeCount() const { return rest_.size(); }
 
   // Every point of every node at time t of animation `animation` (a node's points in
-  // a fixed order, so two files with the same nodes compare point by point).
+  // a fixed order, so two files with the same nodes compare point by point), its
+  // rotations played normalized or as stored.
   void pose(const std::vector<Channel>& animation, double t, std::vector<glm::dvec3>* points,
-            std::vector<std::vector<double>>* weights) const {
+            std::vector<std::vector<double>>* weights, bool as_stored = false) const {
     std::vector<NodeState> state = rest_;
     for (const Channel& c : animation) {
-      const std::vector<double> v = evaluate(c, t);
+      const std::vector<double> v = evaluate(c, t, as_stored);
       NodeState& s = state[size_t(c.node)];
       if (c.path == "translation") s.t = {v[0], v[1], v[2]}, s.has_matrix = false;
       else if (c.path == "scale") s.s = {v[0], v[1], v[2]}, s.has_matrix = false;
       else if (c.path == "rotation") s.r = glm::dquat(v[3], v[0], v[1], v[2]), s.has_matrix = false;
       else if (c.path == "weights") s.weights = v;
     }
-    const std::vector<glm::dmat4> world = worldOf(state);
+    const std::vector<glm::dmat4> world = worldOf(state, as_stored);
     points->clear();
     weights->assign(rest_.size(), {});
     for (size_t n = 0; n < rest_.size(); ++n) {
@@ -349,9 +391,11 @@ class Viewer {
     std::vector<std::vector<double>> wa, wb;
     double worst = 0;
     for (double t : times) {
-      pose(ca, t, &pa, &wa);
-      other.pose(cb, t, &pb, &wb);
-      for (size_t i = 0; i < pa.size() && i < pb.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
+      for (const bool as_stored : {false, true}) {
+        pose(ca, t, &pa, &wa, as_stored);
+        other.pose(cb, t, &pb, &wb, as_stored);
+        for (size_t i = 0; i < pa.size() && i < pb.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
+      }
       for (size_t n = 0; n < wa.size() && n < wb.size(); ++n) {
         const std::vector<double>& x = wa[n];
         const std::vector<double>& y = wb[n];
@@ -382,16 +426,17 @@ class Viewer {
   }
 
  private:
-  static glm::dmat4 local(const NodeState& s) {
+  static glm::dmat4 local(const NodeState& s, bool as_stored) {
     if (s.has_matrix) return s.matrix;
     const glm::dmat4 t = glm::translate(glm::dmat4(1.0), s.t);
-    const glm::dmat4 r = glm::mat4_cast(glm::normalize(s.r));
+    const glm::dmat4 r = glm::mat4_cast(as_stored ? s.r : glm::normalize(s.r));
     return t * r * glm::scale(glm::dmat4(1.0), s.s);
   }
 
-  std::vector<glm::dmat4> worldOf(const std::vector<NodeState>& state) const {
+  std::vector<glm::dmat4> worldOf(const std::vector<NodeState>& state, bool as_stored = false) const {
     std::vector<glm::dmat4> world(state.size(), glm::dmat4(1.0));
-    for (size_t n : order_) world[n] = (parent_[n] < 0 ? glm::dmat4(1.0) : world[size_t(parent_[n])]) * local(state[n]);
+    for (size_t n : order_)
+      world[n] = (parent_[n] < 0 ? glm::dmat4(1.0) : world[size_t(parent_[n])]) * local(state[n], as_stored);
     return world;
   }
 

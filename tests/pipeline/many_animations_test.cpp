@@ -55,18 +55,16 @@ TEST(ManyAnimations, EveryClipWithinItsBoundAndTheSameBytesOnAnyThreadCount) {
   const OptimizeReport& r = one.report;
   ASSERT_EQ(r.animations.size(), size_t(kClips));
   EXPECT_EQ(r.keys_before, keys);
-  EXPECT_EQ(r.keys_after, 14801u);
+  EXPECT_EQ(r.keys_after, 14816u);
   EXPECT_EQ(r.animation_bytes_before, 336600u);
-  EXPECT_EQ(r.animation_bytes_after, 135100u);
-  EXPECT_EQ(one.bytes.size(), 433592u);
+  EXPECT_EQ(r.animation_bytes_after, 135552u);
+  EXPECT_EQ(one.bytes.size(), 434480u);
 
   // Every clip within the bound at its key times and 3 points between, as the
-  // independent viewer plays both files; and above half of it (keys were dropped).
-  // Within 1e-4 of the bound: the stored (SHORT) rotations are not of unit length,
-  // and players slerp such keys differently (this one takes the arc cosine of their
-  // dot product, as three.js does; animopt's verification measures the bound on its
-  // own slerp): clip 38 is 1.2e-5 of the bound above it here (animopt measures
-  // 0.99995 of the bound).
+  // independent viewer plays both files (rotations normalized, and as stored, the way
+  // three.js does: the SHORT keys are not of unit length); and above half of it (keys
+  // were dropped). Within 1e-6 of the bound: animopt's verification slerps the
+  // normalized side with its own arithmetic.
   const double bound = 0.001 * r.reference_size, shell = 0.01 * r.reference_size;
   const independent::File in = independent::parse(std::vector<uint8_t>(glb.begin(), glb.end()));
   const independent::File out = independent::parse(one.bytes);
@@ -74,7 +72,7 @@ TEST(ManyAnimations, EveryClipWithinItsBoundAndTheSameBytesOnAnyThreadCount) {
   ASSERT_EQ(errors.size(), size_t(kClips));
   double largest = 0;
   for (size_t a = 0; a < errors.size(); ++a) {
-    EXPECT_LE(errors[a], bound * (1 + 1e-4)) << "animation " << a;
+    EXPECT_LE(errors[a], bound * (1 + 1e-6)) << "animation " << a;
     EXPECT_LE(r.animations[a].world.max_error, r.max_error * (1 + 1e-12)) << "animation " << a;
     largest = std::max(largest, errors[a]);
   }
