@@ -124,7 +124,7 @@ TEST_F(WorldPlannerChain, TheSearchHoldsTheBound) {
   // Both upper rotations keep 16 of 17 keys, the lower one 6, the static translation 1.
   EXPECT_EQ(keys, (std::vector<size_t>{16, 16, 6, 1}));
   EXPECT_EQ(plan.passes, 22);
-  EXPECT_NEAR(plan.error.max_error, 0.0091334045771809778, 1e-12);
+  EXPECT_NEAR(plan.error.max_error, 0.0091476559513398795, 1e-12);  // as stored (SHORT keys off unit length)
   EXPECT_NEAR(plan.tolerance[0], 0.0070498575040681653, 1e-15);
   EXPECT_NEAR(plan.tolerance[1], 0.013458818871402862, 1e-15);
   EXPECT_NEAR(plan.tolerance[2], 0.14804700758543146, 1e-14);
