@@ -67,8 +67,8 @@ set(ANIMOPT_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-init
 # only line is an #error, found before the system's. tests/layers/ shows both rules fail
 # a compile (and that the same probes compile with the allowed headers).
 set(ANIMOPT_LAYERS_DIR ${CMAKE_CURRENT_BINARY_DIR}/layers)
-set(ANIMOPT_CORE_HEADERS curve.h error.h parallel.h rotation.h sample.h simplify.h split.h status.h version.h
-                         world.h)
+set(ANIMOPT_CORE_HEADERS curve.h error.h export.h parallel.h rotation.h sample.h simplify.h split.h status.h
+                         version.h world.h)
 list(TRANSFORM ANIMOPT_CORE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/animopt/)
 file(GLOB_RECURSE ANIMOPT_GLTF_HEADERS CONFIGURE_DEPENDS include/animopt/gltf/*.h)
 # Every other public header is the pipeline's (new ones are picked up on configure).
@@ -133,6 +133,12 @@ function(animopt_layer name)
   endif()
   target_compile_options(animopt_${name} PRIVATE ${ANIMOPT_WARNINGS})
   set_target_properties(animopt_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # The shared libanimopt is made of these objects: only what ANIMOPT_API marks
+  # (include/animopt/export.h) is exported. The static build compiles them as before.
+  if(BUILD_SHARED_LIBS)
+    target_compile_definitions(animopt_${name} PRIVATE ANIMOPT_SHARED)
+    target_compile_options(animopt_${name} PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)
+  endif()
 endfunction()
 
 file(GLOB ANIMOPT_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)

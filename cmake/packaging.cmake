@@ -2,7 +2,7 @@
 #   bin/animopt                       the tool (exported as animopt::cli)
 #   lib/libanimopt.a                  the library: static by default; with
 #                                     BUILD_SHARED_LIBS=ON libanimopt.so.0.1 (SONAME), only
-#                                     the animopt namespace exported (animopt.map)
+#                                     the API exported (ANIMOPT_API, animopt.map)
 #   include/animopt/                  the public headers (no third-party type in them)
 #   lib/cmake/animopt/                animoptConfig.cmake, its version file, the exported
 #                                     targets and animopt_optimize_assets()
@@ -44,6 +44,8 @@ target_include_directories(animopt_library PUBLIC $<BUILD_INTERFACE:${ANIMOPT_IN
 target_compile_features(animopt_library PUBLIC cxx_std_17)
 target_link_libraries(animopt_library PUBLIC Threads::Threads PRIVATE meshoptimizer::meshoptimizer draco::draco_static)
 if(BUILD_SHARED_LIBS)
+  # Its users see the API's declarations with default visibility too (export.h).
+  target_compile_definitions(animopt_library INTERFACE ANIMOPT_SHARED)
   target_link_options(animopt_library PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/animopt.map
                       -Wl,--no-undefined)
   set_property(TARGET animopt_library APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/animopt.map)
@@ -76,9 +78,11 @@ file(RELATIVE_PATH ANIMOPT_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
 string(REGEX REPLACE "/$" "" ANIMOPT_PC_TO_PREFIX "${ANIMOPT_PC_TO_PREFIX}")
 set(pc_deps "$<TARGET_LINKER_FILE:draco::draco_static> -lmeshoptimizer -pthread")
 if(BUILD_SHARED_LIBS)
+  set(ANIMOPT_PC_CFLAGS " -DANIMOPT_SHARED")
   set(ANIMOPT_PC_LIBS "")
   set(ANIMOPT_PC_LIBS_PRIVATE "${pc_deps}")
 else()
+  set(ANIMOPT_PC_CFLAGS "")
   set(ANIMOPT_PC_LIBS "${pc_deps}")
   set(ANIMOPT_PC_LIBS_PRIVATE "")
 endif()

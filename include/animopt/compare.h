@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/options.h"
 #include "animopt/report.h"
@@ -37,9 +38,9 @@ struct CompareReport {
   std::vector<std::string> node_names;       // of the first file
 };
 
-CompareReport compareDocuments(const gltf::Document& first, const gltf::Document& second,
-                               const CompareOptions& options);
-std::string compareText(const CompareReport& report);
-std::string compareJson(const CompareReport& report);
+ANIMOPT_API CompareReport compareDocuments(const gltf::Document& first, const gltf::Document& second,
+                                           const CompareOptions& options);
+ANIMOPT_API std::string compareText(const CompareReport& report);
+ANIMOPT_API std::string compareJson(const CompareReport& report);
 
 }  // namespace animopt

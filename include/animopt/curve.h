@@ -10,6 +10,8 @@
 #include <memory>
 #include <vector>
 
+#include "animopt/export.h"
+
 namespace animopt {
 
 enum class Interpolation : uint8_t { kLinear, kStep, kCubicSpline };
@@ -26,7 +28,7 @@ enum class Path : uint8_t {
 // the same frames, and the stored (rounded) copies of a curve, hold them once. Reads
 // through a const object never copy; any write through a non-const one first makes
 // the times its own. Like std::vector<float> otherwise, and readable as one.
-class KeyTimes {
+class ANIMOPT_API KeyTimes {
  public:
   using value_type = float;
   using const_iterator = const float*;
@@ -94,12 +96,12 @@ struct Curve {
   }
 };
 
-const char* pathName(Path path);                    // "translation", "rotation", "scale", "weights"
-const char* interpolationName(Interpolation interp);  // "LINEAR", "STEP", "CUBICSPLINE"
+ANIMOPT_API const char* pathName(Path path);                    // "translation", "rotation", "scale", "weights"
+ANIMOPT_API const char* interpolationName(Interpolation interp);  // "LINEAR", "STEP", "CUBICSPLINE"
 
 // The curve made of keys `kept` (ascending indices into `curve`) with `interpolation`.
 // Values are copied bit-exact. From CUBICSPLINE to LINEAR/STEP only the key values are kept;
 // from LINEAR/STEP to CUBICSPLINE the tangents are zero.
-Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpolation interpolation);
+ANIMOPT_API Curve selectKeys(const Curve& curve, const std::vector<uint32_t>& kept, Interpolation interpolation);
 
 }  // namespace animopt

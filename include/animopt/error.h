@@ -2,6 +2,7 @@
 #pragma once
 
 #include "animopt/curve.h"
+#include "animopt/export.h"
 
 namespace animopt {
 
@@ -14,6 +15,6 @@ struct CurveError {
 // Evaluates both curves with their own interpolation at every key time of
 // `original` and, when subsamples_between_keys > 0, at that many evenly spaced points
 // strictly between consecutive original keys. Both need the same path, dimension and >= 1 key.
-CurveError measureCurveError(const Curve& original, const Curve& reduced, int subsamples_between_keys = 0);
+ANIMOPT_API CurveError measureCurveError(const Curve& original, const Curve& reduced, int subsamples_between_keys = 0);
 
 }  // namespace animopt

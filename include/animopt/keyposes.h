@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/options.h"
 
@@ -87,32 +88,32 @@ struct KeyposeResult {
 // frames (O(count n^2) steps for n frames; segment errors are cached, 8 bytes a pair
 // up to 4096 frames), each segment's error checked frame by frame until it exceeds
 // the step's bound: well under a second for a few hundred frames.
-Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOptions& options);
+ANIMOPT_API Result<KeyposeResult> extractKeyposes(const gltf::Document& doc, const KeyposeOptions& options);
 
 // The world error (model units) of animation `animation` rebuilt from the postures
 // at `frames` (ascending indices into the animation's frames), measured at every
 // frame: the measure reported for each level.
-double rebuildError(const gltf::Document& doc, uint32_t animation, const std::vector<uint32_t>& frames,
-                    double shell_distance);
+ANIMOPT_API double rebuildError(const gltf::Document& doc, uint32_t animation, const std::vector<uint32_t>& frames,
+                                double shell_distance);
 
 // Edits that turn each animation into its postures at `frames_per_animation[a]`
 // (every animated channel keyed at those frames' times, LINEAR), for saveFile.
-std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
-                                            const std::vector<std::vector<uint32_t>>& frames_per_animation);
+ANIMOPT_API std::vector<gltf::SamplerEdit> keyposeEdits(const gltf::Document& doc,
+                                                        const std::vector<std::vector<uint32_t>>& frames_per_animation);
 
 // The frame times of an animation: the sorted union of its channels' key times.
-std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation);
+ANIMOPT_API std::vector<double> animationFrames(const gltf::Document& doc, uint32_t animation);
 
 // "split" or "min-error".
-const char* selectionName(KeyposeSelection selection);
+ANIMOPT_API const char* selectionName(KeyposeSelection selection);
 
-std::string keyposesText(const KeyposeResult& result);
+ANIMOPT_API std::string keyposesText(const KeyposeResult& result);
 // The visual summary: per level a row of stick figures (joint world positions on the
 // plane of the two principal axes of the motion, bones as lines), each above a bar
 // for the time span it is shown in playback, on a shared time axis, the uniform
 // samples of the finest count below; self-contained SVG, and an HTML page with it.
-std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result);
-std::string keyposesHtml(const gltf::Document& doc, const KeyposeResult& result);
-std::string keyposesJson(const KeyposeResult& result);
+ANIMOPT_API std::string keyposesSvg(const gltf::Document& doc, const KeyposeResult& result);
+ANIMOPT_API std::string keyposesHtml(const gltf::Document& doc, const KeyposeResult& result);
+ANIMOPT_API std::string keyposesJson(const KeyposeResult& result);
 
 }  // namespace animopt

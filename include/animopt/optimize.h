@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/options.h"
 #include "animopt/report.h"
@@ -29,6 +30,6 @@ struct OptimizeResult {
 // where it does not hold, the channels above the failing nodes are tightened and
 // simplified again, until it holds (at worst with every key kept). Where it holds
 // with room to spare, all tolerances are loosened together while it still holds.
-OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions& options);
+ANIMOPT_API OptimizeResult optimizeDocument(const gltf::Document& doc, const OptimizeOptions& options);
 
 }  // namespace animopt

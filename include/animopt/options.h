@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/simplify.h"
 #include "animopt/status.h"
 
@@ -25,7 +26,7 @@ struct JointBound {
 };
 
 // A tolerance in model units: value, or value % of reference_size.
-double toModelUnits(const Tolerance& tolerance, double reference_size);
+ANIMOPT_API double toModelUnits(const Tolerance& tolerance, double reference_size);
 
 struct OptimizeOptions {
   // World-space bound (the default): at every original key time and 3 points between
@@ -98,29 +99,29 @@ struct OptimizeOptions {
 
 // The options that decide the result, canonical: "max-error 0.1%, shell-distance 1%"
 // (+ ", joint-error P=E", ", drop-rest-channels"), or the per-channel tolerances.
-std::string boundSpec(const OptimizeOptions& options);
+ANIMOPT_API std::string boundSpec(const OptimizeOptions& options);
 // What optimize writes as asset.generator: "animopt <version> (<boundSpec>)".
-std::string optimizeGenerator(const OptimizeOptions& options);
+ANIMOPT_API std::string optimizeGenerator(const OptimizeOptions& options);
 
 // Checks ranges; names the option. kUsage on failure.
-Status validateOptions(const OptimizeOptions& options);
+ANIMOPT_API Status validateOptions(const OptimizeOptions& options);
 
 // The presets of `optimize --preset`, world bounds in % of the reference size:
 // "film" 0.01%, "game" 0.1% (the default bound), "web" 0.5%. kUsage for another name.
-Result<Tolerance> presetBound(const std::string& name);
+ANIMOPT_API Result<Tolerance> presetBound(const std::string& name);
 // The presets' names, tightest first: "film", "game", "web".
-std::vector<std::string> presetNames();
+ANIMOPT_API std::vector<std::string> presetNames();
 // The default options with the preset's bound. kUsage for an unknown name.
-Result<OptimizeOptions> presetOptions(const std::string& name);
+ANIMOPT_API Result<OptimizeOptions> presetOptions(const std::string& name);
 
 // A length as the command line gives it: "0.002" (model units) or "0.1%" (of the
 // reference size); the whole string, finite, >= 0. kUsage naming `option` otherwise.
-Result<Tolerance> parseTolerance(const std::string& text, const std::string& option);
+ANIMOPT_API Result<Tolerance> parseTolerance(const std::string& text, const std::string& option);
 // The text parseTolerance reads back as the same tolerance: "0.1%", "0.002" (%.9g).
-std::string formatTolerance(const Tolerance& tolerance);
+ANIMOPT_API std::string formatTolerance(const Tolerance& tolerance);
 // --joint-error PATTERN=BOUND (the last '=' splits; the pattern is not empty), e.g.
 // "Hand*=0.05%". kUsage otherwise.
-Result<JointBound> parseJointBound(const std::string& text);
+ANIMOPT_API Result<JointBound> parseJointBound(const std::string& text);
 
 // The optimize command's options as the command line gives them (text where the
 // CLI takes text), each defaulting to OptimizeOptions' default.
@@ -156,6 +157,6 @@ struct OptimizeArguments {
 // --max-error, not both; --method lowe means --criterion lowe, and --criterion lowe
 // with another --method is kUsage; --criterion lowe alone chooses the split (rdp).
 // kUsage naming the option for a bad value.
-Result<OptimizeOptions> resolveOptions(const OptimizeArguments& arguments);
+ANIMOPT_API Result<OptimizeOptions> resolveOptions(const OptimizeArguments& arguments);
 
 }  // namespace animopt

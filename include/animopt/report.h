@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/options.h"
 #include "animopt/simplify.h"
@@ -14,7 +15,7 @@ namespace animopt {
 
 // "origin", "X shell point", "Y shell point", "Z shell point", "morph weights"
 // for ErrorSite::axis -1, 0, 1, 2, 3.
-const char* errorSiteName(int axis);
+ANIMOPT_API const char* errorSiteName(int axis);
 
 struct ChannelReport {
   uint32_t animation = 0;
@@ -121,16 +122,16 @@ struct OptimizeReport {
 
 // The report of an output that is the input as it was (saveFile's never_larger
 // fallback): every key kept, no error, and a warning that says why.
-void reportKeptInput(OptimizeReport* report);
+ANIMOPT_API void reportKeptInput(OptimizeReport* report);
 
 // Copies the output sizes of a save into the report, with a warning where old
 // animation data was left in place (SaveStats::dead_animation_bytes).
-void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);
+ANIMOPT_API void applySaveStats(const gltf::SaveStats& stats, const std::string& output, OptimizeReport* report);
 
 // Views of the report: the one-line summary, the -v table, the JSON report
 // (schema "animopt-report", version 1; see docs/report-schema.md).
-std::string reportSummary(const OptimizeReport& report);
-std::string reportTable(const OptimizeReport& report);
-std::string reportJson(const OptimizeReport& report);
+ANIMOPT_API std::string reportSummary(const OptimizeReport& report);
+ANIMOPT_API std::string reportTable(const OptimizeReport& report);
+ANIMOPT_API std::string reportJson(const OptimizeReport& report);
 
 }  // namespace animopt

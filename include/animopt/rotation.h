@@ -6,6 +6,8 @@
 
 #include <cstddef>
 
+#include "animopt/export.h"
+
 namespace animopt {
 
 // pi, the one definition for the library and its callers (degrees = radians * 180 / kPi).
@@ -13,7 +15,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Negates q[k] where dot(q[k], q[k-1]) < 0 so that neighbours lie on the same
 // hemisphere (the double cover q ~ -q). In place; count quaternions of 4 floats.
-void alignQuaternionSigns(float* quaternions, size_t count);
+ANIMOPT_API void alignQuaternionSigns(float* quaternions, size_t count);
 
 // Converts count quaternions (4 floats each, any length > 0; normalized here) into a
 // continuous axis-angle curve (4 floats each) in out_axis_angle. Signs are aligned
@@ -22,23 +24,23 @@ void alignQuaternionSigns(float* quaternions, size_t count);
 // axis keeps its direction from key to key (axis and angle negated together), so
 // there is no jump near 0 or 180 degrees. A curve that never leaves the identity
 // gets the axis (1, 0, 0).
-void quaternionsToAxisAngle(const float* quaternions, size_t count, float* out_axis_angle);
+ANIMOPT_API void quaternionsToAxisAngle(const float* quaternions, size_t count, float* out_axis_angle);
 
 // axis-angle (4 floats) to a unit quaternion (4 floats x, y, z, w).
-void axisAngleToQuaternion(const float* axis_angle, float* out_quaternion);
+ANIMOPT_API void axisAngleToQuaternion(const float* axis_angle, float* out_quaternion);
 
 // The rotation angle between two quaternions, 2*acos(|dot|) after normalizing
 // both, in radians in [0, pi]. Computed in double precision.
-double rotationAngle(const float* a, const float* b);
-double rotationAngle(const double* a, const double* b);
+ANIMOPT_API double rotationAngle(const float* a, const float* b);
+ANIMOPT_API double rotationAngle(const double* a, const double* b);
 
 // glTF LINEAR rotation: slerp along the short path from a to b at u in [0, 1];
 // out is normalized. Inputs need not be unit length.
-void slerp(const double* a, const double* b, double u, double* out);
+ANIMOPT_API void slerp(const double* a, const double* b, double u, double* out);
 
 // slerp(a, b, u) at many u: the part that depends on a and b alone (normalizing,
 // the angle, 1 / sin) done once. slerp() is this, so both give the same bits.
-class Slerp {
+class ANIMOPT_API Slerp {
  public:
   Slerp() = default;  // the identity at every u
   Slerp(const double* a, const double* b);

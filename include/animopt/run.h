@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/keyposes.h"
 #include "animopt/optimize.h"
@@ -54,7 +55,7 @@ struct RunResult {
 };
 
 // Reads a document; a failure's message starts with the path ("PATH: why").
-Result<gltf::Document> loadDocument(const std::string& path, const gltf::LoadOptions& options = {});
+ANIMOPT_API Result<gltf::Document> loadDocument(const std::string& path, const gltf::LoadOptions& options = {});
 
 // Loads `input`, optimizes it, applies Draco (options.draco), writes `output` (.gltf
 // with a .bin beside it, or .glb, by its extension) atomically, never larger than the
@@ -64,14 +65,15 @@ Result<gltf::Document> loadDocument(const std::string& path, const gltf::LoadOpt
 // write's failures as they come (a load failure names the input). Nothing is
 // written where the output fails; the page is written after the output. Lossy within
 // the bound (see optimizeDocument).
-Result<RunResult> optimizeFile(const std::string& input, const std::string& output, const RunOptions& options);
+ANIMOPT_API Result<RunResult> optimizeFile(const std::string& input, const std::string& output,
+                                           const RunOptions& options);
 
 // The same on a loaded document, in memory: the files saveFile would write as `name`
 // in `format`, never larger than doc's files (options.never_larger), and the report
 // page (options.html_path). options.draco is kUsage (Draco changes the document; use
 // optimizeFile); allow_overwrite_input and load are unused.
-Result<RunResult> optimizeMemory(const gltf::Document& doc, gltf::FileFormat format, const std::string& name,
-                                 const RunOptions& options);
+ANIMOPT_API Result<RunResult> optimizeMemory(const gltf::Document& doc, gltf::FileFormat format,
+                                             const std::string& name, const RunOptions& options);
 
 // `animopt copy`: the document without any change (also .gltf <-> .glb). kUsage for an
 // output that is not .gltf/.glb or that names the input; load (the curves are checked
@@ -82,16 +84,16 @@ struct CopyResult {
   uint64_t output_bytes = 0;  // all files written
   gltf::CompressedSplit compressed;  // compress: the output's views as stored and decoded
 };
-Result<CopyResult> copyFile(const std::string& input, const std::string& output,
-                            const gltf::LoadOptions& options = {}, bool compress = false);
+ANIMOPT_API Result<CopyResult> copyFile(const std::string& input, const std::string& output,
+                                        const gltf::LoadOptions& options = {}, bool compress = false);
 // The same in memory: a faithful copy of doc as `name` in `format`.
-Result<std::vector<gltf::OutputFile>> copyMemory(const gltf::Document& doc, gltf::FileFormat format,
-                                                 const std::string& name, bool compress = false);
+ANIMOPT_API Result<std::vector<gltf::OutputFile>> copyMemory(const gltf::Document& doc, gltf::FileFormat format,
+                                                             const std::string& name, bool compress = false);
 
 // `keyposes --gltf`: doc written to `path` with every animation reduced to its key
 // postures (the finest level of extractKeyposes with `options`, each animation in
 // turn); an animation whose extraction fails is written as it is.
-Status writeKeyposesFile(const gltf::Document& doc, const KeyposeOptions& options, const std::string& path);
+ANIMOPT_API Status writeKeyposesFile(const gltf::Document& doc, const KeyposeOptions& options, const std::string& path);
 
 // One file of a batch (optimize with several inputs or a folder).
 struct BatchRow {
@@ -111,13 +113,13 @@ struct BatchTotals {
 };
 
 // `file_count`: the files asked (rows can stop short after a failure).
-BatchTotals batchTotals(const std::vector<BatchRow>& rows, uint64_t file_count);
+ANIMOPT_API BatchTotals batchTotals(const std::vector<BatchRow>& rows, uint64_t file_count);
 // The table: one line a row (tab-separated: file, status, file bytes, animation bytes,
 // keys, world error as % of the reference size), then the totals' line.
-std::string batchTable(const std::vector<BatchRow>& rows, uint64_t file_count);
+ANIMOPT_API std::string batchTable(const std::vector<BatchRow>& rows, uint64_t file_count);
 // The batch report (schema "animopt-batch-report", version 1): {"files": [{input,
 // output, ok, error | report}], "totals": {files, failed, file_bytes_before, ...}},
 // each report as reportJson gives it.
-std::string batchReportJson(const std::vector<BatchRow>& rows, uint64_t file_count);
+ANIMOPT_API std::string batchReportJson(const std::vector<BatchRow>& rows, uint64_t file_count);
 
 }  // namespace animopt

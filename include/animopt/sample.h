@@ -2,6 +2,7 @@
 #pragma once
 
 #include "animopt/curve.h"
+#include "animopt/export.h"
 
 namespace animopt {
 
@@ -10,14 +11,14 @@ namespace animopt {
 // until the next key; LINEAR lerps (slerp for rotations); CUBICSPLINE is the Hermite
 // spline with tangents scaled by the key interval (rotations normalized).
 // Requires curve.keyCount() >= 1.
-void evaluateCurve(const Curve& curve, double t, double* out);
+ANIMOPT_API void evaluateCurve(const Curve& curve, double t, double* out);
 
 // Same, with the key interval k (t_k <= t <= t_{k+1}) already known: no search.
 // A t outside the interval gives the nearer end key's value; k >= keyCount() - 1 the last key's.
-void evaluateCurveInInterval(const Curve& curve, size_t k, double t, double* out);
+ANIMOPT_API void evaluateCurveInInterval(const Curve& curve, size_t k, double t, double* out);
 
 // The error between two values of a path, in the path's error units (see Path). A
 // value that is not a number is infinitely far (HUGE_VAL): no bound passes it.
-double valueError(Path path, uint32_t dimension, const double* a, const double* b);
+ANIMOPT_API double valueError(Path path, uint32_t dimension, const double* a, const double* b);
 
 }  // namespace animopt

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "animopt/curve.h"
+#include "animopt/export.h"
 
 namespace animopt {
 
@@ -85,7 +86,7 @@ struct SimplifyResult {
 // 2 log2(n) + 8 (balanced trees never are) split at their largest deviation among
 // their middle three quarters of keys, so a curve that would peel one key at a time
 // still takes O(n log n) time; O(n) extra memory. Lossy within tolerance.
-SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options);
+ANIMOPT_API SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options);
 
 // simplifyCurve for one curve at many tolerances. The key that splits a segment does
 // not depend on the tolerance, only whether the segment is accepted; so the whole
@@ -97,7 +98,7 @@ SimplifyResult simplifyCurve(const Curve& curve, const SimplifyOptions& options)
 // this criterion, but for split_order (empty) and, with measure false, max_error and
 // max_error_time (0). Building: O(n log n) time; it holds 4 bytes a key and refers
 // to `curve`, which must outlive it. simplify() may run on several threads at once.
-class CurveSimplifier {
+class ANIMOPT_API CurveSimplifier {
  public:
   // The tree of `curve`. The calls without a curve read it again: it must outlive
   // them. The calls with one take a curve equal to it, value for value (a caller
@@ -167,8 +168,8 @@ struct CubicFit {
 // + kCubicPaceKeys keys so far.
 constexpr double kCubicPaceSlack = 1.25;
 constexpr size_t kCubicPaceKeys = 32;
-CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum = 0.0,
-                        double tangent_limit = HUGE_VAL, size_t max_keys = SIZE_MAX,
-                        const std::vector<uint32_t>* pace = nullptr);
+ANIMOPT_API CubicFit fitCubicSpline(const Curve& curve, double tolerance, double tangent_quantum = 0.0,
+                                    double tangent_limit = HUGE_VAL, size_t max_keys = SIZE_MAX,
+                                    const std::vector<uint32_t>* pace = nullptr);
 
 }  // namespace animopt

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/options.h"
 #include "animopt/status.h"
@@ -60,16 +61,16 @@ struct SweepReport {
 };
 
 // The bounds a sweep runs at (see SweepOptions).
-std::vector<double> sweepBounds(const SweepOptions& options);
+ANIMOPT_API std::vector<double> sweepBounds(const SweepOptions& options);
 
 // Optimizes doc at every bound (in memory; nothing is written), each output sized as
 // it would be written under the input's name and format. kUsage for bad options.
-Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
+ANIMOPT_API Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
 
 // One row: what `animopt optimize` writes of doc with `optimize` (world bound forced
 // on) at `bound` (% of the reference size, or model units), sized as sweepDocument
 // sizes its rows.
-Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound);
+ANIMOPT_API Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound);
 
 // sweep --peers: gltfpack and gltf-transform resample, where they are on PATH, run on
 // `input` (the file doc was loaded from) at their defaults; each output, read with
@@ -79,18 +80,18 @@ Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& opti
 // 1e-9 of the reference size) with options.optimize, and that point recorded
 // (Peer::animopt_bytes). Returns warnings: no tool on PATH, or a tool that failed
 // (left out).
-std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
-                                       const gltf::LoadOptions& load, SweepReport* report,
-                                       const SweepOptions* options = nullptr);
+ANIMOPT_API std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
+                                                   const gltf::LoadOptions& load, SweepReport* report,
+                                                   const SweepOptions* options = nullptr);
 
 // A table, one row a bound; JSON (schema animopt-sweep, version 1: {"rows": [{tolerance,
 // keys, animation_bytes, file_bytes, max_error}, ...]} with tolerance and max_error in
 // % of the reference size); CSV with a header line; a self-contained SVG plot of
 // animation bytes (% of the input's) against the bound (log axis), the default
 // bound marked, peers as labelled points. Deterministic.
-std::string sweepText(const SweepReport& report);
-std::string sweepJson(const SweepReport& report);
-std::string sweepCsv(const SweepReport& report);
-std::string sweepSvg(const SweepReport& report);
+ANIMOPT_API std::string sweepText(const SweepReport& report);
+ANIMOPT_API std::string sweepJson(const SweepReport& report);
+ANIMOPT_API std::string sweepCsv(const SweepReport& report);
+ANIMOPT_API std::string sweepSvg(const SweepReport& report);
 
 }  // namespace animopt

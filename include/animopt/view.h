@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/status.h"
 
@@ -23,14 +24,14 @@ namespace animopt {
 // environment variable ANIMOPT_THREE_DIR when set and not empty, else the source
 // tree's tools/viewer/node_modules/three (fixed at compile time; scripts/setup
 // installs it).
-std::string defaultThreeDir();
+ANIMOPT_API std::string defaultThreeDir();
 
 // The three.js files the page needs, relative to the package folder.
-const std::vector<std::string>& threeFiles();
+ANIMOPT_API const std::vector<std::string>& threeFiles();
 
 // Checks that three_dir holds every file of threeFiles(). kUsage names the folder and
 // the first missing file.
-Status checkThreeDir(const std::string& three_dir);
+ANIMOPT_API Status checkThreeDir(const std::string& three_dir);
 
 struct ViewOptions {
   std::string three_dir = defaultThreeDir();  // the npm package `three`, 0.147.0
@@ -45,23 +46,24 @@ struct ViewOptions {
 // out_warnings (and on the page). Deterministic: the same inputs give the same bytes
 // (file names appear, folders do not). Failures: kUsage (three.js not found),
 // kInvalidInput (an image unreadable), or saveMemory's status.
-Result<std::vector<gltf::OutputFile>> viewPage(const gltf::Document& original, const gltf::Document& optimized,
-                                               const ViewOptions& options = {},
-                                               std::vector<std::string>* out_warnings = nullptr);
+ANIMOPT_API Result<std::vector<gltf::OutputFile>> viewPage(const gltf::Document& original,
+                                                           const gltf::Document& optimized,
+                                                           const ViewOptions& options = {},
+                                                           std::vector<std::string>* out_warnings = nullptr);
 
 // The folder the page goes to when none is given: beside the optimized file, its
 // name with the extension replaced by ".view" ("out/walker.glb" -> "out/walker.view").
-std::string defaultViewDir(const std::string& optimized_path);
+ANIMOPT_API std::string defaultViewDir(const std::string& optimized_path);
 
 // kOutputFailure when dir exists and is not a folder (checked before anything is
 // loaded or written).
-Status checkViewDir(const std::string& dir);
+ANIMOPT_API Status checkViewDir(const std::string& dir);
 
 // Writes files into dir, creating it (and its parents) when absent, each file
 // atomically, index.html last, so a page whose index.html is there is complete.
 // Refuses (kOutputFailure) when dir exists and is not a folder, and (kUsage) when a
 // file would replace one of `protect` (the inputs; also through links).
-Status writeViewPage(const std::string& dir, const std::vector<gltf::OutputFile>& files,
-                     const std::vector<std::string>& protect = {});
+ANIMOPT_API Status writeViewPage(const std::string& dir, const std::vector<gltf::OutputFile>& files,
+                                 const std::vector<std::string>& protect = {});
 
 }  // namespace animopt

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/report.h"
 
@@ -19,11 +20,11 @@ namespace animopt {
 // and the error at each original key. The same inputs give the same page but for the
 // run time (the element with id "run-time"). `edits`: what was written (none where
 // the output is the input as it was).
-std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::SamplerEdit>& edits,
-                       const OptimizeReport& report);
+ANIMOPT_API std::string reportHtml(const gltf::Document& doc, const std::vector<gltf::SamplerEdit>& edits,
+                                   const OptimizeReport& report);
 
 // `animopt inspect`: text, or JSON.
-std::string inspectText(const gltf::Document& doc);
-std::string inspectJson(const gltf::Document& doc);
+ANIMOPT_API std::string inspectText(const gltf::Document& doc);
+ANIMOPT_API std::string inspectJson(const gltf::Document& doc);
 
 }  // namespace animopt

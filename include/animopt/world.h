@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "animopt/curve.h"
+#include "animopt/export.h"
 
 namespace animopt {
 
@@ -93,9 +94,9 @@ struct WorldError {
 // Sample times: every key time of every channel of `a` and `b`, plus
 // options.subsamples points between consecutive ones. A node whose channel a
 // version lacks stays at its rest value there. Lossless for identical inputs (0).
-WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
-                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
-                             const WorldErrorOptions& options);
+ANIMOPT_API WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                                         const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                                         const WorldErrorOptions& options);
 
 // The first version's side of measureWorldError made once, for measuring one
 // animation against many versions of it (the planner's verifications): its key
@@ -116,30 +117,31 @@ struct WorldReference {
 
 // The reference of animation `a` on `sa` (node_map and options as measureWorldError
 // will get them), holding at most max_bytes of points (else not usable).
-WorldReference makeWorldReference(const Skeleton& sa, const std::vector<ChannelRef>& a, const std::vector<int>& node_map,
-                                  const WorldErrorOptions& options, size_t max_bytes);
+ANIMOPT_API WorldReference makeWorldReference(const Skeleton& sa, const std::vector<ChannelRef>& a,
+                                              const std::vector<int>& node_map, const WorldErrorOptions& options,
+                                              size_t max_bytes);
 
 // measureWorldError, with the first version's side read from `reference` (made by
 // makeWorldReference from the same sa, a and node_map) where it is usable, matches
 // options, and every key time of `b` is a key time of `a` (the sample times are
 // then the same); else measured as without it. The same result either way, bit for
 // bit.
-WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
-                             const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
-                             const WorldErrorOptions& options, const WorldReference* reference);
+ANIMOPT_API WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& a, const Skeleton& sb,
+                                         const std::vector<ChannelRef>& b, const std::vector<int>& node_map,
+                                         const WorldErrorOptions& options, const WorldReference* reference);
 
 // Forward kinematics building blocks. A pose is 10 doubles a node: translation (3),
 // rotation x y z w (4), scale (3), local to the parent.
-std::vector<double> restPose(const Skeleton& skeleton);
+ANIMOPT_API std::vector<double> restPose(const Skeleton& skeleton);
 // World matrices (16 doubles a node, column-major) of `pose`; nodes with a rest
 // matrix and animated == nullptr or animated[i] == 0 use that matrix.
-void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* animated, double* world);
+ANIMOPT_API void poseToWorld(const Skeleton& skeleton, const double* pose, const uint8_t* animated, double* world);
 // Point `axis` of a node with world matrix m: its origin (-1), or its shell point
 // along local X, Y or Z (0, 1, 2): the local point `offset` (units of that local
 // axis, from shellOffsets) along the axis, through m. It moves as a vertex of the
 // node's mesh would: with the node's rotation and translation, and its scale and its
 // ancestors' scale.
-void worldPoint(const double* m, int axis, double offset, double* out);
+ANIMOPT_API void worldPoint(const double* m, int axis, double offset, double* out);
 
 // Per node, 3 local offsets (X, Y, Z; in units of the node's local axes) that put
 // its shell points at `shell_distance` (model units) from its origin in the rest
@@ -149,14 +151,14 @@ void worldPoint(const double* m, int axis, double offset, double* out);
 // a pop-in), the length with the node's own scale 1 is used instead, and where that
 // is 0 too (an ancestor scaled to 0), 1 (the offset is the distance in the node's
 // units). Nodes with no scale and no matrix on them or above: exactly shell_distance.
-std::vector<double> shellOffsets(const Skeleton& skeleton, double shell_distance);
+ANIMOPT_API std::vector<double> shellOffsets(const Skeleton& skeleton, double shell_distance);
 
 // Rest-pose lever arms: per node, the largest distance from its world origin to
 // the world origin of itself or any descendant, plus `shell_distance` (model units).
-std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance);
+ANIMOPT_API std::vector<double> restLeverArms(const Skeleton& skeleton, double shell_distance);
 
 // Per node, the largest column norm of its parent's rest world matrix (1 for roots):
 // how much a local translation error of the node is magnified in world space.
-std::vector<double> parentWorldScales(const Skeleton& skeleton);
+ANIMOPT_API std::vector<double> parentWorldScales(const Skeleton& skeleton);
 
 }  // namespace animopt

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/status.h"
 
@@ -27,9 +28,9 @@ struct EmbeddedModel {
 // becomes a 1x1 grey PNG with a warning "<label> <file>: image <i> '<uri>': <why>;
 // shown grey". Deterministic (no folder appears). Failures: saveMemory's status, its
 // message prefixed with the file name.
-Result<EmbeddedModel> embeddedModel(const Document& doc, const std::string& label);
+ANIMOPT_API Result<EmbeddedModel> embeddedModel(const Document& doc, const std::string& label);
 
 // `text` as a JSON string literal, written as EmbeddedModel::json writes strings.
-std::string jsonString(const std::string& text);
+ANIMOPT_API std::string jsonString(const std::string& text);
 
 }  // namespace animopt::gltf

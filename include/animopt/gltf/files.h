@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/status.h"
 
 namespace animopt::gltf {
@@ -29,7 +30,7 @@ struct PercentDecoded {
 // (hex digits of either case). Any other byte passes as it is. Never fails: a
 // malformed escape is refused or kept per `malformed` and reported in
 // bad_escape_at either way.
-PercentDecoded percentDecode(const std::string& uri, MalformedEscape malformed = MalformedEscape::kRefuse);
+ANIMOPT_API PercentDecoded percentDecode(const std::string& uri, MalformedEscape malformed = MalformedEscape::kRefuse);
 
 // Where an image URI points, seen from the folder of the file that names it.
 enum class ImageLocation : uint8_t {
@@ -49,7 +50,7 @@ struct ImagePath {
 // Resolves image URI `uri` against folder `base_dir` ("" means the current folder):
 // only a relative name without ".." parts that stays inside the canonical folder
 // (links followed) is kInside. Reads nothing; never throws.
-ImagePath resolveImagePath(const std::string& base_dir, const std::string& uri);
+ANIMOPT_API ImagePath resolveImagePath(const std::string& base_dir, const std::string& uri);
 
 // The files besides `path` itself that loading it reads or that its output carries
 // along: every buffer whose URI is a relative file name (percent-decoded) and every
@@ -58,6 +59,6 @@ ImagePath resolveImagePath(const std::string& base_dir, const std::string& uri);
 // with the decoded name, so a relative `path` gives relative names (for the
 // depfiles of build systems). Only the GLB header and JSON chunk, or the .gltf text,
 // are read. Failures: kInvalidInput (unreadable, not a GLB or JSON object).
-Result<std::vector<std::string>> referencedFiles(const std::string& path);
+ANIMOPT_API Result<std::vector<std::string>> referencedFiles(const std::string& path);
 
 }  // namespace animopt::gltf

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "animopt/curve.h"
+#include "animopt/export.h"
 #include "animopt/status.h"
 #include "animopt/world.h"
 
@@ -22,7 +23,7 @@ namespace animopt::gltf {
 enum class FileFormat : uint8_t { kGltf, kGlb };
 
 // Output format from a file name: ".glb" -> kGlb, ".gltf" -> kGltf (case-insensitive).
-Result<FileFormat> formatFromPath(const std::string& path);
+ANIMOPT_API Result<FileFormat> formatFromPath(const std::string& path);
 
 struct Node {
   std::string name;                    // may be empty
@@ -61,7 +62,7 @@ struct Sampler {
 
 // Bytes that `keys` keys of this sampler take as stored: a float time and the
 // values in the output's component type (x3 for CUBICSPLINE) each.
-uint64_t storedKeyBytes(const Sampler& sampler, uint64_t keys, Interpolation interpolation);
+ANIMOPT_API uint64_t storedKeyBytes(const Sampler& sampler, uint64_t keys, Interpolation interpolation);
 
 struct Channel {
   uint32_t sampler = 0;  // index into Animation::samplers
@@ -105,7 +106,7 @@ struct CompressedSplit {
   uint64_t other_encoded = 0, other_decoded = 0;
 };
 
-class Document {
+class ANIMOPT_API Document {
  public:
   Document();
   ~Document();
@@ -152,11 +153,11 @@ class Document {
 
 // The node hierarchy and rest pose of doc for world-space measurement, with the
 // largest displacement of each morph target (from its POSITION accessor bounds).
-Skeleton skeletonOf(const Document& doc);
+ANIMOPT_API Skeleton skeletonOf(const Document& doc);
 
 // The channels of animation `animation` that target a node with a core path, each
 // pointing at its sampler's curve in doc (valid while doc lives).
-std::vector<ChannelRef> channelsOf(const Document& doc, size_t animation);
+ANIMOPT_API std::vector<ChannelRef> channelsOf(const Document& doc, size_t animation);
 
 struct LoadOptions {
   // Refuse, before allocating, a file whose loading would need more memory than
@@ -181,11 +182,11 @@ struct LoadOptions {
 // file open: a GLB's BIN chunk is not held in memory once the curves are decoded,
 // and saving reads it again from there (a file changed in place since loading is
 // then a kOutputFailure).
-Result<Document> loadFile(const std::string& path, const LoadOptions& options = {});
+ANIMOPT_API Result<Document> loadFile(const std::string& path, const LoadOptions& options = {});
 
 // The same from memory; external files are looked up in base_dir (empty: none allowed).
-Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir,
-                            const std::string& name, const LoadOptions& options = {});
+ANIMOPT_API Result<Document> loadMemory(const uint8_t* data, size_t size, const std::string& base_dir,
+                                        const std::string& name, const LoadOptions& options = {});
 
 // An EXT_meshopt_compression filter on a sampler's output values (the lossy part of
 // the compressed encoding; see animopt/gltf/meshopt_encode.h for the exact rules).
@@ -224,11 +225,11 @@ struct SamplerEdit {
 
 // What a value reads back as once stored as `type` (normalized for the integer
 // types, per the glTF spec; out-of-range values are clamped).
-float storedValue(float value, ComponentType type);
+ANIMOPT_API float storedValue(float value, ComponentType type);
 // storedValue of each of `count` values (the same bits; SHORT inline, for long curves).
-void storedValues(const float* values, size_t count, ComponentType type, float* out);
+ANIMOPT_API void storedValues(const float* values, size_t count, ComponentType type, float* out);
 // Bytes of one component of `type`.
-uint32_t componentBytes(ComponentType type);
+ANIMOPT_API uint32_t componentBytes(ComponentType type);
 
 struct SaveStats {
   uint64_t file_bytes = 0;       // all files written
@@ -275,9 +276,9 @@ struct SaveOptions {
 // the output's file name; its stem names the .bin of a .gltf. Stats of the files
 // returned go to *out_stats when given (an out-parameter rather than part of the
 // result: most callers want only the files).
-Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vector<SamplerEdit>& edits,
-                                           FileFormat format, const std::string& name,
-                                           const SaveOptions& options = {}, SaveStats* out_stats = nullptr);
+ANIMOPT_API Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vector<SamplerEdit>& edits,
+                                                       FileFormat format, const std::string& name,
+                                                       const SaveOptions& options = {}, SaveStats* out_stats = nullptr);
 
 // The curve that sampler `sampler` plays once saveMemory has written `edit` for it
 // and it is read back: the edit's kept keys of the sampler's curve (or its
@@ -286,11 +287,11 @@ Result<std::vector<OutputFile>> saveMemory(const Document& doc, const std::vecto
 // repaired, else the input's component). A drop gives a curve of no keys (the
 // sampler's path and dimension). For an edit saveMemory accepts (the edit must be
 // for this sampler).
-Curve editedCurve(const Sampler& sampler, const SamplerEdit& edit);
+ANIMOPT_API Curve editedCurve(const Sampler& sampler, const SamplerEdit& edit);
 
 // Writes bytes to path through a temporary file beside it and a rename: path holds
 // its old contents or all the new ones, never a part; no temporary file stays.
-Status writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
+ANIMOPT_API Status writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
 // KHR_draco_mesh_compression for triangle primitives without morph targets whose
 // accessors nothing else uses (see src/gltf/draco.cpp). Quantization bits per
@@ -312,22 +313,22 @@ struct DracoStats {
 
 // Re-encodes the document's qualifying primitives in place (the next save writes
 // them); everything else is left as it is.
-Status applyDraco(Document& doc, const DracoOptions& options, DracoStats* stats = nullptr);
+ANIMOPT_API Status applyDraco(Document& doc, const DracoOptions& options, DracoStats* stats = nullptr);
 
 // The positions a Draco stream decodes to (x, y, z per point) for the attribute of
 // unique id position_id. Never throws: malformed streams give kInvalidInput.
-Result<std::vector<float>> decodeDracoPositions(const uint8_t* data, size_t size, int position_id);
+ANIMOPT_API Result<std::vector<float>> decodeDracoPositions(const uint8_t* data, size_t size, int position_id);
 
 // Unlinks the temporary files of saveFile calls in progress. Async-signal-safe: for
 // a SIGINT/SIGTERM handler, so that an interrupted run leaves no stray files.
-void removeTemporaryFiles() noexcept;
+ANIMOPT_API void removeTemporaryFiles() noexcept;
 
 // Writes to path atomically: every file to a temporary beside its target, then all
 // renamed over their targets, the main file last. Refuses to write over the input
 // (also through a link) unless options.allow_overwrite_input; see SaveOptions for
 // never_larger and the generator. Image files a .gltf names by relative URI go
 // along when the output goes to another folder.
-Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
-                const SaveOptions& options = {}, SaveStats* out_stats = nullptr);
+ANIMOPT_API Status saveFile(const Document& doc, const std::vector<SamplerEdit>& edits, const std::string& path,
+                            const SaveOptions& options = {}, SaveStats* out_stats = nullptr);
 
 }  // namespace animopt::gltf

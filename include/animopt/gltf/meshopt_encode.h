@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "animopt/curve.h"
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/status.h"
 
@@ -20,13 +21,13 @@ namespace animopt::gltf {
 
 // Floats in one element of a sampler output of `path`: 4 (rotation), 1 (weights: the
 // accessor is SCALAR), else 3.
-uint32_t meshoptComponents(Path path);
+ANIMOPT_API uint32_t meshoptComponents(Path path);
 
 // Whether `filter` with `bits` may be written for a sampler of `path` played with
 // `interpolation`: kNone always; kQuaternion for rotations that are not CUBICSPLINE
 // (tangents are not unit quaternions), bits 4..16; kExponential for any path, bits
 // (mantissa) 1..24. kUsage naming the rule otherwise.
-Status checkMeshoptFilter(MeshoptFilter filter, int bits, Path path, Interpolation interpolation);
+ANIMOPT_API Status checkMeshoptFilter(MeshoptFilter filter, int bits, Path path, Interpolation interpolation);
 
 // The values a decoder yields for `value_count` floats stored with `filter` at
 // `bits`, in elements of `components` floats (4 for rotations, 3 for translations
@@ -38,8 +39,8 @@ Status checkMeshoptFilter(MeshoptFilter filter, int bits, Path path, Interpolati
 // meshopt_decodeFilterExp. kNone: a copy. Lossy (except kNone); exact, not an
 // estimate. The arguments must pass checkMeshoptFilter and value_count must be a
 // multiple of components.
-void meshoptFilterValues(const float* values, size_t value_count, uint32_t components, MeshoptFilter filter,
-                         int bits, float* out);
+ANIMOPT_API void meshoptFilterValues(const float* values, size_t value_count, uint32_t components, MeshoptFilter filter,
+                                     int bits, float* out);
 
 // Encoded bytes of a times accessor (`count` floats, mode ATTRIBUTES, byteStride 4,
 // no filter), as the writer would store them in a bufferView of their own: the
@@ -50,7 +51,7 @@ void meshoptFilterValues(const float* values, size_t value_count, uint32_t compo
 // share: the accessor's share of a view it shares with others (the writer puts all
 // times in one, and all values of one element size and filter in one): the stream's
 // bytes less its fixed part (meshoptStreamFixedBytes), which the view pays once.
-uint64_t meshoptTimesBytes(const float* times, size_t count, bool share = false);
+ANIMOPT_API uint64_t meshoptTimesBytes(const float* times, size_t count, bool share = false);
 
 // Encoded bytes of an output accessor of `value_count` floats in elements of
 // `components` floats, stored as `stored` (ignored with a filter: kQuaternion is
@@ -58,13 +59,13 @@ uint64_t meshoptTimesBytes(const float* times, size_t count, bool share = false)
 // writer's byteStride (the element's bytes where a multiple of 4, else 4: 1- and
 // 2-byte elements are packed 4 bytes a stride, the values padded to a multiple of
 // 4 bytes); like meshoptTimesBytes, the plain bytes where the stream is not smaller.
-uint64_t meshoptValuesBytes(const float* values, size_t value_count, uint32_t components, ComponentType stored,
-                            MeshoptFilter filter, int bits, bool share = false);
+ANIMOPT_API uint64_t meshoptValuesBytes(const float* values, size_t value_count, uint32_t components,
+                                        ComponentType stored, MeshoptFilter filter, int bits, bool share = false);
 
 // The byteStride the writer encodes such values with (see meshoptValuesBytes), and
 // the fixed part of one ATTRIBUTES stream of that stride: its header byte and its
 // tail (the last element, padded to at least 32 bytes).
-uint32_t meshoptValuesStride(uint32_t components, ComponentType stored, MeshoptFilter filter);
-uint64_t meshoptStreamFixedBytes(uint64_t stride);
+ANIMOPT_API uint32_t meshoptValuesStride(uint32_t components, ComponentType stored, MeshoptFilter filter);
+ANIMOPT_API uint64_t meshoptStreamFixedBytes(uint64_t stride);
 
 }  // namespace animopt::gltf
