@@ -52,15 +52,22 @@ if(BUILD_SHARED_LIBS)
 endif()
 set_target_properties(animopt_cli PROPERTIES EXPORT_NAME cli)
 
-install(TARGETS animopt_cli animopt_library EXPORT animoptTargets
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+# Two install components: "library" (the library, its headers, the CMake package and
+# pkg-config file) and "tool" (the tool, view's three.js, the man page). `cmake
+# --install` and the .deb take both; `--component library` installs a library built
+# alone (tests/package, step shared). The tool's imported target is in its own file,
+# which animoptConfig.cmake reads where it is installed.
+install(TARGETS animopt_library EXPORT animoptTargets COMPONENT library
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/animopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(TARGETS animopt_cli EXPORT animoptToolTargets COMPONENT tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/animopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT library
+        FILES_MATCHING PATTERN "*.h")
 
 set(ANIMOPT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/animopt)
-install(EXPORT animoptTargets NAMESPACE animopt:: DESTINATION ${ANIMOPT_CMAKE_DIR})
+install(EXPORT animoptTargets NAMESPACE animopt:: DESTINATION ${ANIMOPT_CMAKE_DIR} COMPONENT library)
+install(EXPORT animoptToolTargets NAMESPACE animopt:: DESTINATION ${ANIMOPT_CMAKE_DIR} COMPONENT tool)
 configure_package_config_file(cmake/animoptConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/generated/animoptConfig.cmake
                               INSTALL_DESTINATION ${ANIMOPT_CMAKE_DIR})
 # 0.x: a new minor version may change the API, so 0.1 accepts 0.1.*, not 0.2.
@@ -68,7 +75,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/generated/animoptCo
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/animoptConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/generated/animoptConfigVersion.cmake cmake/animoptAssets.cmake
-        DESTINATION ${ANIMOPT_CMAKE_DIR})
+        DESTINATION ${ANIMOPT_CMAKE_DIR} COMPONENT library)
 
 # pkg-config: relocatable (the prefix from the .pc file's own folder), so an unpacked
 # .deb or a copied prefix works as installed. A static library's users link its
@@ -89,7 +96,8 @@ endif()
 configure_file(cmake/animopt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc.in @ONLY)
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc
      INPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc.in)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+        COMPONENT library)
 
 # view's three.js files, in the npm package's layout (cli::threeDir finds them at
 # ../share/animopt/three from the executable). Skipped with a warning where
@@ -104,7 +112,7 @@ foreach(file build/three.min.js examples/js/loaders/GLTFLoader.js examples/js/co
     continue()
   endif()
   get_filename_component(folder ${file} DIRECTORY)
-  install(FILES ${three_source}/${file} DESTINATION ${ANIMOPT_THREE_INSTALL_DIR}/${folder})
+  install(FILES ${three_source}/${file} DESTINATION ${ANIMOPT_THREE_INSTALL_DIR}/${folder} COMPONENT tool)
 endforeach()
 
 # The man page, from --help (help2man: scripts/setup installs it).
@@ -117,7 +125,7 @@ if(ANIMOPT_HELP2MAN)
     DEPENDS animopt_cli ${CMAKE_CURRENT_SOURCE_DIR}/cmake/man.cmake
     COMMENT "Making the man page animopt.1 from --help" VERBATIM)
   add_custom_target(animopt_man ALL DEPENDS ${man_page})
-  install(FILES ${man_page} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${man_page} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tool)
 else()
   message(WARNING "animopt: help2man not found (scripts/setup installs it): no man page")
 endif()

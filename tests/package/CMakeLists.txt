@@ -1,7 +1,7 @@
 # Packaging (issue 25), label "package": the install, the CMake and pkg-config
 # consumers, the man page, animopt_optimize_assets with Ninja and the .deb, each from
-# this build tree (package_test.sh says what each asserts); and the depfiles and
-# reproducible outputs of the tool itself.
+# this build tree, and the shared library built apart (package_test.sh says what each
+# asserts); and the depfiles and reproducible outputs of the tool itself.
 set(TOOL $<TARGET_FILE:animopt_cli>)
 set(WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${WORK})
@@ -23,6 +23,13 @@ set_tests_properties(package.cmake package.pkgconfig package.assets PROPERTIES F
 # two do not share files, but both read the whole build tree; one after the other.
 set_tests_properties(package.deb PROPERTIES RESOURCE_LOCK animopt_install)
 set_tests_properties(package.install PROPERTIES RESOURCE_LOCK animopt_install)
+# The shared library: a second configure and build of the library alone, in WORK/shared
+# (its own folders: no lock; it reads the source tree only). Its two compile jobs are
+# counted (PROCESSORS), so ctest -j2 runs nothing beside it.
+add_test(NAME package.shared
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh shared ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${WORK})
+set_tests_properties(package.shared PROPERTIES LABELS package SKIP_RETURN_CODE 77 TIMEOUT 1200 PROCESSORS 2
+                     ENVIRONMENT "${package_env}")
 
 add_test(NAME package.depfile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/depfile_test.sh ${TOOL} ${PROJECT_SOURCE_DIR}/samples ${WORK})
 add_test(NAME package.reproducible

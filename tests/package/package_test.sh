@@ -12,6 +12,11 @@
 #              nothing to do after; a touched .bin rebuilds exactly its asset
 #   deb        cpack's .deb: its name and Depends:, unpacked with dpkg-deb -x into
 #              WORK (not installed), the unpacked tool optimizes and views a sample
+#   shared     the library alone configured with BUILD_SHARED_LIBS=ON in WORK/shared,
+#              built (target animopt_library only) and installed (component library);
+#              its SONAME, its exported names (the API of include/animopt only, their
+#              number), tests/consumer built with find_package and with pkg-config
+#              against it and run
 # Exits 77 (skipped) where ANIMOPT_PACKAGE_TESTS=skip (the sanitizer build).
 set -u
 step="$1"; build="$2"; source="$3"; work="$4"
@@ -42,7 +47,8 @@ install)
   cmake --install "$build" --prefix "$prefix" > "$work/install/log" || fail "cmake --install: $(tail -3 "$work/install/log")"
   for f in bin/animopt lib/libanimopt.a include/animopt/run.h include/animopt/gltf/gltf_io.h \
            lib/cmake/animopt/animoptConfig.cmake lib/cmake/animopt/animoptConfigVersion.cmake \
-           lib/cmake/animopt/animoptTargets.cmake lib/cmake/animopt/animoptAssets.cmake lib/pkgconfig/animopt.pc \
+           lib/cmake/animopt/animoptTargets.cmake lib/cmake/animopt/animoptToolTargets.cmake \
+           lib/cmake/animopt/animoptAssets.cmake lib/pkgconfig/animopt.pc \
            share/man/man1/animopt.1 share/animopt/three/build/three.min.js \
            share/animopt/three/examples/js/libs/draco/gltf/draco_decoder.js; do
     [[ -f "$prefix/$f" ]] || fail "$f is not installed"
@@ -193,6 +199,84 @@ deb)
   "$root/usr/bin/animopt" compare "$walker" "$work/deb/walker.glb" > /dev/null || fail "the unpacked tool's output is above the bound"
   view_from "$root/usr/bin/animopt" "$root/usr/share/animopt/three" "$work/deb/view"
   echo "deb: $(basename "$deb"), Depends: $depends"
+  ;;
+shared)
+  # A second build of the library, from the same source: its own folder, Ninja where
+  # there is one, ccache where there is one, only the library's target.
+  sb="$work/shared"; rm -rf "$sb"; mkdir -p "$sb"
+  options=(-DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DANIMOPT_BUILD_TESTS=OFF -DANIMOPT_BUILD_BENCH=OFF
+           -DANIMOPT_BUILD_SAMPLES=OFF)
+  command -v ninja > /dev/null && options+=(-G Ninja)
+  command -v ccache > /dev/null && options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  started=$SECONDS
+  cmake -S "$source" -B "$sb/build" "${options[@]}" > "$sb/configure.log" 2>&1 || fail "configure: $(tail -5 "$sb/configure.log")"
+  cmake --build "$sb/build" --target animopt_library -j "${ANIMOPT_SHARED_JOBS:-2}" > "$sb/build.log" 2>&1 ||
+    fail "build: $(grep -m5 -A3 'error' "$sb/build.log")"
+  built=$((SECONDS - started))
+  cmake --install "$sb/build" --prefix "$sb/prefix" --component library > "$sb/install.log" 2>&1 ||
+    fail "cmake --install --component library: $(tail -5 "$sb/install.log")"
+  lib="$sb/prefix/lib"
+  so="$lib/libanimopt.so.$version"; soname="libanimopt.so.${version%.*}"
+  [[ -f "$so" && ! -L "$so" ]] || fail "no $so: $(ls "$lib")"
+  [[ "$(readlink "$lib/$soname")" == "libanimopt.so.$version" ]] || fail "$soname is not a link to libanimopt.so.$version"
+  [[ "$(readlink "$lib/libanimopt.so")" == "$soname" ]] || fail "libanimopt.so is not a link to $soname"
+  [[ -e "$lib/libanimopt.a" || -e "$sb/prefix/bin/animopt" ]] && fail "the library component installed more than the library"
+  [[ "$(readelf -d "$so" | sed -n 's/.*(SONAME).*\[\(.*\)\]$/\1/p')" == "$soname" ]] ||
+    fail "SONAME: $(readelf -d "$so" | grep SONAME)"
+  # The exported names: the API of include/animopt, nothing of tinygltf, Draco,
+  # meshoptimizer, nlohmann-json or the standard library.
+  nm -D --defined-only -C "$so" | cut -d' ' -f3- | sort > "$sb/exported.txt"
+  exported=$(wc -l < "$sb/exported.txt")
+  grep -vE '^((typeinfo|typeinfo name|vtable) for )?animopt::' "$sb/exported.txt" > "$sb/foreign.txt" &&
+    fail "$(wc -l < "$sb/foreign.txt") exported names outside animopt, e.g. $(head -3 "$sb/foreign.txt")"
+  grep -iE '^animopt::.*(tinygltf|draco::|meshopt_|nlohmann|Eigen)[^(]*\(' "$sb/exported.txt" &&
+    fail "a third-party name is exported inside animopt"
+  headers=$(cat $(find "$sb/prefix/include/animopt" -name '*.h'))
+  # Each name (its last part before the parameters) is declared in a public header, and
+  # so is the class or namespace it is in.
+  undeclared=0
+  while IFS= read -r name; do
+    qualified=$(sed -E 's/^(typeinfo name|typeinfo|vtable) for //; s/\[abi:cxx11\]//g; s/\(.*//' <<< "$name")
+    identifier=${qualified##*::}
+    grep -qwF -- "$identifier" <<< "$headers" || { echo "not in include/animopt: $name"; undeclared=$((undeclared + 1)); }
+    scope=${qualified%::*}; scope=${scope##*::}
+    if [[ "$scope" != animopt && "$scope" != gltf ]]; then
+      grep -qE "(class|struct) (ANIMOPT_API )?$scope\b" <<< "$headers" || { echo "no class $scope in include/animopt: $name"; undeclared=$((undeclared + 1)); }
+    fi
+  done < "$sb/exported.txt"
+  [[ $undeclared == 0 ]] || fail "$undeclared exported names are not declared in include/animopt"
+  # Every function the headers mark ANIMOPT_API is exported.
+  missing=0
+  for function in $(grep -v '^#' <<< "$headers" | grep -oE 'ANIMOPT_API [^(;]*\(' | sed -E 's/\($//; s/.*[ *&]//' | sort -u); do
+    grep -qE "::$function(\[abi:cxx11\])?\(" "$sb/exported.txt" || { echo "not exported: $function"; missing=$((missing + 1)); }
+  done
+  [[ $missing == 0 ]] || fail "$missing functions of the API are not exported"
+  # The API's number of names (nm lists a constructor twice, its C1 and C2 forms): a
+  # change of the API changes it (then docs/packaging.md and this number).
+  expected=144
+  [[ $exported == "$expected" ]] || fail "$exported exported names, expected $expected (the API changed?)"
+  readelf -d "$so" | grep -q 'NEEDED.*libmeshoptimizer' || fail "libanimopt.so does not name libmeshoptimizer"
+  readelf -d "$so" | grep -qE 'NEEDED.*(draco|tinygltf)' && fail "libanimopt.so needs a shared Draco or tinygltf"
+  # tests/consumer on the shared library: with find_package, then with pkg-config.
+  cmake -S "$source/tests/consumer" -B "$sb/consumer" -DCMAKE_PREFIX_PATH="$sb/prefix" -DCMAKE_BUILD_TYPE=Release \
+    > "$sb/consumer.log" 2>&1 || fail "consumer configure: $(tail -5 "$sb/consumer.log")"
+  cmake --build "$sb/consumer" > "$sb/consumer-build.log" 2>&1 || fail "consumer build: $(tail -20 "$sb/consumer-build.log")"
+  readelf -d "$sb/consumer/animopt_consumer" | grep -qE "\(NEEDED\) +Shared library: \[$soname\]" ||
+    fail "the consumer does not need $soname: $(readelf -d "$sb/consumer/animopt_consumer" | grep NEEDED)"
+  ldd "$sb/consumer/animopt_consumer" | grep -qF "$so" || ldd "$sb/consumer/animopt_consumer" | grep -qF "$lib/$soname" ||
+    fail "the consumer does not load $lib/$soname: $(ldd "$sb/consumer/animopt_consumer" | grep animopt)"
+  "$sb/consumer/animopt_consumer" "$walker" "$sb/consumer/walker.glb" || fail "the consumer (find_package) exited $?"
+  export PKG_CONFIG_PATH="$lib/pkgconfig"
+  pkg-config --cflags animopt | grep -q -- -DANIMOPT_SHARED || fail "pkg-config --cflags: $(pkg-config --cflags animopt)"
+  # A shared library's users link it alone (its dependencies are in Libs.private).
+  read -ra libs <<< "$(pkg-config --libs animopt)"
+  [[ ${#libs[@]} == 2 && "${libs[1]}" == -lanimopt && "$(realpath "${libs[0]#-L}")" == "$(realpath "$lib")" ]] ||
+    fail "pkg-config --libs: $(pkg-config --libs animopt)"
+  # shellcheck disable=SC2046
+  c++ -std=c++17 -O1 "$source/tests/consumer/main.cpp" -o "$sb/pc-consumer" $(pkg-config --cflags --libs animopt) \
+    > "$sb/pc.log" 2>&1 || fail "pkg-config compile: $(tail -20 "$sb/pc.log")"
+  LD_LIBRARY_PATH="$lib" "$sb/pc-consumer" "$walker" "$sb/pc-walker.glb" || fail "the consumer (pkg-config) exited $?"
+  echo "shared: $soname, $exported names exported (the API), library built in ${built} s, the consumer runs on it"
   ;;
 *) fail "unknown step" ;;
 esac
