@@ -166,8 +166,7 @@ add_library(animopt::animopt ALIAS animopt)
 target_link_libraries(animopt INTERFACE animopt_pipeline animopt_gltf animopt_core)
 
 # The page of `animopt view`: src/pipeline/viewer/ becomes byte arrays in a generated
-# source (CMake runs again when one of those files changes); view.cpp looks for
-# three.js in tools/viewer by default (scripts/setup installs it there).
+# source (CMake runs again when one of those files changes).
 function(animopt_embed_viewer file symbol out_var)
   set(path ${CMAKE_CURRENT_SOURCE_DIR}/src/pipeline/viewer/${file})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
@@ -183,17 +182,21 @@ animopt_embed_viewer(viewer.js kViewerJs viewer_source)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_files.cpp.tmp "${viewer_source}}  // namespace animopt::detail\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_files.cpp.tmp ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_files.cpp COPYONLY)
 target_sources(animopt_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_files.cpp)
-set_source_files_properties(src/pipeline/view.cpp PROPERTIES
-  COMPILE_DEFINITIONS "ANIMOPT_THREE_DIR_DEFAULT=\"${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/node_modules/three\"")
 
 add_executable(animopt_cli src/cli/main.cpp src/cli/depfile.cpp)
 set_target_properties(animopt_cli PROPERTIES OUTPUT_NAME animopt)
 target_link_libraries(animopt_cli PRIVATE animopt::animopt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(animopt_cli PRIVATE ${ANIMOPT_WARNINGS})
-# Where an installed tool finds view's three.js: relative to its own folder.
+# Where view's three.js is found (animopt::defaultThreeDir): relative to the running
+# executable's folder, ../share/animopt/three installed; in the build tree,
+# share/animopt/three beside the tool, a link to the source tree's copy (scripts/setup).
+# No absolute path is compiled in, so the installed files do not depend on this tree.
 include(GNUInstallDirs)
 file(RELATIVE_PATH three_relative /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_DATADIR}/animopt/three)
-set_source_files_properties(src/cli/depfile.cpp PROPERTIES COMPILE_DEFINITIONS "ANIMOPT_THREE_RELATIVE=\"${three_relative}\"")
+set_source_files_properties(src/pipeline/view.cpp PROPERTIES COMPILE_DEFINITIONS "ANIMOPT_THREE_RELATIVE=\"${three_relative}\"")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/share/animopt)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/node_modules/three ${CMAKE_CURRENT_BINARY_DIR}/share/animopt/three
+     SYMBOLIC)
 
 # Install rules, the package config, pkg-config, the man page and the .deb.
 include(cmake/packaging.cmake)

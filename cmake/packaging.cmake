@@ -99,8 +99,8 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/animopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
         COMPONENT library)
 
-# view's three.js files, in the npm package's layout (cli::threeDir finds them at
-# ../share/animopt/three from the executable). Skipped with a warning where
+# view's three.js files, in the npm package's layout (animopt::defaultThreeDir finds
+# them at ../share/animopt/three from the executable). Skipped with a warning where
 # scripts/setup could not install three.
 set(three_source ${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/node_modules/three)
 set(ANIMOPT_THREE_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/animopt/three)

@@ -21,9 +21,13 @@
 namespace animopt {
 
 // Where the npm package `three` is looked for when no folder is given: the
-// environment variable ANIMOPT_THREE_DIR when set and not empty, else the source
-// tree's tools/viewer/node_modules/three (fixed at compile time; scripts/setup
-// installs it).
+// environment variable ANIMOPT_THREE_DIR when set and not empty; else, from the
+// running executable's folder (/proc/self/exe), ../share/animopt/three where it holds
+// threeFiles() (where `cmake --install` and the .deb put it, so a prefix or an
+// unpacked .deb works wherever it is); else share/animopt/three beside the
+// executable where that holds them (a build tree: configure links it to
+// tools/viewer/node_modules/three, which scripts/setup installs); else the first.
+// No path of the source or build tree is compiled in.
 ANIMOPT_API std::string defaultThreeDir();
 
 // The three.js files the page needs, relative to the package folder.

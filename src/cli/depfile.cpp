@@ -1,16 +1,8 @@
-// Depfiles and the installed files of `view` (see depfile.h).
+// Depfiles (see depfile.h).
 #include "depfile.h"
-
-#include <cstdlib>
-#include <filesystem>
 
 #include "animopt/gltf/files.h"
 #include "animopt/gltf/gltf_io.h"
-#include "animopt/view.h"
-
-#ifndef ANIMOPT_THREE_RELATIVE
-#define ANIMOPT_THREE_RELATIVE "../share/animopt/three"
-#endif
 
 namespace animopt::cli {
 
@@ -50,19 +42,6 @@ Status writeDepfile(const std::string& path, const std::vector<std::pair<std::st
   Result<std::string> text = depfileText(outputs_and_inputs);
   if (!text.ok()) return text.status();
   return gltf::writeFileAtomically(path, std::vector<uint8_t>(text->begin(), text->end()));
-}
-
-std::string threeDir() {
-  namespace fs = std::filesystem;
-  const char* env = std::getenv("ANIMOPT_THREE_DIR");
-  if (env && *env) return env;
-  std::error_code error;
-  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const std::string installed = (executable.parent_path() / ANIMOPT_THREE_RELATIVE).lexically_normal().string();
-    if (checkThreeDir(installed).ok()) return installed;
-  }
-  return defaultThreeDir();
 }
 
 }  // namespace animopt::cli

@@ -1,5 +1,4 @@
-// What the CLI tells build systems: depfiles (optimize --depfile) and where an
-// installed or unpacked tool finds the files of `view`.
+// What the CLI tells build systems: depfiles (optimize --depfile).
 #pragma once
 
 #include <string>
@@ -22,11 +21,5 @@ Result<std::string> depfileText(const std::vector<std::pair<std::string, std::st
 
 // depfileText written to `path` atomically (a temporary file renamed over it).
 Status writeDepfile(const std::string& path, const std::vector<std::pair<std::string, std::string>>& outputs_and_inputs);
-
-// The npm package three for `view` when --three is not given: $ANIMOPT_THREE_DIR when
-// set and not empty; else the copy installed beside the executable
-// (BINDIR/../share/animopt/three, ANIMOPT_THREE_RELATIVE) when it holds the files;
-// else animopt::defaultThreeDir() (the source tree's tools/viewer).
-std::string threeDir();
 
 }  // namespace animopt::cli

@@ -107,7 +107,7 @@ struct ViewCli {
   std::string original;
   std::string optimized;
   std::string out_dir;  // empty: beside the optimized file, its name with .view
-  std::string three;    // empty: animopt::cli::threeDir()
+  std::string three;    // empty: animopt::defaultThreeDir()
 };
 
 int fail(const Status& status) {
@@ -477,7 +477,7 @@ int runInspect(const InspectCli& cli) {
 
 int runView(const ViewCli& cli) {
   animopt::ViewOptions options;
-  options.three_dir = cli.three.empty() ? animopt::cli::threeDir() : cli.three;
+  options.three_dir = cli.three.empty() ? animopt::defaultThreeDir() : cli.three;
   const std::string dir = cli.out_dir.empty() ? animopt::defaultViewDir(cli.optimized) : cli.out_dir;
   Status status = animopt::checkViewDir(dir);
   if (!status.ok()) return fail(status);
@@ -726,7 +726,8 @@ int main(int argc, char** argv) {
                        "Folder of the page (created; default: beside OPTIMIZED, its name with .view)");
   view_cmd->add_option("--three", view.three,
                        "The npm package three 0.147.0 (default: $ANIMOPT_THREE_DIR, else ../share/animopt/three "
-                       "beside the executable, else the source tree's tools/viewer/node_modules/three)");
+                       "beside the executable, else share/animopt/three beside it: a build tree's link to "
+                       "tools/viewer/node_modules/three)");
 
   std::string max_memory;
   for (CLI::App* command : {optimize_cmd, copy_cmd, inspect_cmd, compare_cmd, keyposes_cmd, view_cmd})

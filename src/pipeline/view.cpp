@@ -21,8 +21,10 @@
 #include "animopt/gltf/embed.h"
 #include "animopt/version.h"
 
-#ifndef ANIMOPT_THREE_DIR_DEFAULT
-#define ANIMOPT_THREE_DIR_DEFAULT "tools/viewer/node_modules/three"
+// From the executable's folder to the installed three.js (CMakeLists.txt: from
+// CMAKE_INSTALL_BINDIR to CMAKE_INSTALL_DATADIR/animopt/three).
+#ifndef ANIMOPT_THREE_RELATIVE
+#define ANIMOPT_THREE_RELATIVE "../share/animopt/three"
 #endif
 
 namespace animopt {
@@ -62,7 +64,12 @@ bool sameFile(const std::string& a, const std::string& b) {
 std::string defaultThreeDir() {
   const char* env = std::getenv("ANIMOPT_THREE_DIR");
   if (env && *env) return env;
-  return ANIMOPT_THREE_DIR_DEFAULT;
+  std::error_code error;
+  const fs::path folder = fs::read_symlink("/proc/self/exe", error).parent_path();
+  if (error) return ANIMOPT_THREE_RELATIVE;
+  const std::string installed = (folder / ANIMOPT_THREE_RELATIVE).lexically_normal().string();
+  const std::string build_tree = (folder / "share/animopt/three").string();
+  return checkThreeDir(installed).ok() || !checkThreeDir(build_tree).ok() ? installed : build_tree;
 }
 
 const std::vector<std::string>& threeFiles() {

@@ -15,7 +15,7 @@ command -v node > /dev/null || { echo "skipped: no node"; exit 77; }
 [[ -d "$source/tools/browser/node_modules/playwright-core" ]] || { echo "skipped: no tools/browser/node_modules (scripts/setup)"; exit 77; }
 [[ -f "$source/tools/viewer/node_modules/three/build/three.min.js" ]] || { echo "skipped: no tools/viewer/node_modules (scripts/setup)"; exit 77; }
 if [[ "$mode" == shared && ! -d "$data" ]]; then echo "skipped: no $data"; exit 77; fi
-unset ANIMOPT_THREE_DIR  # the binary's default: the source tree's tools/viewer
+unset ANIMOPT_THREE_DIR  # the binary's default: build/share/animopt/three, configure's link to tools/viewer
 
 work="$work/view-$mode"
 rm -rf "$work"; mkdir -p "$work/shots"

@@ -4,7 +4,9 @@
 #   install    cmake --install into WORK/prefix; every file of the layout is there;
 #              each public header compiles alone against the standard library and
 #              the prefix (no third-party header reachable); find_package(animopt 0.2)
-#              is refused; the installed tool runs `view` with the prefix's three.js
+#              is refused; the installed tool runs `view` with the prefix's three.js;
+#              no installed file names the source tree, and a lone copy of the tool
+#              does not find three.js there
 #   cmake      tests/consumer built with find_package(animopt 0.1) on the prefix, run
 #   pkgconfig  the same program with pkg-config and one compiler command line, run
 #   man        the man page holds every command of --help and every option of each
@@ -26,6 +28,17 @@ fail() { echo "FAIL: $step: $*"; exit 1; }
 version=$(sed -n 's/.*kVersion = "\(.*\)".*/\1/p' "$source/include/animopt/version.h")
 walker="$source/samples/walker.glb"
 export PATH=/usr/bin:/bin:$PATH
+
+# no_source_path FILE...: no installed file names the source tree (or the build tree
+# inside it): the strings of each.
+no_source_path() {
+  local file
+  for file in "$@"; do
+    strings -a "$file" | grep -F "$source" > "$work/source-paths.txt" &&
+      fail "$file names the source tree: $(head -3 "$work/source-paths.txt")"
+  done
+  return 0
+}
 
 # view_from TOOL THREE_DIR OUT: `view` with no ANIMOPT_THREE_DIR finds three.js beside
 # the executable: a marker appended to that copy of three.min.js reaches the page.
@@ -96,7 +109,15 @@ install)
     fail "find_package(animopt 0.2) was accepted"
   grep -q "version: $version" "$work/install/v.log" || fail "find_package(animopt 0.2): $(cat "$work/install/v.log")"
   view_from "$prefix/bin/animopt" "$prefix/share/animopt/three" "$work/install/view"
-  echo "install: the layout is complete, $n public headers compile alone, 0.2 is refused, view runs"
+  # Nothing installed names the source or build tree; a copy of the tool alone (no
+  # share/ beside it) does not find the source tree's three.js, and says where it looked.
+  no_source_path "$prefix/bin/animopt" "$prefix/lib/libanimopt.a"
+  lone="$work/install/lone"; mkdir -p "$lone/bin"; cp "$prefix/bin/animopt" "$lone/bin/"
+  (unset ANIMOPT_THREE_DIR; cd / && "$lone/bin/animopt" view "$walker" "$walker" -o "$lone/view" > /dev/null 2> "$lone/err")
+  rc=$?
+  expected="error: three.js not found: $lone/share/animopt/three/build/three.min.js is missing"
+  [[ $rc == 1 && "$(cut -d' ' -f1-7 "$lone/err")" == "$expected" ]] || fail "a lone copy of the tool: exit $rc, $(cat "$lone/err")"
+  echo "install: the layout is complete, $n public headers compile alone, 0.2 is refused, view runs, no source path"
   ;;
 cmake)
   rm -rf "$work/consumer"
@@ -198,6 +219,7 @@ deb)
   (cd "$work/deb" && "$root/usr/bin/animopt" optimize "$walker" -o walker.glb -q) || fail "the unpacked tool exited $?"
   "$root/usr/bin/animopt" compare "$walker" "$work/deb/walker.glb" > /dev/null || fail "the unpacked tool's output is above the bound"
   view_from "$root/usr/bin/animopt" "$root/usr/share/animopt/three" "$work/deb/view"
+  no_source_path "$root/usr/bin/animopt" "$root/usr/lib/libanimopt.a"
   echo "deb: $(basename "$deb"), Depends: $depends"
   ;;
 shared)
@@ -256,6 +278,7 @@ shared)
   expected=144
   [[ $exported == "$expected" ]] || fail "$exported exported names, expected $expected (the API changed?)"
   readelf -d "$so" | grep -q 'NEEDED.*libmeshoptimizer' || fail "libanimopt.so does not name libmeshoptimizer"
+  no_source_path "$so"
   readelf -d "$so" | grep -qE 'NEEDED.*(draco|tinygltf)' && fail "libanimopt.so needs a shared Draco or tinygltf"
   # tests/consumer on the shared library: with find_package, then with pkg-config.
   cmake -S "$source/tests/consumer" -B "$sb/consumer" -DCMAKE_PREFIX_PATH="$sb/prefix" -DCMAKE_BUILD_TYPE=Release \
