@@ -1,5 +1,6 @@
-# Makes the man page animopt.1 from the tool's help (cmake -P, run by the build):
-#   cmake -DTOOL_DIR=DIR -DHELP2MAN=PATH -DOUT=animopt.1 -DVERSION=X.Y.Z -P man.cmake
+# Makes the man page animopt.1 from the tool's help (cmake -P, run by the build), and
+# animopt.1.gz beside it (gzip -n -9: no file name or time stored, reproducible):
+#   cmake -DTOOL_DIR=DIR -DHELP2MAN=PATH -DGZIP=PATH -DOUT=animopt.1 -DVERSION=X.Y.Z -P man.cmake
 # help2man writes NAME, SYNOPSIS, DESCRIPTION and OPTIONS from `animopt --help`; the
 # section COMMANDS holds every subcommand's `animopt COMMAND --help` as it prints it
 # (tests/package/man_test.sh checks that every command and option is there). The tool
@@ -36,4 +37,8 @@ execute_process(
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "help2man failed: ${rc}")
+endif()
+execute_process(COMMAND ${GZIP} -n -9 -c "${OUT}" OUTPUT_FILE "${OUT}.gz" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "gzip ${OUT} failed: ${rc}")
 endif()

@@ -9,7 +9,7 @@
 #   lib/pkgconfig/animopt.pc          for pkg-config
 #   share/animopt/three/              the three.js files of `view` (the page's own files
 #                                     are inside the tool), found beside the executable
-#   share/man/man1/animopt.1          the man page, made from --help by help2man
+#   share/man/man1/animopt.1.gz       the man page, made from --help by help2man (gzip -n -9)
 # CPack's DEB generator makes animopt_<version>_amd64.deb of the same files, its
 # Depends from dpkg-shlibdeps.
 include(GNUInstallDirs)
@@ -115,19 +115,23 @@ foreach(file build/three.min.js examples/js/loaders/GLTFLoader.js examples/js/co
   install(FILES ${three_source}/${file} DESTINATION ${ANIMOPT_THREE_INSTALL_DIR}/${folder} COMPONENT tool)
 endforeach()
 
-# The man page, from --help (help2man: scripts/setup installs it).
+# The man page, from --help (help2man: scripts/setup installs it), installed gzipped
+# as Debian's policy asks (gzip -n -9: no name or time in the header, so the same
+# page gives the same bytes); build/animopt.1 stays for reading and the tests.
 find_program(ANIMOPT_HELP2MAN help2man)
-if(ANIMOPT_HELP2MAN)
+find_program(ANIMOPT_GZIP gzip)
+if(ANIMOPT_HELP2MAN AND ANIMOPT_GZIP)
   set(man_page ${CMAKE_CURRENT_BINARY_DIR}/animopt.1)
-  add_custom_command(OUTPUT ${man_page}
+  add_custom_command(OUTPUT ${man_page} ${man_page}.gz
     COMMAND ${CMAKE_COMMAND} -DTOOL_DIR=$<TARGET_FILE_DIR:animopt_cli> -DHELP2MAN=${ANIMOPT_HELP2MAN}
-            -DOUT=${man_page} -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/man.cmake
+            -DGZIP=${ANIMOPT_GZIP} -DOUT=${man_page} -DVERSION=${PROJECT_VERSION}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/man.cmake
     DEPENDS animopt_cli ${CMAKE_CURRENT_SOURCE_DIR}/cmake/man.cmake
-    COMMENT "Making the man page animopt.1 from --help" VERBATIM)
-  add_custom_target(animopt_man ALL DEPENDS ${man_page})
-  install(FILES ${man_page} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tool)
+    COMMENT "Making the man page animopt.1 (and animopt.1.gz) from --help" VERBATIM)
+  add_custom_target(animopt_man ALL DEPENDS ${man_page} ${man_page}.gz)
+  install(FILES ${man_page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tool)
 else()
-  message(WARNING "animopt: help2man not found (scripts/setup installs it): no man page")
+  message(WARNING "animopt: help2man or gzip not found (scripts/setup installs help2man): no man page")
 endif()
 
 # The Debian package: `cpack -G DEB` in the build folder.

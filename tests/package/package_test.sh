@@ -9,7 +9,8 @@
 #              does not find three.js there
 #   cmake      tests/consumer built with find_package(animopt 0.1) on the prefix, run
 #   pkgconfig  the same program with pkg-config and one compiler command line, run
-#   man        the man page holds every command of --help and every option of each
+#   man        the man page holds every command of --help and every option of each;
+#              animopt.1.gz is the same page, gzip -n -9 (no name, no time)
 #   assets     animopt_optimize_assets() in a Ninja project: everything built once;
 #              nothing to do after; a touched .bin rebuilds exactly its asset
 #   deb        cpack's .deb: its name and Depends:, unpacked with dpkg-deb -x into
@@ -62,11 +63,13 @@ install)
            lib/cmake/animopt/animoptConfig.cmake lib/cmake/animopt/animoptConfigVersion.cmake \
            lib/cmake/animopt/animoptTargets.cmake lib/cmake/animopt/animoptToolTargets.cmake \
            lib/cmake/animopt/animoptAssets.cmake lib/pkgconfig/animopt.pc \
-           share/man/man1/animopt.1 share/animopt/three/build/three.min.js \
+           share/man/man1/animopt.1.gz share/animopt/three/build/three.min.js \
            share/animopt/three/examples/js/libs/draco/gltf/draco_decoder.js; do
     [[ -f "$prefix/$f" ]] || fail "$f is not installed"
   done
   [[ "$(ls "$prefix/include/animopt" | wc -l)" == "$(ls "$source/include/animopt" | wc -l)" ]] || fail "headers missing"
+  [[ -e "$prefix/share/man/man1/animopt.1" ]] && fail "the man page is installed uncompressed too"
+  cmp -s "$prefix/share/man/man1/animopt.1.gz" "$build/animopt.1.gz" || fail "the installed man page is not the build's"
   # The archive holds compiled code, not only GCC's LTO intermediate code (users link it
   # with any compiler and without the library's LTO): loadFile is a defined text symbol.
   nm -C "$prefix/lib/libanimopt.a" 2> /dev/null | grep -q " T animopt::gltf::loadFile(" ||
@@ -161,6 +164,13 @@ man)
     done
   done
   [[ "$(sed -n 's/^\.TH \([A-Z]*\) .*/\1/p' "$page")" == ANIMOPT ]] || fail "no .TH ANIMOPT line"
+  # The page installed: animopt.1.gz, the same text, as gzip -n -9 writes it: no file
+  # name (flags 0) and no time (mtime 0) in the header, maximum compression (XFL 2).
+  [[ -f "$page.gz" ]] || fail "no $page.gz"
+  gzip -t "$page.gz" || fail "$page.gz is not a valid gzip file"
+  cmp -s <(gzip -dc "$page.gz") "$page" || fail "$page.gz is not $page"
+  header=$(od -An -tu1 -N10 "$page.gz" | xargs)
+  [[ "$header" == "31 139 8 0 0 0 0 0 2 3" ]] || fail "$page.gz header: $header (expected no name, mtime 0, XFL 2, Unix)"
   grep -q "animopt $version" "$page" || fail "the man page does not name version $version"
   echo "man: $(wc -w <<< "$commands") commands and $checked options of --help are in the man page"
   ;;
@@ -213,7 +223,7 @@ deb)
      "animopt $version amd64" ]] || fail "control: $(dpkg-deb -f "$deb")"
   root="$work/deb/root"; dpkg-deb -x "$deb" "$root" || fail "dpkg-deb -x"
   for f in usr/bin/animopt usr/lib/libanimopt.a usr/include/animopt/run.h usr/lib/cmake/animopt/animoptConfig.cmake \
-           usr/lib/pkgconfig/animopt.pc usr/share/man/man1/animopt.1 usr/share/animopt/three/build/three.min.js; do
+           usr/lib/pkgconfig/animopt.pc usr/share/man/man1/animopt.1.gz usr/share/animopt/three/build/three.min.js; do
     [[ -f "$root/$f" ]] || fail "the package lacks /$f"
   done
   (cd "$work/deb" && "$root/usr/bin/animopt" optimize "$walker" -o walker.glb -q) || fail "the unpacked tool exited $?"
