@@ -285,7 +285,7 @@ shared)
   [[ $missing == 0 ]] || fail "$missing functions of the API are not exported"
   # The API's number of names (nm lists a constructor twice, its C1 and C2 forms): a
   # change of the API changes it (then docs/packaging.md and this number).
-  expected=144
+  expected=145
   [[ $exported == "$expected" ]] || fail "$exported exported names, expected $expected (the API changed?)"
   readelf -d "$so" | grep -q 'NEEDED.*libmeshoptimizer' || fail "libanimopt.so does not name libmeshoptimizer"
   no_source_path "$so"
