@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "animopt/export.h"
 #include "animopt/gltf/gltf_io.h"
 #include "animopt/options.h"
 #include "animopt/status.h"
@@ -66,24 +67,24 @@ struct SweepReport {
 };
 
 // The bounds a sweep runs at (see SweepOptions).
-std::vector<double> sweepBounds(const SweepOptions& options);
+ANIMOPT_API std::vector<double> sweepBounds(const SweepOptions& options);
 
 // Optimizes doc at every bound (in memory; nothing is written), each output sized as
 // it would be written under the input's name and format; then each row takes a
 // tighter row's output where that has fewer animation bytes (lowestEnvelope). kUsage
 // for bad options.
-Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
+ANIMOPT_API Result<SweepReport> sweepDocument(const gltf::Document& doc, const SweepOptions& options);
 
 // Rows by increasing tolerance, each as optimize wrote it at its own bound
 // (plan_percent == tolerance_percent): each row becomes the row of fewest animation
 // bytes among itself and the tighter ones (its own on ties), keeping its
 // tolerance_percent and own_animation_bytes. Afterwards animation_bytes never rises.
-void lowestEnvelope(std::vector<SweepRow>* rows);
+ANIMOPT_API void lowestEnvelope(std::vector<SweepRow>* rows);
 
 // One row: what `animopt optimize` writes of doc with `optimize` (world bound forced
 // on) at `bound` (% of the reference size, or model units), sized as sweepDocument
 // sizes its rows (plan_percent: the bound itself).
-Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound);
+ANIMOPT_API Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& optimize, Tolerance bound);
 
 // sweep --peers: gltfpack and gltf-transform resample, where they are on PATH, run on
 // `input` (the file doc was loaded from) at their defaults; each output, read with
@@ -93,9 +94,9 @@ Result<SweepRow> sweepRow(const gltf::Document& doc, const OptimizeOptions& opti
 // 1e-9 of the reference size) with options.optimize, and that point recorded
 // (Peer::animopt_bytes). Returns warnings: no tool on PATH, or a tool that failed
 // (left out).
-std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
-                                       const gltf::LoadOptions& load, SweepReport* report,
-                                       const SweepOptions* options = nullptr);
+ANIMOPT_API std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::string& input,
+                                                   const gltf::LoadOptions& load, SweepReport* report,
+                                                   const SweepOptions* options = nullptr);
 
 // A table, one row a bound; JSON (schema animopt-sweep, version 1: {"rows": [{tolerance,
 // keys, animation_bytes, file_bytes, max_error, kept_input, plan_bound,
@@ -103,9 +104,9 @@ std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::str
 // reference size); CSV with a header line; a self-contained SVG plot of
 // animation bytes (% of the input's) against the bound (log axis), the default
 // bound marked, peers as labelled points. Deterministic.
-std::string sweepText(const SweepReport& report);
-std::string sweepJson(const SweepReport& report);
-std::string sweepCsv(const SweepReport& report);
-std::string sweepSvg(const SweepReport& report);
+ANIMOPT_API std::string sweepText(const SweepReport& report);
+ANIMOPT_API std::string sweepJson(const SweepReport& report);
+ANIMOPT_API std::string sweepCsv(const SweepReport& report);
+ANIMOPT_API std::string sweepSvg(const SweepReport& report);
 
 }  // namespace animopt
