@@ -200,9 +200,10 @@ class Poser {
       }
     }
     // poseToWorld's arithmetic, on the moving nodes only; then as stored.
-    for (size_t i : moving_order_) nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_.data());
-    for (size_t i : moving_order_)
+    for (size_t i : moving_order_) {
+      nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_.data());
       nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_stored_.data(), stored_q_.data());
+    }
   }
 
   // Point `axis` (-1 origin, 0..2 shell point along local X/Y/Z at local `offset`,

@@ -94,17 +94,14 @@ std::vector<std::string> addSweepPeers(const gltf::Document& doc, const std::str
       if (row.ok()) {
         point.animopt_measured = true;
         point.animopt = row.value();
-        // On the curve as the sweep draws it: a sweep row within the peer's error that
-        // takes fewer animation bytes (its output holds the peer's error too).
-        for (const SweepRow& within : report->rows)
-          if (within.tolerance_percent <= point.animopt.tolerance_percent &&
-              within.animation_bytes < point.animopt.animation_bytes) {
-            const double tolerance = point.animopt.tolerance_percent;
-            const uint64_t own_bytes = point.animopt.own_animation_bytes;
-            point.animopt = within;
-            point.animopt.tolerance_percent = tolerance;
-            point.animopt.own_animation_bytes = own_bytes;
-          }
+        // On the curve as the sweep draws it: the sweep's rows within the peer's error and
+        // this point, through the same envelope (a tighter output with fewer bytes wins).
+        std::vector<SweepRow> within;
+        for (const SweepRow& r : report->rows)
+          if (r.tolerance_percent <= point.animopt.tolerance_percent) within.push_back(r);
+        within.push_back(point.animopt);
+        lowestEnvelope(&within);
+        point.animopt = within.back();
       } else {
         warnings.push_back(peer.label + ": animopt at its error: " + row.status().message());
       }
