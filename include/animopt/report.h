@@ -67,6 +67,7 @@ struct AnimationReport {
   uint64_t bytes_after = 0;   // filled by applySaveStats
   WorldErrorReport world;     // world_bound mode only
   int verify_passes = 0;      // world_bound mode: forward-kinematics verifications run
+  int verify_memo_hits = 0;   // world_bound mode: plans measured before, their error reused
   bool kept_layout = false;   // nothing took fewer bytes: written as it was
 };
 

@@ -59,6 +59,23 @@ void SimplifyCache::release() {
   results_.clear();
   held_ = 0;
   trees_.clear();
+  verified_.clear();
+  verified_bytes_ = 0;
+}
+
+const WorldError* SimplifyCache::findVerified(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = verified_.find(key);
+  return it == verified_.end() ? nullptr : &it->second;
+}
+
+void SimplifyCache::insertVerified(std::string key, const WorldError& error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const size_t bytes = key.size() + sizeof(WorldError) + error.node_max_error.size() * sizeof(double) +
+                       error.times.size() * sizeof(double) + error.time_max_error.size() * sizeof(float) +
+                       error.time_worst_node.size() * sizeof(int);
+  if (verified_bytes_ + bytes > kMaxVerifiedBytes) return;
+  if (verified_.emplace(std::move(key), error).second) verified_bytes_ += bytes;
 }
 
 void releaseFreeMemory() {

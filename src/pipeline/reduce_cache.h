@@ -14,6 +14,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <unordered_map>
 #include <tuple>
 #include <utility>
 
@@ -58,8 +60,18 @@ class SimplifyCache {
   // first use by the planner; see makeWorldReference).
   std::map<int, WorldReference> world_references;
 
+  // Verifications by what they measure (see WorldPlanner::verify): a plan measured
+  // before gives the same WorldError again, bit for bit (the measure is a pure
+  // function of the curves played). Held up to kMaxVerifiedBytes of keys and results.
+  const WorldError* findVerified(const std::string& key) const;
+  void insertVerified(std::string key, const WorldError& error);
+  int verified_hits = 0;
+
  private:
   static constexpr size_t kMaxKeys = size_t(1) << 24;
+  static constexpr size_t kMaxVerifiedBytes = size_t(32) << 20;
+  std::unordered_map<std::string, WorldError> verified_;
+  size_t verified_bytes_ = 0;
   using Key = std::tuple<size_t, uint64_t, int, bool, int>;
   static Key key(size_t sampler, double tolerance, Method method, bool cubic, int choice);
   mutable std::mutex mutex_;

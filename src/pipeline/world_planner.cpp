@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <iterator>
+#include <string>
 
 namespace animopt::pipeline {
 
@@ -126,6 +127,36 @@ std::vector<double> WorldPlanner::baseTolerances(const std::vector<uint8_t>& liv
 
 WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
                                 const std::vector<int>* choice_of) {
+  WorldErrorOptions with = world_options;
+  if (quick) with.subsamples = 0;
+  // What the measure reads, as bytes: the sample subdivision, and per sampler
+  // measured its storage choice, interpolation, kept keys and own curve (a fit, one
+  // key). The same bytes, the same curves played, the same WorldError.
+  std::string key;
+  if (!release_memory) {
+    auto put = [&key](const void* p, size_t n) { key.append(static_cast<const char*>(p), n); };
+    put(&with.subsamples, sizeof with.subsamples);
+    for (size_t s = 0; s < samplers; ++s) {
+      if (base[s] < 0 || results[s].kept.empty()) continue;  // not measured
+      const SimplifyResult& r = results[s];
+      const int forced = choice_of ? (*choice_of)[s] : -1;
+      const uint64_t head[4] = {s, storage[s].index(tolerance[s], forced), uint64_t(r.interpolation), r.kept.size()};
+      put(head, sizeof head);
+      put(r.kept.data(), r.kept.size() * sizeof(uint32_t));
+      const Curve& own = r.curve;
+      const uint64_t sizes[3] = {uint64_t(own.interpolation), own.times.size(), own.values.size()};
+      put(sizes, sizeof sizes);
+      put(own.times.data(), own.times.size() * sizeof(float));
+      put(own.values.data(), own.values.size() * sizeof(float));
+    }
+    if (const WorldError* known = cache->findVerified(key)) {
+      // Counted as measured work still (kRefineWork): the steps' limits stay those
+      // of the plan without the memo, so is the plan.
+      ++cache->verified_hits;
+      cache->verified_work += double(known->sample_count) * double(known->point_count);
+      return *known;
+    }
+  }
   if (release_memory) releaseFreeMemory();
   std::vector<const Curve*> curve_of(samplers, nullptr);
   std::vector<KeyView> view_of(samplers);
@@ -158,8 +189,6 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
           ChannelRef{channel.node, channel.path, curve_of[channel.sampler], view_of[channel.sampler]});
   ++passes;
   const auto start = std::chrono::steady_clock::now();
-  WorldErrorOptions with = world_options;
-  if (quick) with.subsamples = 0;
   auto reference = cache->world_references.find(with.subsamples);
   if (reference == cache->world_references.end())
     reference = cache->world_references
@@ -170,6 +199,7 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
   cache->verify_seconds += secondsSince(start);
   cache->verify_cpu_seconds += error.cpu_seconds;
   cache->verified_work += double(error.sample_count) * double(error.point_count);
+  if (!key.empty()) cache->insertVerified(std::move(key), error);
   return error;
 }
 

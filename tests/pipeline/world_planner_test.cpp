@@ -123,7 +123,10 @@ TEST_F(WorldPlannerChain, TheSearchHoldsTheBound) {
   for (const SimplifyResult& r : plan.simplified) keys.push_back(r.kept.size());
   // Both upper rotations keep 16 of 17 keys, the lower one 6, the static translation 1.
   EXPECT_EQ(keys, (std::vector<size_t>{16, 16, 6, 1}));
-  EXPECT_EQ(plan.passes, 22);
+  // 22 verifications asked for; 15 of them measure a plan measured before (the
+  // memo's: the same curves, the same error).
+  EXPECT_EQ(plan.passes, 7);
+  EXPECT_EQ(cache.verified_hits, 15);
   EXPECT_NEAR(plan.error.max_error, 0.0091476559513398795, 1e-12);  // as stored (SHORT keys off unit length)
   EXPECT_NEAR(plan.tolerance[0], 0.0070498575040681653, 1e-15);
   EXPECT_NEAR(plan.tolerance[1], 0.013458818871402862, 1e-15);
@@ -141,6 +144,7 @@ TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBound) {
   const uint64_t searched_bytes =
       estimatedAnimationBytes(animation, storage, searched.tolerance, searched.simplified);
   const WorldPlan before = searched;  // refine moves the results from its start
+  const int searched_hits = cache.verified_hits;
   WorldPlan refined = WorldPlanner(doc, 0, options, storage, bounds, &cache).refine(&searched);
   ASSERT_TRUE(refined.found);
   EXPECT_LE(refined.error.max_error, 0.01);
@@ -166,7 +170,9 @@ TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBound) {
   EXPECT_EQ(storage[1].choices[storage[1].pick(refined.tolerance[1])].type, gltf::ComponentType::kFloat);
   EXPECT_EQ(typeOf(2), gltf::ComponentType::kByte);
   EXPECT_EQ(refined.choice[3], -1);
-  EXPECT_EQ(refined.passes, 27);
+  // 27 asked for, 16 of them known.
+  EXPECT_EQ(refined.passes, 11);
+  EXPECT_EQ(cache.verified_hits - searched_hits, 16);
 }
 
 // --compress: step 5c prices candidates by their encoded bytes and may filter. The
@@ -182,6 +188,7 @@ TEST_F(WorldPlannerChain, CompressedPlansAreChosenByTheirEncodedBytes) {
   ASSERT_TRUE(searched.found);
   const gltf::Animation& animation = doc.animations()[0];
   const uint64_t searched_bytes = encodedAnimationBytes(animation, filtered, searched.tolerance, searched.simplified);
+  const int searched_hits = cache.verified_hits;
   WorldPlan refined = WorldPlanner(doc, 0, options, filtered, bounds, &cache).refine(&searched);
   ASSERT_TRUE(refined.found);
   EXPECT_LE(refined.error.max_error, 0.01);
@@ -203,7 +210,9 @@ TEST_F(WorldPlannerChain, CompressedPlansAreChosenByTheirEncodedBytes) {
   EXPECT_EQ(refined_bytes, 260u);
   EXPECT_EQ(keys, (std::vector<size_t>{17, 17, 17, 1}));
   EXPECT_EQ(bits, (std::vector<int>{10, 11, 10, 0}));
-  EXPECT_EQ(refined.passes, 28);
+  // 28 asked for, 13 of them known.
+  EXPECT_EQ(refined.passes, 15);
+  EXPECT_EQ(cache.verified_hits - searched_hits, 13);
   EXPECT_LT(refined_bytes, searched_bytes);
 }
 
@@ -219,11 +228,15 @@ TEST(WorldPlannerCompressed, OneKeyValuesAreRoundedWithinTheRoomLeft) {
   OptimizeOptions options = worldOptions();
   std::vector<SamplerStorage> filtered;
   for (const gltf::Sampler& sampler : doc.animations()[0].samplers) filtered.push_back(storageOf(sampler, true, true));
+  int hits[2] = {0, 0};  // refine's verifications of plans measured before
   auto plan = [&](bool compress) {
     options.compress = compress;
     SimplifyCache cache;
     WorldPlan searched = WorldPlanner(doc, 0, options, filtered, bounds, &cache).searchSplit();
-    return WorldPlanner(doc, 0, options, filtered, bounds, &cache).refine(&searched);
+    const int searched_hits = cache.verified_hits;
+    WorldPlan refined = WorldPlanner(doc, 0, options, filtered, bounds, &cache).refine(&searched);
+    hits[compress] = cache.verified_hits - searched_hits;
+    return refined;
   };
   const WorldPlan plain = plan(false), compressed = plan(true);
   ASSERT_TRUE(plain.found && compressed.found);
@@ -237,8 +250,11 @@ TEST(WorldPlannerCompressed, OneKeyValuesAreRoundedWithinTheRoomLeft) {
   std::memcpy(&x, &rounded.values[0], 4);
   EXPECT_EQ(x & 0x7fffu, 0u);  // 8 significand bits
   for (double e : compressed.error.node_max_error) EXPECT_LE(e, 0.01);
-  EXPECT_EQ(plain.passes, 27);
-  EXPECT_EQ(compressed.passes, 29);  // 5c priced by encoded bytes: one more; step 7's: one
+  // Asked for: 27 and 29 (5c priced by encoded bytes: one more; step 7's: one).
+  EXPECT_EQ(plain.passes + hits[0], 27);
+  EXPECT_EQ(compressed.passes + hits[1], 29);
+  EXPECT_EQ(plain.passes, 12);
+  EXPECT_EQ(compressed.passes, 16);
 }
 
 TEST_F(WorldPlannerChain, ATightBoundKeepsMoreKeysThanALooseOne) {
