@@ -33,9 +33,9 @@ void multiplyAffine(const double* a, const double* b, double* out) {
 // once, no square root), with multiplyAffine's products and sums but without the
 // local matrix in between. as_stored: q as it is, not normalized (what three.js and
 // glm::mat4_cast build: for |q|^2 = l2 the rotation part is I + l2 (R - I), R the
-// normalized q's matrix).
-inline void composeWorld(const double* parent, const double* t, const double* q, const double* s, double* out,
-                         bool as_stored = false) {
+// normalized q's matrix). localMatrix makes the local part (12 doubles: columns 0-2,
+// rotation times scale, then the translation), applyLocal the product.
+inline void localMatrix(const double* t, const double* q, const double* s, double* local, bool as_stored) {
   const double x = q[0], y = q[1], z = q[2], w = q[3];
   const double n2 = x * x + y * y + z * z + w * w;
   double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -46,10 +46,13 @@ inline void composeWorld(const double* parent, const double* t, const double* q,
     r[3] = k * (x * y - z * w), r[4] = 1 - k * (x * x + z * z), r[5] = k * (y * z + x * w);
     r[6] = k * (x * z + y * w), r[7] = k * (y * z - x * w), r[8] = 1 - k * (x * x + y * y);
   }
-  double local[12];  // columns 0-2 (rotation times scale), then the translation
   for (int c = 0; c < 3; ++c)
     for (int row = 0; row < 3; ++row) local[c * 3 + row] = r[c * 3 + row] * s[c];
   local[9] = t[0], local[10] = t[1], local[11] = t[2];
+}
+
+// parent * local (12 doubles: columns 0-2, then the translation) into out.
+inline void applyLocal(const double* parent, const double* local, double* out) {
   if (parent == nullptr) {
     for (int c = 0; c < 4; ++c) {
       for (int row = 0; row < 3; ++row) out[c * 4 + row] = local[c * 3 + row];
@@ -63,6 +66,13 @@ inline void composeWorld(const double* parent, const double* t, const double* q,
       out[c * 4 + row] = parent[row] * b[0] + parent[4 + row] * b[1] + parent[8 + row] * b[2] + (c == 3 ? parent[12 + row] : 0.0);
     out[c * 4 + 3] = c == 3 ? 1 : 0;
   }
+}
+
+inline void composeWorld(const double* parent, const double* t, const double* q, const double* s, double* out,
+                         bool as_stored = false) {
+  double local[12];  // columns 0-2 (rotation times scale), then the translation
+  localMatrix(t, q, s, local, as_stored);
+  applyLocal(parent, local, out);
 }
 
 // World matrix of node i (its parent's made already): its rest matrix where it has
@@ -148,6 +158,17 @@ class Poser {
       moving[i] = animated_[i] || (parent >= 0 && moving[size_t(parent)]);
       if (moving[i]) moving_order_.push_back(i);
     }
+    // A moving node that is not animated and has no rest matrix: its local part, both
+    // ways, made once (composeWorld's, from its rest values).
+    rest_local_.assign(n * 24, 0.0);
+    fixed_local_.assign(n, 0);
+    for (size_t i : moving_order_) {
+      if (animated_[i] || skeleton.has_matrix[i]) continue;
+      const double* p = &trs_[i * 10];
+      localMatrix(p, p + 3, p + 7, &rest_local_[i * 24], false);
+      localMatrix(p, &stored_q_[i * 4], p + 7, &rest_local_[i * 24 + 12], true);
+      fixed_local_[i] = 1;
+    }
   }
 
   // Cursors at the key interval holding t; pose() then walks forward from there.
@@ -201,6 +222,13 @@ class Poser {
     }
     // poseToWorld's arithmetic, on the moving nodes only; then as stored.
     for (size_t i : moving_order_) {
+      if (fixed_local_[i]) {
+        const int parent = skeleton_.parent[i];
+        applyLocal(parent < 0 ? nullptr : &world_[size_t(parent) * 16], &rest_local_[i * 24], &world_[i * 16]);
+        applyLocal(parent < 0 ? nullptr : &world_stored_[size_t(parent) * 16], &rest_local_[i * 24 + 12],
+                   &world_stored_[i * 16]);
+        continue;
+      }
       nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_.data());
       nodeWorld(skeleton_, i, trs_.data(), animated_.data(), world_stored_.data(), stored_q_.data());
     }
@@ -365,6 +393,8 @@ class Poser {
   std::vector<double> stored_q_;      // 4 per node: the rotation as a player that does not normalize uses it
   double stored_value_[4] = {0, 0, 0, 1};  // that of the rotation value just made (value_)
   std::vector<size_t> moving_order_;  // animated nodes and their descendants, parents first
+  std::vector<uint8_t> fixed_local_;  // per node: moving, its local part fixed (rest_local_)
+  std::vector<double> rest_local_;    // 24 per node: that local part normalized, then as stored
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
   std::vector<double> value_;

@@ -121,32 +121,18 @@ void keepEverything(const gltf::Animation& animation, const OptimizeOptions& opt
   if (options.world_bound) animation_report->world = WorldErrorReport{true};
 }
 
-// The world-bound plan of animation a: the search with the split, with optimal spans
-// too where options.method is kOptimal and verifications are cheap enough (the plan
-// of fewer estimated bytes wins, the first on ties), then the budget steps and
-// shared key times on the winner. passes counts every verification.
+// The world-bound plan of animation a: the search with the split (its step 4 tries
+// optimal spans and the cubic fits on its result), then the budget steps and shared
+// key times. passes counts every verification. (A second whole search with optimal
+// spans, the plan of fewer bytes kept, cost 31% of the time on the shared files,
+// walker and the 200-clip file, and saved nothing: without it their animation bytes
+// were 0.66% fewer in all, the most on one file +1.0%, pab_run 4,000 -> 4,040.)
 WorldPlan planWorld(const gltf::Document& doc, uint32_t a, const OptimizeOptions& options,
                     const std::vector<SamplerStorage>& storage, const WorldBounds& bounds, SimplifyCache* cache) {
-  const gltf::Animation& animation = doc.animations()[a];
   WorldPlan plan = WorldPlanner(doc, a, options, storage, bounds, cache).searchSplit();
-  const bool costly = budgetStepsTooCostly(plan.error);
-  if (options.method == Method::kOptimal && !plan.heavy && !costly) {
-    // Also the whole search with optimal spans: where errors pile up less, it
-    // goes further. The plan with fewer bytes (estimated) wins, the first on ties.
-    // Not where verifications are costly (step 4 of the first plan tries optimal
-    // spans).
-    WorldPlan other = WorldPlanner(doc, a, options, storage, bounds, cache).searchOptimal();
-    other.passes += plan.passes;
-    if (estimatedAnimationBytes(animation, storage, other.tolerance, other.simplified, &other.choice) <
-        estimatedAnimationBytes(animation, storage, plan.tolerance, plan.simplified, &plan.choice))
-      plan = std::move(other);
-    else plan.passes = other.passes;
-  }
-  // The budget steps and shared key times, on the winner only.
   WorldPlan refined = WorldPlanner(doc, a, options, storage, bounds, cache).refine(&plan);
   refined.passes += plan.passes;
-  plan = std::move(refined);
-  return plan;
+  return refined;
 }
 
 

@@ -289,8 +289,6 @@ void WorldPlanner::everyKey(std::vector<SimplifyResult>* out, std::vector<double
 
 WorldPlan WorldPlanner::searchSplit() { return search(Method::kRecursiveSplit); }
 
-WorldPlan WorldPlanner::searchOptimal() { return search(Method::kOptimal); }
-
 // Steps 1 to 4; the search runs `method`; with the split, kOptimal is then tried on
 // its result (step 4).
 WorldPlan WorldPlanner::search(Method method) {

@@ -142,11 +142,10 @@ bool budgetStepsTooCostly(const WorldError& error);
 std::vector<uint8_t> ancestorsOf(const Skeleton& skeleton, const std::vector<size_t>& nodes);
 
 // One plan of animation a. Construction derives each sampler's base tolerance from
-// the hierarchy (its share of the tightest chain it can move); then one of the three
+// the hierarchy (its share of the tightest chain it can move); then one of the two
 // entry points runs, once:
 //  - searchSplit: steps 1 to 4, the search reducing with the split (then step 4
 //    tries options.method and the cubic fits);
-//  - searchOptimal: steps 1 to 4, the search reducing with optimal spans;
 //  - refine(plan): from a plan searched before (its results moved from it), the
 //    budget steps 5a, 5b and the shared key times 6.
 // A search on quick verifications (key times only) ends with a full one.
@@ -157,7 +156,6 @@ class WorldPlanner {
                const std::vector<SamplerStorage>& storage, const WorldBounds& bounds, SimplifyCache* cache);
 
   WorldPlan searchSplit();
-  WorldPlan searchOptimal();
   WorldPlan refine(WorldPlan* start);
 
   // The base tolerance of sampler s (-1: not simplified), and whether it counts as

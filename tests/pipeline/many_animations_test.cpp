@@ -55,10 +55,10 @@ TEST(ManyAnimations, EveryClipWithinItsBoundAndTheSameBytesOnAnyThreadCount) {
   const OptimizeReport& r = one.report;
   ASSERT_EQ(r.animations.size(), size_t(kClips));
   EXPECT_EQ(r.keys_before, keys);
-  EXPECT_EQ(r.keys_after, 14816u);
+  EXPECT_EQ(r.keys_after, 14858u);
   EXPECT_EQ(r.animation_bytes_before, 336600u);
-  EXPECT_EQ(r.animation_bytes_after, 135552u);
-  EXPECT_EQ(one.bytes.size(), 434480u);
+  EXPECT_EQ(r.animation_bytes_after, 134540u);
+  EXPECT_EQ(one.bytes.size(), 429492u);
 
   // Every clip within the bound at its key times and 3 points between, as the
   // independent viewer plays both files (rotations normalized, and as stored, the way

@@ -142,12 +142,12 @@ TEST(Sweep, ALooserRowIsNeverLargerOnTheWalker) {
   const std::vector<SweepRow>& rows = swept->rows;
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_DOUBLE_EQ(rows[0].plan_percent, bounds[13]);
-  EXPECT_EQ(rows[0].own_animation_bytes, 26536u);
-  EXPECT_EQ(rows[0].animation_bytes, 26536u);
+  EXPECT_EQ(rows[0].own_animation_bytes, 26208u);
+  EXPECT_EQ(rows[0].animation_bytes, 26208u);
   EXPECT_DOUBLE_EQ(rows[1].tolerance_percent, bounds[14]);
   EXPECT_EQ(rows[1].own_animation_bytes, 27202u);  // optimize alone at 0.0251%
   EXPECT_DOUBLE_EQ(rows[1].plan_percent, bounds[13]);
-  EXPECT_EQ(rows[1].animation_bytes, 26536u);
+  EXPECT_EQ(rows[1].animation_bytes, 26208u);
   EXPECT_EQ(rows[1].file_bytes, rows[0].file_bytes);
   EXPECT_LE(rows[1].max_error, bounds[13] * (1 + 1e-9));
   // What optimize writes at the plan's bound, measured against the looser one.
