@@ -68,6 +68,7 @@ struct AnimationReport {
   WorldErrorReport world;     // world_bound mode only
   int verify_passes = 0;      // world_bound mode: forward-kinematics verifications run
   int verify_memo_hits = 0;   // world_bound mode: plans measured before, their error reused
+  int verify_partial = 0;     // world_bound mode: of verify_passes, those measured on some nodes only
   bool kept_layout = false;   // nothing took fewer bytes: written as it was
 };
 

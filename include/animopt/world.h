@@ -59,6 +59,12 @@ struct WorldErrorOptions {
   int subsamples = 3;           // evaluated points strictly between consecutive sample keys
   int threads = 1;              // 0: one per core; the result is the same for every count
   bool by_time = false;         // also fill WorldError's per-time arrays
+  // Per node of the first skeleton, or null (all): only these nodes' points are
+  // measured (and only they and their ancestors posed). node_max_error of the others is
+  // 0 and max, rms, p99 and worst cover the measured points only; each measured node's
+  // node_max_error is the one without it, bit for bit. sample_count and point_count
+  // stay those of the whole measure.
+  const std::vector<uint8_t>* only_nodes = nullptr;
 };
 
 // Where the error is measured: a node's origin (axis -1) or its shell point along
@@ -80,6 +86,7 @@ struct WorldError {
   size_t sample_count = 0;             // times
   size_t point_count = 0;              // points per time
   double cpu_seconds = 0.0;            // the measure's processor time, summed over its threads
+  bool partial = false;                // measured on WorldErrorOptions::only_nodes (see there)
   // With options.by_time: every sample time, the largest error there and the node
   // it is at (-1: none measured).
   std::vector<double> times;

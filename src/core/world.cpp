@@ -127,7 +127,9 @@ double distance3(const double* a, const double* b) {
 // normalize there).
 class Poser {
  public:
-  Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels)
+  // needed (optional, per node, closed under parents): only these nodes are posed, and
+  // only the channels on them read; the others' world matrices stay at rest.
+  Poser(const Skeleton& skeleton, const std::vector<ChannelRef>& channels, const uint8_t* needed = nullptr)
       : skeleton_(skeleton), channels_(channels), cursor_(channels.size(), 0), slerp_(channels.size()),
         slerp_key_(channels.size(), SIZE_MAX), flat_(channels.size()), trs_(restPose(skeleton)),
         world_(skeleton.nodeCount() * 16), world_stored_(skeleton.nodeCount() * 16),
@@ -137,6 +139,10 @@ class Poser {
     animated_.assign(n, 0);
     for (const ChannelRef& c : channels)
       if (animated(c)) animated_[size_t(c.node)] = 1;
+    read_.assign(channels.size(), 1);
+    if (needed)
+      for (size_t c = 0; c < channels.size(); ++c)
+        read_[c] = animated(channels[c]) && needed[size_t(channels[c].node)];
     size_t widest = 4;
     for (const ChannelRef& c : channels)
       if (c.curve) widest = std::max<size_t>(widest, c.curve->dimension);
@@ -156,7 +162,7 @@ class Poser {
       const size_t i = size_t(node);
       const int parent = skeleton.parent[i];
       moving[i] = animated_[i] || (parent >= 0 && moving[size_t(parent)]);
-      if (moving[i]) moving_order_.push_back(i);
+      if (moving[i] && (needed == nullptr || needed[i])) moving_order_.push_back(i);
     }
     // A moving node that is not animated and has no rest matrix: its local part, both
     // ways, made once (composeWorld's, from its rest values).
@@ -175,7 +181,7 @@ class Poser {
   void seek(double t) {
     for (size_t c = 0; c < channels_.size(); ++c) {
       const ChannelRef& channel = channels_[c];
-      if (!animated(channel)) continue;
+      if (!animated(channel) || !read_[c]) continue;
       const size_t n = keyCount(channel);
       size_t after = 0;  // the first key after t (upper bound)
       if (channel.view.kept == nullptr) {
@@ -202,7 +208,7 @@ class Poser {
     for (auto& w : weights_) w.clear();
     for (size_t c = 0; c < channels_.size(); ++c) {
       const ChannelRef& channel = channels_[c];
-      if (!animated(channel)) continue;
+      if (!animated(channel) || !read_[c]) continue;
       const Curve& curve = *channel.curve;
       if (channel.view.kept != nullptr) poseView(c, t);
       else poseCurve(c, t);
@@ -394,6 +400,7 @@ class Poser {
   double stored_value_[4] = {0, 0, 0, 1};  // that of the rotation value just made (value_)
   std::vector<size_t> moving_order_;  // animated nodes and their descendants, parents first
   std::vector<uint8_t> fixed_local_;  // per node: moving, its local part fixed (rest_local_)
+  std::vector<uint8_t> read_;         // per channel: read by pose (on a needed node)
   std::vector<double> rest_local_;    // 24 per node: that local part normalized, then as stored
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;
@@ -641,6 +648,21 @@ class WorldMeasure {
         offsets_(reference ? reference->offsets : shellOffsets(sa, options.shell_distance)),
         weighted_(weightedNodes(n_, a, node_map)),
         times_(reference ? reference->times : sampleTimes(a, b, options.subsamples)) {
+    if (options.only_nodes) {
+      // The measured nodes asked for and their ancestors, in each skeleton.
+      const std::vector<uint8_t>& only = *options.only_nodes;
+      needed_a_.assign(n_, 0);
+      needed_b_.assign(sb.nodeCount(), 0);
+      auto mark = [](const Skeleton& sk, std::vector<uint8_t>& needed, int node) {
+        for (int i = node; i >= 0 && size_t(i) < sk.nodeCount() && !needed[size_t(i)]; i = sk.parent[size_t(i)])
+          needed[size_t(i)] = 1;
+      };
+      for (size_t i = 0; i < n_ && i < only.size(); ++i) {
+        if (!only[i]) continue;
+        mark(sa, needed_a_, int(i));
+        if (i < node_map.size()) mark(sb, needed_b_, node_map[i]);
+      }
+    }
     chunks_ = (times_.size() + kChunk - 1) / kChunk;
     per_time_ = measured_.size() * (options_.shell_distance > 0 ? 4 : 1) + weighted_.size();
     const size_t total = times_.size() * per_time_;
@@ -691,8 +713,10 @@ class WorldMeasure {
     part.node_max.assign(n_, 0.0);
     // With a reference, the first version is read from it and not posed.
     std::optional<Poser> pa;
-    Poser pb(sb_, b_);
-    if (!reference_) pa.emplace(sa_, a_), pa->seek(times_[c * kChunk]);
+    const uint8_t* only = options_.only_nodes ? options_.only_nodes->data() : nullptr;
+    const size_t only_size = options_.only_nodes ? options_.only_nodes->size() : 0;
+    Poser pb(sb_, b_, only ? needed_b_.data() : nullptr);
+    if (!reference_) pa.emplace(sa_, a_, only ? needed_a_.data() : nullptr), pa->seek(times_[c * kChunk]);
     pb.seek(times_[c * kChunk]);
     const size_t per_node = options_.shell_distance > 0 ? 4 : 1;
     size_t index = 0;         // of the value: time index * per_time + point
@@ -732,6 +756,10 @@ class WorldMeasure {
       pb.pose(t);
       const double* known = reference_ ? &reference_->points[ti * measured_.size() * per_node * 6] : nullptr;
       for (size_t i : measured_) {
+        if (only && (i >= only_size || !only[i])) {
+          if (known) known += per_node * 6;
+          continue;
+        }
         const size_t j = size_t(node_map_[i]);
         for (int axis = -1; axis < 3; ++axis) {
           if (axis >= 0 && options_.shell_distance <= 0) break;
@@ -753,6 +781,7 @@ class WorldMeasure {
         }
       }
       for (size_t i : weighted_) {
+        if (only && (i >= only_size || !only[i])) continue;
         const std::vector<double>& wa = pa->weights(i);
         const std::vector<double>& wb = pb.weights(size_t(node_map_[i]));
         const std::vector<double>& d = sa_.morph_displacement.size() > i ? sa_.morph_displacement[i] : std::vector<double>();
@@ -835,6 +864,7 @@ class WorldMeasure {
   const std::vector<double> offsets_;  // shellOffsets, 3 a node
   const std::vector<size_t> weighted_;
   const std::vector<double> times_;
+  std::vector<uint8_t> needed_a_, needed_b_;  // with options.only_nodes: the nodes posed
   size_t chunks_ = 0, per_time_ = 0, stride_ = 1;
   std::vector<float> all_;  // the squared errors the percentile is taken from
   std::vector<WorldPart> parts_;
@@ -870,6 +900,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
   if (!referenceApplies(reference, b, options)) return measureWorldError(sa, a, sb, b, node_map, options);
   WorldError result;
   result.node_max_error.assign(sa.nodeCount(), 0.0);
+  result.partial = options.only_nodes != nullptr;
   WorldMeasure(sa, a, sb, b, node_map, options, result, reference).run();
   return result;
 }
@@ -879,6 +910,7 @@ WorldError measureWorldError(const Skeleton& sa, const std::vector<ChannelRef>& 
                              const WorldErrorOptions& options) {
   WorldError result;
   result.node_max_error.assign(sa.nodeCount(), 0.0);
+  result.partial = options.only_nodes != nullptr;
   WorldMeasure(sa, a, sb, b, node_map, options, result).run();
   return result;
 }

@@ -159,6 +159,7 @@ void planWorldBound(const gltf::Document& doc, uint32_t a, const OptimizeOptions
   animation_report->world = worldReport(doc, plan.error);
   animation_report->verify_passes = plan.passes;
   animation_report->verify_memo_hits = cache.verified_hits;
+  animation_report->verify_partial = cache.partial_passes;
 }
 
 // Per-path mode: each sampler at the tightest tolerance of its channels' paths.

@@ -61,6 +61,7 @@ void SimplifyCache::release() {
   trees_.clear();
   verified_.clear();
   verified_bytes_ = 0;
+  bases.clear();
 }
 
 const WorldError* SimplifyCache::findVerified(const std::string& key) const {
@@ -74,8 +75,14 @@ void SimplifyCache::insertVerified(std::string key, const WorldError& error) {
   const size_t bytes = key.size() + sizeof(WorldError) + error.node_max_error.size() * sizeof(double) +
                        error.times.size() * sizeof(double) + error.time_max_error.size() * sizeof(float) +
                        error.time_worst_node.size() * sizeof(int);
+  const auto it = verified_.find(key);
+  if (it != verified_.end()) {
+    if (it->second.partial && !error.partial) it->second = error;  // the whole measure replaces a partial one
+    return;
+  }
   if (verified_bytes_ + bytes > kMaxVerifiedBytes) return;
-  if (verified_.emplace(std::move(key), error).second) verified_bytes_ += bytes;
+  verified_.emplace(std::move(key), error);
+  verified_bytes_ += bytes;
 }
 
 void releaseFreeMemory() {

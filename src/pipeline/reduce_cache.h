@@ -63,9 +63,22 @@ class SimplifyCache {
   // Verifications by what they measure (see WorldPlanner::verify): a plan measured
   // before gives the same WorldError again, bit for bit (the measure is a pure
   // function of the curves played). Held up to kMaxVerifiedBytes of keys and results.
+  // A partial measure (WorldError::partial: its nodes' errors whole, its totals not)
+  // is held until the whole one of the same plan replaces it.
   const WorldError* findVerified(const std::string& key) const;
   void insertVerified(std::string key, const WorldError& error);
   int verified_hits = 0;
+  // The last plans measured (at most kBases), each sampler's part of its key (see
+  // WorldPlanner::verify) and its nodes' errors: a plan that differs from one of
+  // them in a few samplers is measured on the nodes those move only.
+  struct Basis {
+    int subsamples = 0;
+    std::vector<std::string> parts;  // per sampler
+    std::vector<double> node_max_error;
+  };
+  static constexpr size_t kBases = 4;
+  std::vector<Basis> bases;
+  int partial_passes = 0;  // verifications measured on some nodes only
 
  private:
   static constexpr size_t kMaxKeys = size_t(1) << 24;

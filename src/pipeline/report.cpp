@@ -104,10 +104,10 @@ std::string reportTable(const OptimizeReport& r) {
   if (r.world_bound) {
     out += format("  world bound %.6g, shell distance %.6g\n", r.max_error, r.shell_distance);
     for (const AnimationReport& a : r.animations)
-      out += format("  %s: world error max %.4g, rms %.4g, p99 %.4g at node %d '%s' (%s), t=%.4f s; %d verifications (%d more known)\n",
+      out += format("  %s: world error max %.4g, rms %.4g, p99 %.4g at node %d '%s' (%s), t=%.4f s; %d verifications (%d of them on some nodes; %d more known)\n",
                     animationLabel(a.index, a.name).c_str(), a.world.max_error, a.world.rms_error, a.world.p99_error,
                     a.world.node, a.world.node_name.c_str(), errorSiteName(a.world.axis), a.world.time, a.verify_passes,
-                    a.verify_memo_hits);
+                    a.verify_partial, a.verify_memo_hits);
   }
   out += "  animation                         path         channels   keys before    keys after   max error (tolerance)\n";
   for (const AnimationReport& a : r.animations) {

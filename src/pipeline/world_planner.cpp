@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <iterator>
+#include <optional>
 #include <string>
 
 namespace animopt::pipeline {
@@ -75,6 +76,14 @@ WorldPlanner::WorldPlanner(const gltf::Document& doc, uint32_t a, const Optimize
   size_t keys = 0;
   for (const gltf::Sampler& sampler : animation.samplers) keys += sampler.curve.keyCount();
   release_memory = keys > kReleaseMemoryKeys;
+  moved_node.assign(nodes, 0);
+  for (const gltf::Channel& channel : animation.channels)
+    if (channel.core_path && channel.node >= 0 && size_t(channel.node) < nodes) moved_node[size_t(channel.node)] = 1;
+  for (int node : skeleton.order) {
+    const int parent = skeleton.parent[size_t(node)];
+    if (parent >= 0 && moved_node[size_t(parent)]) moved_node[size_t(node)] = 1;
+    moved_count += moved_node[size_t(node)];
+  }
 }
 
 // Animated (non-weights) channels on the path from the root to each node, and the
@@ -125,19 +134,53 @@ std::vector<double> WorldPlanner::baseTolerances(const std::vector<uint8_t>& liv
   return base;
 }
 
+// Of the bases measured at `subsamples`, the one whose differing samplers move the
+// fewest nodes, where that is at most kPartialShare of the nodes the animation moves
+// (else null): those nodes (`dirty`), the basis's index.
+std::optional<WorldPlanner::CachedBasis> WorldPlanner::closestBasisOf(int subsamples,
+                                                                     const std::vector<std::string>& parts) const {
+  std::optional<CachedBasis> best;
+  size_t best_count = SIZE_MAX;
+  const std::vector<SimplifyCache::Basis>& bases = cache->bases;
+  for (size_t b = 0; b < bases.size(); ++b) {
+    if (bases[b].subsamples != subsamples || bases[b].parts.size() != samplers) continue;
+    std::vector<size_t> changed;
+    for (const gltf::Channel& channel : animation.channels)
+      if (channel.core_path && channel.node >= 0 && size_t(channel.node) < nodes &&
+          bases[b].parts[channel.sampler] != parts[channel.sampler])
+        changed.push_back(size_t(channel.node));
+    std::vector<uint8_t> dirty(nodes, 0);
+    for (size_t n : changed) dirty[n] = 1;
+    size_t count = 0;
+    for (int node : skeleton.order) {
+      const int parent = skeleton.parent[size_t(node)];
+      if (parent >= 0 && dirty[size_t(parent)]) dirty[size_t(node)] = 1;
+      count += dirty[size_t(node)] && moved_node[size_t(node)];
+    }
+    if (count < best_count) {
+      best_count = count;
+      best = CachedBasis{b, std::move(dirty)};
+    }
+  }
+  if (!best || double(best_count) > kPartialShare * double(moved_count)) return std::nullopt;
+  return best;
+}
+
 WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
-                                const std::vector<int>* choice_of) {
+                                const std::vector<int>* choice_of, bool whole) {
   WorldErrorOptions with = world_options;
   if (quick) with.subsamples = 0;
   // What the measure reads, as bytes: the sample subdivision, and per sampler
   // measured its storage choice, interpolation, kept keys and own curve (a fit, one
   // key). The same bytes, the same curves played, the same WorldError.
   std::string key;
+  std::vector<std::string> parts(samplers);
   if (!release_memory) {
-    auto put = [&key](const void* p, size_t n) { key.append(static_cast<const char*>(p), n); };
-    put(&with.subsamples, sizeof with.subsamples);
+    key.append(reinterpret_cast<const char*>(&with.subsamples), sizeof with.subsamples);
     for (size_t s = 0; s < samplers; ++s) {
       if (base[s] < 0 || results[s].kept.empty()) continue;  // not measured
+      std::string& part = parts[s];
+      auto put = [&part](const void* p, size_t n) { part.append(static_cast<const char*>(p), n); };
       const SimplifyResult& r = results[s];
       const int forced = choice_of ? (*choice_of)[s] : -1;
       const uint64_t head[4] = {s, storage[s].index(tolerance[s], forced), uint64_t(r.interpolation), r.kept.size()};
@@ -148,15 +191,24 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
       put(sizes, sizeof sizes);
       put(own.times.data(), own.times.size() * sizeof(float));
       put(own.values.data(), own.values.size() * sizeof(float));
+      key += part;
     }
-    if (const WorldError* known = cache->findVerified(key)) {
+    const WorldError* known = cache->findVerified(key);
+    if (known && !(whole && known->partial)) {
       // Counted as measured work still (kRefineWork): the steps' limits stay those
       // of the plan without the memo, so is the plan.
       ++cache->verified_hits;
-      cache->verified_work += double(known->sample_count) * double(known->point_count);
+      if (!whole) cache->verified_work += double(known->sample_count) * double(known->point_count);
       return *known;
     }
   }
+  // Measured on some nodes only where a plan measured before differs in the samplers
+  // of few nodes: the nodes below those samplers' channels, the others' errors the
+  // basis's (the same, bit for bit: a node's error depends on its own and its
+  // ancestors' channels only).
+  std::optional<CachedBasis> basis;
+  if (!whole && !release_memory) basis = closestBasisOf(with.subsamples, parts);
+  if (basis) with.only_nodes = &basis->dirty;
   if (release_memory) releaseFreeMemory();
   std::vector<const Curve*> curve_of(samplers, nullptr);
   std::vector<KeyView> view_of(samplers);
@@ -198,8 +250,20 @@ WorldError WorldPlanner::verify(const std::vector<SimplifyResult>& results, cons
   for (Curve& curve : reduced) curve = Curve();  // not held while the next plan is simplified
   cache->verify_seconds += secondsSince(start);
   cache->verify_cpu_seconds += error.cpu_seconds;
-  cache->verified_work += double(error.sample_count) * double(error.point_count);
-  if (!key.empty()) cache->insertVerified(std::move(key), error);
+  if (!whole) cache->verified_work += double(error.sample_count) * double(error.point_count);
+  if (basis) {
+    ++cache->partial_passes;
+    const std::vector<double>& known = cache->bases[basis->index].node_max_error;
+    for (size_t n = 0; n < nodes && n < known.size(); ++n)
+      if (!basis->dirty[n]) error.node_max_error[n] = known[n];
+  }
+  if (!release_memory) {
+    cache->insertVerified(std::move(key), error);
+    SimplifyCache::Basis made{with.subsamples, std::move(parts), error.node_max_error};
+    std::vector<SimplifyCache::Basis>& bases = cache->bases;
+    if (bases.size() == SimplifyCache::kBases) bases.erase(bases.begin());
+    bases.push_back(std::move(made));
+  }
   return error;
 }
 
@@ -816,6 +880,13 @@ void WorldPlanner::shareKeyTimes() {
 }
 
 WorldPlan WorldPlanner::finish() {
+  if (best_error.partial) {
+    // The plan's totals (max, rms, p99, worst) over every node, once: its nodes'
+    // errors are those measured already. Not counted as work (kRefineWork): the
+    // steps after it run as they would without partial measures.
+    best_choice.resize(samplers, -1);
+    best_error = verify(best_results, best_tolerance, &best_choice, true);
+  }
   WorldPlan plan;
   plan.passes = passes;
   plan.tolerance = best_tolerance;

@@ -27,6 +27,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace animopt::pipeline {
@@ -110,6 +112,10 @@ constexpr size_t kReleaseMemoryKeys = size_t(1) << 18;
 // The original's world points, posed once an animation for all its verifications
 // (makeWorldReference), where they take at most this many bytes.
 constexpr size_t kWorldReferenceBytes = size_t(16) << 20;
+// A verification is measured on the nodes below the samplers that differ from a plan
+// measured before (SimplifyCache::bases) where those are at most this share of the
+// nodes the animation moves; the plan found is measured whole once at the end.
+constexpr double kPartialShare = 0.5;
 
 // The document's hierarchy and bounds for world-bound mode (model units).
 struct WorldBounds {
@@ -193,6 +199,15 @@ class WorldPlanner {
   std::vector<Curve> reduced;
   std::vector<StoredKeyValues> stored_values;
   bool release_memory = false;  // see kReleaseMemoryKeys
+  std::vector<uint8_t> moved_node;  // nodes the animation's channels move (and their descendants)
+  size_t moved_count = 0;
+  // A basis of a verification (see kPartialShare): its index in SimplifyCache::bases,
+  // and the nodes to measure.
+  struct CachedBasis {
+    size_t index = 0;
+    std::vector<uint8_t> dirty;
+  };
+  std::optional<CachedBasis> closestBasisOf(int subsamples, const std::vector<std::string>& parts) const;
 
   // The search's state.
   bool quick = false;  // quick verifications (see kFullRounds) measure the key times only
@@ -225,8 +240,9 @@ class WorldPlanner {
 
   // Shared helpers.
   std::vector<double> baseTolerances(const std::vector<uint8_t>& live);
+  // whole: every node measured (no basis), and not counted as work.
   WorldError verify(const std::vector<SimplifyResult>& results, const std::vector<double>& tolerance,
-                    const std::vector<int>* choice = nullptr);
+                    const std::vector<int>* choice = nullptr, bool whole = false);
   std::vector<size_t> failingNodes(const WorldError& error) const;
   double worstShare(const WorldError& error) const;
   void reduceAll(const OptimizeOptions& with, const std::vector<double>& tolerance, std::vector<SimplifyResult>* out,

@@ -324,6 +324,53 @@ TEST(World, AReferenceMeasuresAsTheOriginalPosedEachTime) {
     }
 }
 
+// only_nodes: the nodes asked for measure their errors bit for bit as the whole
+// measure does (with and without a reference, every thread count); the others are 0,
+// the counts stay the whole measure's, and the result says it is partial. On the
+// chain root -> a -> b with the root and b turned: {b} alone, {a} alone (its error,
+// from the root's turn, without b's), none.
+TEST(World, SomeNodesMeasureAsInTheWholeMeasure) {
+  const Skeleton s = smallChain();
+  std::vector<float> times, angles, wobble;
+  for (int k = 0; k < 900; ++k) {
+    times.push_back(float(k) / 120.0f);
+    angles.push_back(float(std::sin(k * 0.013) + 0.002 * std::sin(k * 0.71)));
+    wobble.push_back(float(0.3 * std::cos(k * 0.05)));
+  }
+  const Curve turn = rotationCurve(times, angles), leaf = rotationCurve(times, wobble);
+  std::vector<uint32_t> kept;
+  for (uint32_t k = 0; k < 900; k += 1 + (k * 5) % 11) kept.push_back(k);
+  kept.push_back(899);
+  KeyView view;
+  view.kept = &kept;
+  const std::vector<ChannelRef> original = {{0, Path::kRotation, &turn}, {2, Path::kRotation, &leaf}};
+  const std::vector<ChannelRef> other = {{0, Path::kRotation, &turn, view}, {2, Path::kRotation, &leaf, view}};
+  const std::vector<int> identity = {0, 1, 2};
+  for (int threads : {1, 2}) {
+    WorldErrorOptions options;
+    options.shell_distance = 0.1;
+    options.threads = threads;
+    const WorldReference reference = makeWorldReference(s, original, identity, options, size_t(64) << 20);
+    ASSERT_TRUE(reference.usable);
+    const WorldError whole = measureWorldError(s, original, s, other, identity, options);
+    EXPECT_FALSE(whole.partial);
+    ASSERT_EQ(whole.node_max_error.size(), 3u);
+    for (double e : whole.node_max_error) EXPECT_GT(e, 0.0);
+    for (const std::vector<uint8_t>& only : {std::vector<uint8_t>{0, 0, 1}, std::vector<uint8_t>{0, 1, 0},
+                                             std::vector<uint8_t>{1, 0, 1}, std::vector<uint8_t>{0, 0, 0}}) {
+      options.only_nodes = &only;
+      for (const WorldReference* with : {(const WorldReference*)nullptr, &reference}) {
+        const WorldError some = measureWorldError(s, original, s, other, identity, options, with);
+        EXPECT_TRUE(some.partial);
+        EXPECT_EQ(some.sample_count, whole.sample_count);
+        EXPECT_EQ(some.point_count, whole.point_count);
+        for (size_t n = 0; n < 3; ++n) EXPECT_EQ(some.node_max_error[n], only[n] ? whole.node_max_error[n] : 0.0) << n;
+      }
+      options.only_nodes = nullptr;
+    }
+  }
+}
+
 TEST(World, ShellPointsSeeALeafTurn) {
   const Skeleton s = smallChain();
   const Curve turn = rotationCurve({0, 1}, {0, 0.5f});

@@ -123,10 +123,13 @@ TEST_F(WorldPlannerChain, TheSearchHoldsTheBound) {
   for (const SimplifyResult& r : plan.simplified) keys.push_back(r.kept.size());
   // Both upper rotations keep 16 of 17 keys, the lower one 6, the static translation 1.
   EXPECT_EQ(keys, (std::vector<size_t>{16, 16, 6, 1}));
-  // 22 verifications asked for; 15 of them measure a plan measured before (the
-  // memo's: the same curves, the same error).
-  EXPECT_EQ(plan.passes, 7);
+  // 22 verifications asked for by the steps; 15 of them measure a plan measured
+  // before (the memo's: the same curves, the same error), 3 of the others the
+  // nodes below the samplers that differ from a plan measured before only; then the
+  // plan found once whole (its last measure was partial).
+  EXPECT_EQ(plan.passes, 8);
   EXPECT_EQ(cache.verified_hits, 15);
+  EXPECT_EQ(cache.partial_passes, 3);
   EXPECT_NEAR(plan.error.max_error, 0.0091476559513398795, 1e-12);  // as stored (SHORT keys off unit length)
   EXPECT_NEAR(plan.tolerance[0], 0.0070498575040681653, 1e-15);
   EXPECT_NEAR(plan.tolerance[1], 0.013458818871402862, 1e-15);
@@ -170,8 +173,8 @@ TEST_F(WorldPlannerChain, RefiningTheSearchedPlanHoldsTheBound) {
   EXPECT_EQ(storage[1].choices[storage[1].pick(refined.tolerance[1])].type, gltf::ComponentType::kFloat);
   EXPECT_EQ(typeOf(2), gltf::ComponentType::kByte);
   EXPECT_EQ(refined.choice[3], -1);
-  // 27 asked for, 16 of them known.
-  EXPECT_EQ(refined.passes, 11);
+  // 27 asked for, 16 of them known; and the plan once whole.
+  EXPECT_EQ(refined.passes, 12);
   EXPECT_EQ(cache.verified_hits - searched_hits, 16);
 }
 
@@ -210,8 +213,8 @@ TEST_F(WorldPlannerChain, CompressedPlansAreChosenByTheirEncodedBytes) {
   EXPECT_EQ(refined_bytes, 260u);
   EXPECT_EQ(keys, (std::vector<size_t>{17, 17, 17, 1}));
   EXPECT_EQ(bits, (std::vector<int>{10, 11, 10, 0}));
-  // 28 asked for, 13 of them known.
-  EXPECT_EQ(refined.passes, 15);
+  // 28 asked for, 13 of them known; and the plan once whole.
+  EXPECT_EQ(refined.passes, 16);
   EXPECT_EQ(cache.verified_hits - searched_hits, 13);
   EXPECT_LT(refined_bytes, searched_bytes);
 }
@@ -250,11 +253,12 @@ TEST(WorldPlannerCompressed, OneKeyValuesAreRoundedWithinTheRoomLeft) {
   std::memcpy(&x, &rounded.values[0], 4);
   EXPECT_EQ(x & 0x7fffu, 0u);  // 8 significand bits
   for (double e : compressed.error.node_max_error) EXPECT_LE(e, 0.01);
-  // Asked for: 27 and 29 (5c priced by encoded bytes: one more; step 7's: one).
-  EXPECT_EQ(plain.passes + hits[0], 27);
-  EXPECT_EQ(compressed.passes + hits[1], 29);
-  EXPECT_EQ(plain.passes, 12);
-  EXPECT_EQ(compressed.passes, 16);
+  // Asked for: 27 and 29 (5c priced by encoded bytes: one more; step 7's: one);
+  // and each plan once whole at the end.
+  EXPECT_EQ(plain.passes + hits[0], 27 + 1);
+  EXPECT_EQ(compressed.passes + hits[1], 29 + 1);
+  EXPECT_EQ(plain.passes, 13);
+  EXPECT_EQ(compressed.passes, 17);
 }
 
 TEST_F(WorldPlannerChain, ATightBoundKeepsMoreKeysThanALooseOne) {
