@@ -280,22 +280,33 @@ TEST(World, KeyViewsMeasureAsTheCurvesTheyStandFor) {
   }
 }
 
+// A root turn (a slow swing with a small wobble) and a leaf's, `count` keys at
+// 120 Hz; and kept keys of them, every (1 + (k * a) % b)-th and the last.
+struct TurnAndLeaf {
+  Curve turn, leaf;
+  std::vector<uint32_t> kept;
+  TurnAndLeaf(int count, uint32_t a, uint32_t b) {
+    std::vector<float> times, angles, wobble;
+    for (int k = 0; k < count; ++k) {
+      times.push_back(float(k) / 120.0f);
+      angles.push_back(float(std::sin(k * 0.013) + 0.002 * std::sin(k * 0.71)));
+      wobble.push_back(float(0.3 * std::cos(k * 0.05)));
+    }
+    turn = rotationCurve(times, angles), leaf = rotationCurve(times, wobble);
+    for (uint32_t k = 0; k < uint32_t(count); k += 1 + (k * a) % b) kept.push_back(k);
+    kept.push_back(uint32_t(count - 1));
+  }
+};
+
 // The first version posed once (makeWorldReference) measures as posing it each time,
 // bit for bit: key times only and with points between, every thread count; a
 // second version with a key time the first lacks is measured without the reference,
 // and a reference over its byte limit is not used.
 TEST(World, AReferenceMeasuresAsTheOriginalPosedEachTime) {
   const Skeleton s = smallChain();
-  std::vector<float> times, angles, wobble;
-  for (int k = 0; k < 1500; ++k) {
-    times.push_back(float(k) / 120.0f);
-    angles.push_back(float(std::sin(k * 0.013) + 0.002 * std::sin(k * 0.71)));
-    wobble.push_back(float(0.3 * std::cos(k * 0.05)));
-  }
-  const Curve turn = rotationCurve(times, angles), leaf = rotationCurve(times, wobble);
-  std::vector<uint32_t> kept;
-  for (uint32_t k = 0; k < 1500; k += 1 + (k * 7) % 13) kept.push_back(k);
-  kept.push_back(1499);
+  const TurnAndLeaf made(1500, 7, 13);
+  const Curve &turn = made.turn, &leaf = made.leaf;
+  const std::vector<uint32_t>& kept = made.kept;
   KeyView view;
   view.kept = &kept;
   const Curve thinned = selectKeys(leaf, kept, Interpolation::kLinear);
@@ -331,16 +342,9 @@ TEST(World, AReferenceMeasuresAsTheOriginalPosedEachTime) {
 // from the root's turn, without b's), none.
 TEST(World, SomeNodesMeasureAsInTheWholeMeasure) {
   const Skeleton s = smallChain();
-  std::vector<float> times, angles, wobble;
-  for (int k = 0; k < 900; ++k) {
-    times.push_back(float(k) / 120.0f);
-    angles.push_back(float(std::sin(k * 0.013) + 0.002 * std::sin(k * 0.71)));
-    wobble.push_back(float(0.3 * std::cos(k * 0.05)));
-  }
-  const Curve turn = rotationCurve(times, angles), leaf = rotationCurve(times, wobble);
-  std::vector<uint32_t> kept;
-  for (uint32_t k = 0; k < 900; k += 1 + (k * 5) % 11) kept.push_back(k);
-  kept.push_back(899);
+  const TurnAndLeaf made(900, 5, 11);
+  const Curve &turn = made.turn, &leaf = made.leaf;
+  const std::vector<uint32_t>& kept = made.kept;
   KeyView view;
   view.kept = &kept;
   const std::vector<ChannelRef> original = {{0, Path::kRotation, &turn}, {2, Path::kRotation, &leaf}};
