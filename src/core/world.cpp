@@ -139,10 +139,9 @@ class Poser {
     animated_.assign(n, 0);
     for (const ChannelRef& c : channels)
       if (animated(c)) animated_[size_t(c.node)] = 1;
-    read_.assign(channels.size(), 1);
-    if (needed)
-      for (size_t c = 0; c < channels.size(); ++c)
-        read_[c] = animated(channels[c]) && needed[size_t(channels[c].node)];
+    read_.resize(channels.size());
+    for (size_t c = 0; c < channels.size(); ++c)
+      read_[c] = animated(channels[c]) && (needed == nullptr || needed[size_t(channels[c].node)]);
     size_t widest = 4;
     for (const ChannelRef& c : channels)
       if (c.curve) widest = std::max<size_t>(widest, c.curve->dimension);
@@ -181,7 +180,7 @@ class Poser {
   void seek(double t) {
     for (size_t c = 0; c < channels_.size(); ++c) {
       const ChannelRef& channel = channels_[c];
-      if (!animated(channel) || !read_[c]) continue;
+      if (!read_[c]) continue;
       const size_t n = keyCount(channel);
       size_t after = 0;  // the first key after t (upper bound)
       if (channel.view.kept == nullptr) {
@@ -208,7 +207,7 @@ class Poser {
     for (auto& w : weights_) w.clear();
     for (size_t c = 0; c < channels_.size(); ++c) {
       const ChannelRef& channel = channels_[c];
-      if (!animated(channel) || !read_[c]) continue;
+      if (!read_[c]) continue;
       const Curve& curve = *channel.curve;
       if (channel.view.kept != nullptr) poseView(c, t);
       else poseCurve(c, t);
@@ -400,7 +399,7 @@ class Poser {
   double stored_value_[4] = {0, 0, 0, 1};  // that of the rotation value just made (value_)
   std::vector<size_t> moving_order_;  // animated nodes and their descendants, parents first
   std::vector<uint8_t> fixed_local_;  // per node: moving, its local part fixed (rest_local_)
-  std::vector<uint8_t> read_;         // per channel: read by pose (on a needed node)
+  std::vector<uint8_t> read_;         // per channel: animated and on a needed node (posed)
   std::vector<double> rest_local_;    // 24 per node: that local part normalized, then as stored
   std::vector<std::vector<double>> weights_;
   std::vector<uint8_t> animated_;

@@ -144,13 +144,11 @@ std::optional<WorldPlanner::CachedBasis> WorldPlanner::closestBasisOf(int subsam
   const std::vector<SimplifyCache::Basis>& bases = cache->bases;
   for (size_t b = 0; b < bases.size(); ++b) {
     if (bases[b].subsamples != subsamples || bases[b].parts.size() != samplers) continue;
-    std::vector<size_t> changed;
+    std::vector<uint8_t> dirty(nodes, 0);
     for (const gltf::Channel& channel : animation.channels)
       if (channel.core_path && channel.node >= 0 && size_t(channel.node) < nodes &&
           bases[b].parts[channel.sampler] != parts[channel.sampler])
-        changed.push_back(size_t(channel.node));
-    std::vector<uint8_t> dirty(nodes, 0);
-    for (size_t n : changed) dirty[n] = 1;
+        dirty[size_t(channel.node)] = 1;
     size_t count = 0;
     for (int node : skeleton.order) {
       const int parent = skeleton.parent[size_t(node)];

@@ -282,9 +282,17 @@ TEST(World, KeyViewsMeasureAsTheCurvesTheyStandFor) {
 
 // A root turn (a slow swing with a small wobble) and a leaf's, `count` keys at
 // 120 Hz; and kept keys of them, every (1 + (k * a) % b)-th and the last.
+// original(): the turn on the root (node 0), the leaf's on b (node 2); view(): the
+// kept keys, LINEAR.
 struct TurnAndLeaf {
   Curve turn, leaf;
   std::vector<uint32_t> kept;
+  std::vector<ChannelRef> original() const { return {{0, Path::kRotation, &turn}, {2, Path::kRotation, &leaf}}; }
+  KeyView view() const {
+    KeyView v;
+    v.kept = &kept;
+    return v;
+  }
   TurnAndLeaf(int count, uint32_t a, uint32_t b) {
     std::vector<float> times, angles, wobble;
     for (int k = 0; k < count; ++k) {
@@ -305,14 +313,12 @@ struct TurnAndLeaf {
 TEST(World, AReferenceMeasuresAsTheOriginalPosedEachTime) {
   const Skeleton s = smallChain();
   const TurnAndLeaf made(1500, 7, 13);
-  const Curve &turn = made.turn, &leaf = made.leaf;
-  const std::vector<uint32_t>& kept = made.kept;
-  KeyView view;
-  view.kept = &kept;
-  const Curve thinned = selectKeys(leaf, kept, Interpolation::kLinear);
+  const Curve& turn = made.turn;
+  const KeyView view = made.view();
+  const Curve thinned = selectKeys(made.leaf, made.kept, Interpolation::kLinear);
   Curve shifted = thinned;  // a key time the original does not have
   shifted.times[1] += 0.001f;
-  const std::vector<ChannelRef> original = {{0, Path::kRotation, &turn}, {2, Path::kRotation, &leaf}};
+  const std::vector<ChannelRef> original = made.original();
   const std::vector<int> identity = {0, 1, 2};
   for (int subsamples : {0, 3})
     for (int threads : {1, 2}) {
@@ -343,12 +349,9 @@ TEST(World, AReferenceMeasuresAsTheOriginalPosedEachTime) {
 TEST(World, SomeNodesMeasureAsInTheWholeMeasure) {
   const Skeleton s = smallChain();
   const TurnAndLeaf made(900, 5, 11);
-  const Curve &turn = made.turn, &leaf = made.leaf;
-  const std::vector<uint32_t>& kept = made.kept;
-  KeyView view;
-  view.kept = &kept;
-  const std::vector<ChannelRef> original = {{0, Path::kRotation, &turn}, {2, Path::kRotation, &leaf}};
-  const std::vector<ChannelRef> other = {{0, Path::kRotation, &turn, view}, {2, Path::kRotation, &leaf, view}};
+  const KeyView view = made.view();
+  const std::vector<ChannelRef> original = made.original();
+  const std::vector<ChannelRef> other = {{0, Path::kRotation, &made.turn, view}, {2, Path::kRotation, &made.leaf, view}};
   const std::vector<int> identity = {0, 1, 2};
   for (int threads : {1, 2}) {
     WorldErrorOptions options;
