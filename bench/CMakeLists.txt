@@ -8,6 +8,15 @@ target_compile_options(make_mocap PRIVATE ${ANIMOPT_WARNINGS})
 if(ANIMOPT_BUILD_TESTS)
   add_test(NAME cli.long_take COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/long_take.sh $<TARGET_FILE:animopt_cli>
            $<TARGET_FILE:make_mocap> ${CMAKE_CURRENT_BINARY_DIR})
+  # The 2,000-clip input of scripts/bench-clips (issue 24), planned and verified per
+  # animation; some 15 s in Release, skipped in the sanitizer build (77).
+  add_test(NAME cli.many_clips COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/many_clips.sh $<TARGET_FILE:animopt_cli>
+           $<TARGET_FILE:make_mocap> ${CMAKE_CURRENT_BINARY_DIR})
+  set(many_clips_env "")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    set(many_clips_env ANIMOPT_MANY_CLIPS=skip)
+  endif()
+  set_tests_properties(cli.many_clips PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "${many_clips_env}")
 endif()
 
 # Google Benchmark suite (libbenchmark-dev). Built when the package is found.
