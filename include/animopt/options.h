@@ -28,6 +28,9 @@ struct JointBound {
 // A tolerance in model units: value, or value % of reference_size.
 ANIMOPT_API double toModelUnits(const Tolerance& tolerance, double reference_size);
 
+// How hard the world-bound planner searches (OptimizeOptions::effort).
+enum class Effort { kFull, kFast };
+
 struct OptimizeOptions {
   // World-space bound (the default): at every original key time and 3 points between
   // consecutive keys, the world position of every node an animation moves, and of
@@ -84,6 +87,17 @@ struct OptimizeOptions {
   // World bound: after the uniform split of the budget, channels just short of a
   // step in their key count trade budget with channels that do not need theirs.
   bool trade_budget = true;
+  // How hard the world-bound planner searches for bytes; the bound is verified on
+  // the plan found either way, and the output is the same for every thread count.
+  // kFull (default): every step of pipeline/world_planner.h, some 30 to 100
+  // verifications an animation. kFast: the guided search that long takes get (a few
+  // verifications: a factor, up to 3 steps guided by the measure, optimal spans and
+  // cubic fits at the factor found), without the local refinement and the budget and
+  // storage steps (2, 5a to 5c). Measured on the 8 files of ../shared/data and
+  // samples/walker.glb: 4.4 times quicker, 24% more animation bytes (walker 59%);
+  // docs/benchmarks.md. Inputs whose verification is heavy plan the same way already:
+  // there the two are one.
+  Effort effort = Effort::kFull;
   // Threads for simplifying channels and verifying (0: one per core). The output is
   // the same for every count.
   int threads = 0;
@@ -148,6 +162,7 @@ struct OptimizeArguments {
   bool no_quantize = false;
   bool keep_layout = false;
   bool no_cubic = false;
+  std::string effort = "full";            // "full" or "fast"
   int threads = 0;
   bool compress = false;
 };

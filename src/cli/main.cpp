@@ -550,6 +550,12 @@ CLI::App* addOptimizeCommand(CLI::App* app, OptimizeCli* optimize) {
                            "Lowe's recursive split (the paper's method); lowe: the split with the paper's "
                            "significance criterion")
       ->check(CLI::IsMember({"rdp", "lowe", "optimal"}));
+  optimize_cmd->add_option("--effort", optimize->options.effort,
+                           "full: the planner's whole search for the fewest bytes (default); fast: a few "
+                           "verifications an animation, some 4 times quicker, with some 25% more animation bytes. "
+                           "The bound is verified either way")
+      ->check(CLI::IsMember({"fast", "full"}))
+      ->capture_default_str();
   optimize_cmd->add_flag("--compare-methods", optimize->options.compare_methods,
                          "Also count each channel's keys under rdp and optimal at its tolerance (-v table, report)");
   optimize_cmd->add_flag("--draco", optimize->draco,

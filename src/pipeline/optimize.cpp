@@ -74,9 +74,13 @@ OptimizeReport startReport(const gltf::Document& doc, const OptimizeOptions& opt
   for (int p = 0; p < 4; ++p)
     report.paths[p].tolerance = options.world_bound ? 0.0 : pathTolerance(Path(p), options, doc.referenceSize());
 
-  // Dropping rest channels or not, the input's error budget is spent.
-  report.already_optimized = !options.reoptimize && (doc.generator() == optimizeGenerator(withDropRest(options, true)) ||
-                                                     doc.generator() == optimizeGenerator(withDropRest(options, false)));
+  // Dropping rest channels or not, at either effort, the input's error budget is spent.
+  for (bool drop : {false, true})
+    for (Effort effort : {Effort::kFull, Effort::kFast}) {
+      OptimizeOptions spent = withDropRest(options, drop);
+      spent.effort = effort;
+      report.already_optimized = report.already_optimized || (!options.reoptimize && doc.generator() == optimizeGenerator(spent));
+    }
   if (report.already_optimized)
     report.warnings.push_back("already optimized by animopt at the same bound (asset.generator): keys left as they are "
                               "(--reoptimize simplifies it again)");

@@ -85,6 +85,7 @@ std::string boundSpec(const OptimizeOptions& options) {
   if (!options.share_key_times) spec += ", keep-layout";
   if (!options.cubic) spec += ", no-cubic";
   if (!options.trade_budget) spec += ", no-trade-budget";
+  if (options.effort == Effort::kFast) spec += ", effort fast";
   if (options.compress) spec += ", compress";
   return spec;
 }

@@ -131,6 +131,8 @@ Result<OptimizeOptions> resolveOptions(const OptimizeArguments& arguments) {
   options.quantize = !arguments.no_quantize;
   options.share_key_times = !arguments.keep_layout;
   options.cubic = !arguments.no_cubic;
+  if (arguments.effort == "fast") options.effort = Effort::kFast;
+  else if (arguments.effort != "full") return usageError("--effort: '" + arguments.effort + "' is not fast or full");
   options.threads = arguments.threads;
   options.compress = arguments.compress;
   Result<Tolerance> translation = parseTolerance(arguments.translation, "--translation-tolerance");

@@ -177,7 +177,8 @@ std::string reportJson(const OptimizeReport& r) {
                   {"scale_tolerance_percent", r.options.scale.percent},
                   {"weights_tolerance", r.options.weights_tolerance},
                   {"lowe_threshold", r.options.lowe_threshold},
-                  {"drop_rest_channels", r.options.drop_rest_channels}};
+                  {"drop_rest_channels", r.options.drop_rest_channels},
+                  {"effort", r.options.effort == Effort::kFast ? "fast" : "full"}};
   Json errors = Json::object();
   for (int p = 0; p < 4; ++p) {
     const PathErrorReport& e = r.paths[p];

@@ -403,7 +403,8 @@ void WorldPlanner::searchFactors() {
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
     run(tolerance, &results);
     WorldError error = verify(results, tolerance);
-    heavy = (quick ? expected : double(error.sample_count) * double(error.point_count)) > kHeavyVerification;
+    heavy = (quick ? expected : double(error.sample_count) * double(error.point_count)) > kHeavyVerification ||
+            options.effort == Effort::kFast;
     if (!failingNodes(error).empty()) {
       failed_error = std::move(error);
       failed_factor = factor;

@@ -67,6 +67,9 @@ cli_test(preset_and_bound 1 "^error: --preset and --max-error" -- ${TOOL} optimi
 cli_test(bad_joint_error 1 "^error: --joint-error: 'Hand' is not PATTERN=BOUND" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bj.glb --joint-error Hand)
 cli_test(bad_preset 1 "^error: .*preset" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/bp.glb --preset cinema)
 cli_test(optimize_world 0 "world error .* within 0.00161" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/world.glb)
+# --effort fast: the guided search for every animation (tests/pipeline/effort_test.cpp pins it).
+cli_test(optimize_effort_fast 0 "walker.glb: .* 156.1 KiB -> 19.0 KiB .*animation, keys 9870 -> 1312 .*within 0.00161" -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/fast.glb --effort fast)
+cli_test(bad_effort 1 "^error: --effort: slow not in \\{fast,full\\}" --absent ${WORK}/be.glb -- ${TOOL} optimize ${SAMPLES}/walker.glb -o ${WORK}/be.glb --effort slow)
 # The report page: written with the output; one input only.
 add_test(NAME cli.optimize_html
   COMMAND sh -c "rm -f '${WORK}/report.html' && '${TOOL}' optimize '${SAMPLES}/walker.glb' -o '${WORK}/report.glb' --html '${WORK}/report.html' -q && grep -q '<h2>Channels, worst first</h2>' '${WORK}/report.html' && test $(grep -c 'class=\"card\"' '${WORK}/report.html') -eq 30")

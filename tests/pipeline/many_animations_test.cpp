@@ -13,33 +13,22 @@
 #include <vector>
 
 #include "../independent/gltf_fk.h"
-#include "animopt/gltf/gltf_io.h"
-#include "animopt/run.h"
 #include "mocap.h"
+#include "optimized_glb.h"
 
 namespace animopt {
 namespace {
 
 constexpr int kClips = 200;
 
-struct Optimized {
-  OptimizeReport report;
-  std::vector<uint8_t> bytes;
-};
+using test_glb::Optimized;
 
 Optimized optimizeClips(const std::string& glb, int threads) {
-  auto doc = gltf::loadMemory(reinterpret_cast<const uint8_t*>(glb.data()), glb.size(), "", "clips.glb");
-  EXPECT_TRUE(doc.ok()) << doc.status().message();
   RunOptions options;
   options.optimize.world_bound = true;
   options.optimize.max_error = Tolerance{0.1, true};  // --max-error 0.1% (the default)
   options.optimize.threads = threads;
-  auto run = optimizeMemory(doc.value(), gltf::FileFormat::kGlb, "out.glb", options);
-  EXPECT_TRUE(run.ok()) << run.status().message();
-  Optimized out;
-  out.report = run->report;
-  out.bytes = run->files.at(0).bytes;
-  return out;
+  return test_glb::optimizeGlb(reinterpret_cast<const uint8_t*>(glb.data()), glb.size(), "clips.glb", options);
 }
 
 TEST(ManyAnimations, EveryClipWithinItsBoundAndTheSameBytesOnAnyThreadCount) {
