@@ -75,12 +75,13 @@ OptimizeReport startReport(const gltf::Document& doc, const OptimizeOptions& opt
     report.paths[p].tolerance = options.world_bound ? 0.0 : pathTolerance(Path(p), options, doc.referenceSize());
 
   // Dropping rest channels or not, at either effort, the input's error budget is spent.
-  for (bool drop : {false, true})
-    for (Effort effort : {Effort::kFull, Effort::kFast}) {
-      OptimizeOptions spent = withDropRest(options, drop);
-      spent.effort = effort;
-      report.already_optimized = report.already_optimized || (!options.reoptimize && doc.generator() == optimizeGenerator(spent));
-    }
+  if (!options.reoptimize)
+    for (bool drop : {false, true})
+      for (Effort effort : {Effort::kFull, Effort::kFast}) {
+        OptimizeOptions spent = withDropRest(options, drop);
+        spent.effort = effort;
+        report.already_optimized = report.already_optimized || doc.generator() == optimizeGenerator(spent);
+      }
   if (report.already_optimized)
     report.warnings.push_back("already optimized by animopt at the same bound (asset.generator): keys left as they are "
                               "(--reoptimize simplifies it again)");

@@ -403,6 +403,8 @@ void WorldPlanner::searchFactors() {
     for (size_t s = 0; s < samplers; ++s) tolerance[s] = base[s] * factor;
     run(tolerance, &results);
     WorldError error = verify(results, tolerance);
+    // --effort fast: every animation takes the path of heavy verifications (guided steps,
+    // no refinement, budget or storage steps), whatever one costs.
     heavy = (quick ? expected : double(error.sample_count) * double(error.point_count)) > kHeavyVerification ||
             options.effort == Effort::kFast;
     if (!failingNodes(error).empty()) {

@@ -7,7 +7,6 @@
 // it is when optimized again at the same bound.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
